@@ -2,6 +2,6 @@
 # (about 260 s per run; issue 6 target <= 25 ms, ratio 1e4) and the 130 m
 # segment (simulated/wall >= 100); the stepper measurement behind the default.
 add_executable(bench_sim_protocol ${CMAKE_CURRENT_SOURCE_DIR}/sim_protocol.c)
-target_link_libraries(bench_sim_protocol PRIVATE snowride-sim)
+target_link_libraries(bench_sim_protocol PRIVATE snowride-sim-model)
 add_executable(bench_sim_steppers ${CMAKE_CURRENT_SOURCE_DIR}/sim_steppers.c)
-target_link_libraries(bench_sim_steppers PRIVATE snowride-sim)
+target_link_libraries(bench_sim_steppers PRIVATE snowride-sim-model)

@@ -4,7 +4,7 @@
  * §5.2); target <= 25 ms median (a ratio of 10^4). Then the full 130 m
  * segment at 15 m/s: simulated time / wall time, target >= 100. Prints
  * steps, RHS evaluations and the ratios. Trail: Table 2.5 mean curve
- * (eq. 2.1), synth seed 1, as tests/sim/test_sim_protocol. */
+ * (eq. 2.1), synth seed 1, as tests/sim/model/test_sim_protocol. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,8 +12,8 @@
 #include <gsl/gsl_errno.h>
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
-#include "../tests/sim/sim_trail.h"
-#include "../tests/sim/sim_protocol_config.h"
+#include "../tests/sim/model/sim_trail.h"
+#include "../tests/sim/model/sim_protocol_config.h"
 
 #define ADAMS_S_PER_RUN 260.0  /* §5.2: "the simulation time is kept around 260 s per run" */
 #define TARGET_MS 25.0

@@ -9,8 +9,8 @@
 #include <gsl/gsl_errno.h>
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
-#include "../tests/sim/sim_trail.h"
-#include "../tests/sim/sim_protocol_config.h"
+#include "../tests/sim/model/sim_trail.h"
+#include "../tests/sim/model/sim_protocol_config.h"
 
 static double now(void)
 {

@@ -23,6 +23,7 @@ function(snowride_program name main)
   target_link_libraries(prog-${name} PRIVATE ${P_LIBS})
   set_target_properties(prog-${name} PROPERTIES OUTPUT_NAME snowride-${name}
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  install(TARGETS prog-${name} RUNTIME DESTINATION bin)
 endfunction()
 
 function(snowride_unit_test name source)
@@ -92,4 +93,37 @@ function(snowride_stage name)
   if(NOT S_NO_PROGRAM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.c)
     snowride_program(${name} main.c ${cmd_sources} LIBS snowride-${name})
   endif()
+endfunction()
+
+# A library folder inside a stage (sim/model, sim/modal, sim/doe): every *.c
+# except cmd_*.c forms libsnowride-NAME; the cmd_*.c files (subcommands of the
+# stage's program) are handed to the parent folder in SR_<NAME>_COMMANDS, with
+# the folder itself (for the commands' private headers) in SR_<NAME>_DIR
+# (global properties, read with get_property(... GLOBAL PROPERTY ...)).
+function(snowride_sublibrary name)
+  cmake_parse_arguments(S "" "" "LIBS" ${ARGN})
+  file(GLOB lib_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+  file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.c)
+  if(cmd_sources)
+    list(REMOVE_ITEM lib_sources ${cmd_sources})
+  endif()
+  list(SORT lib_sources)
+  list(SORT cmd_sources)
+  snowride_library(${name} ${lib_sources})
+  target_link_libraries(snowride-${name} PUBLIC ${S_LIBS})
+  string(TOUPPER "${name}" up)
+  string(REPLACE "-" "_" up "${up}")
+  set_property(GLOBAL PROPERTY SR_${up}_COMMANDS ${cmd_sources})
+  set_property(GLOBAL PROPERTY SR_${up}_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+endfunction()
+
+# Data files the programs read at run time: copied into <build>/share/snowride/
+# SUBDIR (so build/bin finds them as an install would) and installed into
+# <prefix>/share/snowride/SUBDIR (core/datapath.h).
+function(snowride_data_files subdir)
+  foreach(f IN LISTS ARGN)
+    get_filename_component(base ${f} NAME)
+    configure_file(${f} ${CMAKE_BINARY_DIR}/share/snowride/${subdir}/${base} COPYONLY)
+  endforeach()
+  install(FILES ${ARGN} DESTINATION share/snowride/${subdir})
 endfunction()

@@ -1,5 +1,5 @@
 # libsnowride-core and the `snowride` dispatcher.
-set(core_sources status.c log.c cli.c fsutil.c json.c units.c channels.c
+set(core_sources status.c log.c cli.c fsutil.c datapath.c json.c units.c channels.c
     runstore.c runstore_export.c profile.c integrate.c resample.c filter.c stats.c
     cli_subcommand.c)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plot.c)

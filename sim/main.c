@@ -1,6 +1,6 @@
 /* snowride-sim — the 9-DOF snowmobile ride model (seed chapter 3) and its
- * analyses. Each subcommand lives in its own cmd_<name>.c; a subcommand whose
- * file is not part of this build is reported as unavailable. */
+ * analyses. Each subcommand lives in its own cmd_<name>.c beside the library
+ * it uses. */
 #include <stdio.h>
 #include <string.h>
 #include <gsl/gsl_errno.h>
@@ -8,13 +8,14 @@
 #include "snowride/log.h"
 #include "snowride/status.h"
 
-/* Weak references: resolved when cmd_<name>.c is linked in. */
-int sr_sim_cmd_static(int argc, char **argv) __attribute__((weak));
-int sr_sim_cmd_run(int argc, char **argv) __attribute__((weak));
-int sr_sim_cmd_modes(int argc, char **argv) __attribute__((weak));
-int sr_sim_cmd_impulse(int argc, char **argv) __attribute__((weak));
-int sr_sim_cmd_sine(int argc, char **argv) __attribute__((weak));
-int sr_sim_cmd_doe(int argc, char **argv) __attribute__((weak));
+/* The subcommands: sim/model/cmd_run.c, sim/modal/cmd_{static,modes,
+ * impulse,sine}.c, sim/doe/cmd_doe.c. */
+int sr_sim_cmd_static(int argc, char **argv);
+int sr_sim_cmd_run(int argc, char **argv);
+int sr_sim_cmd_modes(int argc, char **argv);
+int sr_sim_cmd_impulse(int argc, char **argv);
+int sr_sim_cmd_sine(int argc, char **argv);
+int sr_sim_cmd_doe(int argc, char **argv);
 
 typedef struct {
     const char *name;
@@ -50,7 +51,7 @@ static void usage(FILE *out)
                  "usage: snowride-sim COMMAND [options]   (snowride-sim COMMAND --help for each)\n\n"
                  "commands:\n");
     for (size_t i = 0; i < n; i++)
-        fprintf(out, "  %-8s %s%s\n", c[i].name, c[i].what, c[i].fn ? "" : " [not in this build]");
+        fprintf(out, "  %-8s %s\n", c[i].name, c[i].what);
     fprintf(out, "\noptions: -h/--help, --version\n");
 }
 
@@ -75,10 +76,6 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < n; i++) {
         if (strcmp(argv[1], c[i].name) != 0)
             continue;
-        if (!c[i].fn) {
-            fprintf(stderr, "snowride-sim: error: '%s' is not part of this build\n", argv[1]);
-            return SR_EXIT_USAGE;
-        }
         return c[i].fn(argc - 1, argv + 1);
     }
     fprintf(stderr, "snowride-sim: error: unknown command '%s'\n", argv[1]);

@@ -1,0 +1,487 @@
+/* forces.c — the generalised forces Q(t, q, qdot) of every force element
+ * (MODEL.md "Force elements"; docs/sim/model.md §3 has each law and its seed
+ * reference) and the potential energy of the conservative ones. */
+#include <math.h>
+#include <string.h>
+#include "sim_internal.h"
+#include "track.h"
+
+/* ---- ground (profile + motion hook) ---- */
+double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt)
+{
+    double z = 0.0, zx = 0.0, zt = 0.0;
+    const sr_profile *p = s->cfg.ground.profile;
+    if (p && p->n >= 2 && s->spl) {
+        /* natural cubic spline through the profile points: C2, so contact
+         * forces (which use the slope through dg/dt) stay smooth across the
+         * profile nodes and the adaptive stepper is not hit by a kink at
+         * every node under every contact point. Per interval
+         * z = a + b u + c u^2 + d u^3, u in [0, 1). */
+        double u = (x - p->x0) * s->spl_inv_h;
+        if (u <= 0) {
+            z = p->z[0];
+        } else if (u >= (double)(p->n - 1)) {
+            z = p->z[p->n - 1];
+        } else {
+            size_t i = (size_t)u;
+            if (i > p->n - 2)
+                i = p->n - 2;
+            double w = u - (double)i;
+            const double *c = s->spl + 4 * i;
+            z = c[0] + w * (c[1] + w * (c[2] + w * c[3]));
+            zx = (c[1] + w * (2.0 * c[2] + 3.0 * w * c[3])) * s->spl_inv_h;
+        }
+        if (s->g_lambda != 1.0) {
+            z = s->g_mean + s->g_lambda * (z - s->g_mean);
+            zx *= s->g_lambda;
+        }
+    }
+    if (s->cfg.ground.motion) {
+        double mx = 0.0, mt = 0.0;
+        z += s->cfg.ground.motion(s->cfg.ground.ctx, (sr_ground_part)part, x, t, &mx, &mt);
+        zx += mx;
+        zt += mt;
+    }
+    *dzdx = zx;
+    *dzdt = zt;
+    return z;
+}
+
+/* ---- driver input (§3.2.4, §4.3.4, §5.2) ---- */
+double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k)
+{
+    const sr_drive *d = &s->cfg.drive;
+    double tau = 0.0;
+    double vxl = k->qd[SR_Q_X] * k->cphi - k->qd[SR_Q_Z] * k->sphi;
+    switch (d->mode) {
+    case SR_DRIVE_NONE:
+        tau = 0.0;
+        break;
+    case SR_DRIVE_SPEED_P:
+        tau = d->tau_ff + d->kp * (d->v_target - vxl);
+        break;
+    case SR_DRIVE_SPEED_PD:
+        tau = d->tau_ff + d->kp * (s->X0_pd + d->v_target * t - k->q[SR_Q_X]) +
+              d->kd * (d->v_target - k->qd[SR_Q_X]);
+        break;
+    case SR_DRIVE_TORQUE_TABLE: {
+        size_t n = d->table_n;
+        if (t <= d->table_t[0]) {
+            tau = d->table_tau[0];
+        } else if (t >= d->table_t[n - 1]) {
+            tau = d->table_tau[n - 1];
+        } else {
+            size_t lo = 0, hi = n - 1;
+            while (hi - lo > 1) {
+                size_t mid = (lo + hi) / 2;
+                if (d->table_t[mid] <= t)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            double w = (t - d->table_t[lo]) / (d->table_t[hi] - d->table_t[lo]);
+            tau = d->table_tau[lo] + w * (d->table_tau[hi] - d->table_tau[lo]);
+        }
+        break;
+    }
+    }
+    if (d->mode == SR_DRIVE_SPEED_P || d->mode == SR_DRIVE_SPEED_PD) {
+        if (tau < d->tau_min)
+            tau = d->tau_min;
+        if (tau > d->tau_max)
+            tau = d->tau_max;
+    }
+    /* The brake (§2.4.2: the driver "braked so as to stop as soon as
+     * possible", throttle released) is a friction torque on the drive axle:
+     * it opposes the axle's rotation relative to the frame and can hold it at
+     * rest, but never turns it backwards. The same holds for a negative axle
+     * torque of a controller, a torque table or a replayed tau_b (MODEL.md:
+     * braking is negative axle torque; the drive train has no reverse): its
+     * magnitude acts as friction. Coulomb friction regularised as
+     * tanh(phibdot / SR_BRAKE_W_EPS) keeps the RHS smooth through rest, as
+     * the slip ratio's v_eps does for the traction (§3.2.3); at ride speeds
+     * (150 rad/s at 15 m/s) the factor is 1 to machine precision. */
+    double friction = 0.0;
+    if (d->brake_torque > 0 && t >= d->brake_on && t < d->brake_off) {
+        tau = 0.0;
+        friction = d->brake_torque;
+    }
+    if (tau < 0.0) {
+        friction -= tau;
+        tau = 0.0;
+    }
+    if (friction > 0.0)
+        tau -= friction * tanh(k->qd[SR_Q_PHI_B] / SR_BRAKE_W_EPS);
+    return tau;
+}
+
+/* ---- rear suspension geometry (five-bar, Fig. 2.2) ----
+ * Rise of a rail point a (rail axes, from the rail CM) relative to the
+ * frame, along frame Z, from the design pose:
+ *   delta = D_r e_z - a_x sin(phi_r) + a_z (cos(phi_r) - 1).
+ * Dp = offset + ratio (delta_rear - delta_front): the rear pivot arm head
+ * measures the rail pitch relative to the coupled bounce. */
+void sr_rail_geometry(const sr_vehicle *v, const sr_kstate *k, sr_railgeo *g)
+{
+    double ez = v->d.e_rail[1], Dr = k->q[SR_Q_DR], ph = k->q[SR_Q_PHI_R];
+    double c = cos(ph), sn = sin(ph);
+    const double *af = v->d.arm_f, *ar = v->d.arm_r;
+    g->df = Dr * ez - af[0] * sn + af[1] * (c - 1.0);
+    g->dr = Dr * ez - ar[0] * sn + ar[1] * (c - 1.0);
+    g->df_Dr = ez;
+    g->dr_Dr = ez;
+    g->df_phr = -af[0] * c - af[1] * sn;
+    g->dr_phr = -ar[0] * c - ar[1] * sn;
+    g->dfd = g->df_Dr * k->qd[SR_Q_DR] + g->df_phr * k->qd[SR_Q_PHI_R];
+    g->drd = g->dr_Dr * k->qd[SR_Q_DR] + g->dr_phr * k->qd[SR_Q_PHI_R];
+    double r = v->p.pivot_ratio;
+    g->Dp = v->p.pivot_offset + r * (g->dr - g->df);
+    g->Dp_Dr = r * (g->dr_Dr - g->df_Dr);
+    g->Dp_phr = r * (g->dr_phr - g->df_phr);
+    g->Dpd = r * (g->drd - g->dfd);
+}
+
+static double rear_unit_force(const sr_vparams *p, double x, double xd, bool damping)
+{
+    double F;
+    if (x >= 0) {
+        F = p->rear_preload + p->rear_scale * p->rear_rate * x;
+        if (x > p->rear_travel)
+            F += p->rear_bump_k * (x - p->rear_travel);
+    } else {
+        F = p->rear_preload + p->rear_topout_k * x;
+    }
+    if (damping)
+        F += p->rear_damper_scale * sr_curve_eval(&p->rear_damper, xd);
+    return F;
+}
+
+static double rear_unit_potential(const sr_vparams *p, double x)
+{
+    if (x < 0)
+        return p->rear_preload * x + 0.5 * p->rear_topout_k * x * x;
+    double V = p->rear_preload * x + 0.5 * p->rear_scale * p->rear_rate * x * x;
+    if (x > p->rear_travel)
+        V += 0.5 * p->rear_bump_k * (x - p->rear_travel) * (x - p->rear_travel);
+    return V;
+}
+
+/* Rubber stops on Dp at 0 and at its travel (Table 4.1: 48.8 mm). */
+static double pivot_stop_force(const sr_vparams *p, double Dp, double Dpd, bool damping)
+{
+    double pen = 0.0;
+    if (Dp < 0)
+        pen = Dp;
+    else if (Dp > p->pivot_travel)
+        pen = Dp - p->pivot_travel;
+    if (pen == 0.0)
+        return 0.0;
+    double F = p->pivot_stop_k * pen;
+    if (damping)
+        F += sr_adams_step(fabs(pen), 0.0, 0.0, 1e-3, p->pivot_stop_c, NULL) * Dpd;
+    /* a stop pushes only out of itself */
+    if (pen < 0 && F > 0)
+        F = 0;
+    if (pen > 0 && F < 0)
+        F = 0;
+    return F;
+}
+
+static double ski_pitch_torque(const sr_vparams *p, double ph, double phd, bool damping)
+{
+    double T = p->ski_pitch_k * ph;
+    if (ph > p->ski_pitch_max)
+        T += p->ski_pitch_stop_k * (ph - p->ski_pitch_max);
+    if (ph < p->ski_pitch_min)
+        T += p->ski_pitch_stop_k * (ph - p->ski_pitch_min);
+    if (damping)
+        T += p->ski_pitch_c * phd;
+    return T;
+}
+
+/* Seat (§3.2.1): piecewise-linear stiffness (Fig. 3.2), equivalent viscous
+ * damping (eq. 3.1) set in over seat.damper.ramp of compression, no
+ * tension: the driver can leave the seat. */
+static double seat_force(const sr_vparams *p, double Ds, double Dsd, bool damping)
+{
+    if (Ds <= 0)
+        return 0.0;
+    double F = p->seat_spring_scale * sr_curve_eval(&p->seat_spring, Ds);
+    if (damping)
+        F += sr_adams_step(Ds, 0.0, 0.0, p->seat_ramp, p->seat_c * p->seat_damper_scale, NULL) * Dsd;
+    return F > 0 ? F : 0.0;
+}
+
+static void track_forces(sr_sim *s, const sr_kstate *k, double F_lon, double Df, double phibdd,
+                         double *Q, sr_forces_out *o)
+{
+    const sr_vparams *p = &s->v.p;
+    const sr_derived *d = &s->v.d;
+    sr_ppt pt[4];
+    double c[4][2];
+    for (int i = 0; i < 4; i++) {
+        sr_point_eval(k, &d->corner[i], &pt[i]);
+        c[i][0] = pt[i].r[0];
+        c[i][1] = pt[i].r[1];
+    }
+    sr_track_geo g;
+    if (!sr_track_geometry(c, d->corner_r, &g))
+        return;
+    /* belt acceleration from eq. 3.4 */
+    double a = d->r_eff * phibdd, rho = p->track_density;
+    /* increments of the transient tension along the travel direction
+     * (eqs. 3.5-3.6 generalised): span and arc inertia, wheel inertia
+     * (I a / r^2), and on the bottom span the ground traction and the rail
+     * friction acting on the belt. */
+    double dT[8];
+    dT[0] = 0.0;                                                   /* A->B: the driven arc */
+    dT[1] = rho * g.span[0] * a;                                   /* B->C */
+    dT[2] = rho * d->corner_r[1] * g.wrap[1] * a;                  /* C->D */
+    dT[3] = rho * g.span[1] * a + F_lon + Df + p->railw_inertia * a / (p->railw_r * p->railw_r); /* D->E */
+    dT[4] = rho * d->corner_r[2] * g.wrap[2] * a + p->w4_inertia * a / (p->w4_r * p->w4_r);    /* E->F */
+    dT[5] = rho * g.span[2] * a;                                   /* F->G */
+    dT[6] = rho * d->corner_r[3] * g.wrap[3] * a + p->w5_inertia * a / (p->w5_r * p->w5_r);    /* G->H */
+    dT[7] = rho * g.span[3] * a;                                   /* H->A */
+    double sum = 0;
+    for (int i = 1; i < 8; i++)
+        sum += dT[i];
+    /* The switch of eq. 3.8: the last pulled belt element (zero transient
+     * tension) is B when the belt is pulled towards A (sum > 0: the top span
+     * AH is the tight side, forward drive) and A otherwise. Using the sign of
+     * the net pull keeps the tensions continuous where it changes; it agrees
+     * with eq. 3.8 in the four cases the seed discusses. */
+    double T[8];
+    if (sum >= 0) {
+        T[1] = 0.0;
+        for (int i = 2; i < 8; i++)
+            T[i] = T[i - 1] + dT[i - 1];
+        T[0] = T[7] + dT[7];
+    } else {
+        T[0] = 0.0;
+        T[7] = -dT[7];
+        for (int i = 6; i >= 1; i--)
+            T[i] = T[i + 1] - dT[i];
+    }
+    for (int i = 0; i < 8; i++) {
+        T[i] += p->track_pretension;
+        if (T[i] < 0)
+            T[i] = 0; /* a belt does not push */
+    }
+    /* Each corner is pulled along its two spans (eqs. 3.9-3.13 in vector
+     * form): corner 0 by T_A towards H and T_B towards C, etc. */
+    for (int i = 0; i < 4; i++) {
+        int in = (i + 3) & 3;             /* span entering corner i */
+        double Tin = T[2 * i], Tout = T[2 * i + 1];
+        double F[2] = {-Tin * g.u[in][0] + Tout * g.u[i][0], -Tin * g.u[in][1] + Tout * g.u[i][1]};
+        sr_point_force(&pt[i], F, Q);
+    }
+    if (o)
+        memcpy(o->T, T, sizeof T);
+}
+
+void sr_forces(sr_sim *s, double t, const sr_kstate *k, double *Q, sr_forces_out *o)
+{
+    const sr_vparams *p = &s->v.p;
+    const sr_derived *d = &s->v.d;
+    unsigned off = s->cfg.off;
+    bool damp = !(off & SR_OFF_DAMPING);
+    memset(Q, 0, sizeof(double) * SR_SIM_NQ);
+    sr_ppt pt;
+
+    /* gravity (unless the mass-matrix pass adds it) */
+    for (int b = 0; b < (s->gravity_in_mass ? 0 : SR_NBODY); b++) {
+        sr_point_eval(k, &d->body[b].at, &pt);
+        double F[2] = {0.0, -d->body[b].m * p->gravity};
+        sr_point_force(&pt, F, Q);
+    }
+
+    /* front: two coil-over-shocks on the ski legs */
+    double mr = p->front.motion_ratio;
+    double Ff = sr_shock_force(&p->front, mr * k->q[SR_Q_DL], mr * k->qd[SR_Q_DL], damp);
+    Q[SR_Q_DL] -= 2.0 * mr * Ff;
+    /* ski pitch spring and limiters */
+    Q[SR_Q_PHI_S] -= ski_pitch_torque(p, k->q[SR_Q_PHI_S], k->qd[SR_Q_PHI_S], damp);
+
+    /* rear: centre unit on the front arm, torsion springs + damper on the
+     * rear arm, pivot arm stops */
+    sr_railgeo rg;
+    sr_rail_geometry(&s->v, k, &rg);
+    double mc = p->centre.motion_ratio;
+    double Fc = sr_shock_force(&p->centre, mc * rg.df, mc * rg.dfd, damp);
+    Q[SR_Q_DR] -= mc * Fc * rg.df_Dr;
+    Q[SR_Q_PHI_R] -= mc * Fc * rg.df_phr;
+    double Fr = rear_unit_force(p, rg.dr, rg.drd, damp);
+    Q[SR_Q_DR] -= Fr * rg.dr_Dr;
+    Q[SR_Q_PHI_R] -= Fr * rg.dr_phr;
+    double Fp = pivot_stop_force(p, rg.Dp, rg.Dpd, damp);
+    Q[SR_Q_DR] -= Fp * rg.Dp_Dr;
+    Q[SR_Q_PHI_R] -= Fp * rg.Dp_phr;
+
+    /* seat */
+    double Fs = seat_force(p, k->q[SR_Q_DS], k->qd[SR_Q_DS], damp);
+    Q[SR_Q_DS] -= Fs;
+    /* limbs: the share of the driver weight not on the seat (§3.2.1) */
+    Q[SR_Q_DS] -= d->limb_k * k->q[SR_Q_DS] + (damp ? p->limb_c * k->qd[SR_Q_DS] : 0.0);
+
+    /* the load-cell rig of §4.2: three cells (the two ski cells lumped)
+     * held at z = 0, standing in for rigid supports; the ski cell is a
+     * block, two points */
+    if (s->rig) {
+        const sr_pdef *cells[4] = {&d->cell_ski, &d->cell_ski2, &d->cell_front, &d->cell_rear};
+        for (int i = 0; i < 4; i++) {
+            sr_point_eval(k, cells[i], &pt);
+            double F[2] = {0.0, -s->rig_k * pt.r[1]};
+            s->rig_F[i] = F[1];
+            sr_point_force(&pt, F, Q);
+        }
+    }
+
+    /* snow contact (eq. 3.17), ski friction */
+    double Fski = 0, Frail = 0, pen_max = 0, e = p->contact_exp;
+    bool fric = !(off & SR_OFF_FRICTION);
+    double mu_ski = p->ski_mu + p->rail_c * p->rail_split * sr_powe(fabs(k->qd[SR_Q_X]), p->rail_exp);
+    for (size_t i = 0; i < (s->rig ? 0 : d->ncontact); i++) {
+        const sr_contact *ct = &d->contact[i];
+        sr_point_eval(k, &ct->at, &pt);
+        double zx, zt;
+        double zg = sr_ground_eval(s, ct->part, pt.r[0], t, &zx, &zt);
+        double g = zg - pt.r[1];
+        if (g <= 0)
+            continue;
+        if (g > pen_max)
+            pen_max = g;
+        double gd = zx * pt.v[0] + zt - pt.v[1];
+        double Fn = ct->k * sr_powe(g, e);
+        if (damp)
+            Fn += sr_adams_step(g, 0.0, 0.0, ct->dmax, ct->c, NULL) * gd;
+        if (Fn <= 0)
+            continue; /* IMPACT: the contact never pulls */
+        /* force along -grad g = (-z', 1): conservative over a fixed profile */
+        double F[2] = {-Fn * zx, Fn};
+        if (ct->part == SR_GROUND_SKI) {
+            Fski += Fn;
+            if (fric) {
+                double ft = -mu_ski * Fn * tanh(pt.v[0] / p->fric_v_eps);
+                F[0] += ft;
+                F[1] += ft * zx;
+            }
+        } else {
+            Frail += Fn;
+        }
+        sr_point_force(&pt, F, Q);
+    }
+
+    /* traction (eqs. 3.15-3.16), rail drag (eq. 3.3), drive axle (eq. 3.4, 3.14) */
+    double vxl = k->qd[SR_Q_X] * k->cphi - k->qd[SR_Q_Z] * k->sphi;
+    double wb = k->qd[SR_Q_PHI_B];
+    double slip = sr_slip_ratio(d->r_eff * wb, vxl, p->slip_v_eps);
+    if (slip < p->slip_min)
+        slip = p->slip_min;
+    if (slip > p->slip_max)
+        slip = p->slip_max;
+    /* traction.scale: the snow condition (sticky, grainy snow, §4.3.1) as a
+     * factor on eq. 3.16; 1 is the seed's law. Zero slip stays zero force. */
+    double Flon = (off & SR_OFF_TRACTION) ? 0.0 : p->traction_scale * sr_traction_force(slip, Frail);
+    double vbelt = wb * p->axle_r;
+    double Df = 0.0;
+    if (fric)
+        Df = (p->rail_mu + p->rail_c * (1.0 - p->rail_split) * sr_powe(fabs(vbelt), p->rail_exp)) * Frail *
+             tanh(vbelt / p->fric_v_eps);
+    double tau = sr_drive_torque(s, t, k);
+    s->last_tau = tau;
+    double Tload = Flon * d->r_eff + Df * p->axle_r; /* eq. 3.14 (friction opposing the belt) */
+    Q[SR_Q_PHI_B] += tau - Tload;
+    double phibdd = (tau - Tload) / d->I_drive;      /* eq. 3.4 */
+    /* the rail feels the belt's friction in the belt's direction of motion */
+    double rx[2] = {k->crot[SR_Q_PHI_R], -k->srot[SR_Q_PHI_R]};
+    sr_pdef mid = d->body[SR_BODY_RAIL].at;
+    mid.c[0] = 0.5 * (p->rail_x_front + p->rail_x_rear) - p->rail_cm_x;
+    mid.c[1] = p->front_z - p->front_r - p->track_thickness - p->track_lug - p->rail_cm_z;
+    if (!(off & SR_OFF_TRACK)) {
+        if (Df != 0.0) {
+            sr_point_eval(k, &mid, &pt);
+            double F[2] = {-Df * rx[0], -Df * rx[1]};
+            sr_point_force(&pt, F, Q);
+        }
+        track_forces(s, k, Flon, Df, phibdd, Q, o);
+    } else {
+        sr_point_eval(k, &mid, &pt);
+        /* no belt model: the traction goes straight to the rail bottom */
+        double F[2] = {Flon * rx[0], Flon * rx[1]};
+        sr_point_force(&pt, F, Q);
+        if (o)
+            memset(o->T, 0, sizeof o->T);
+    }
+
+    /* aerodynamic drag, still air */
+    if (!(off & SR_OFF_AERO)) {
+        sr_point_eval(k, &d->aero_pt, &pt);
+        double F[2] = {-0.5 * p->air_density * p->aero_cda * fabs(pt.v[0]) * pt.v[0], 0.0};
+        sr_point_force(&pt, F, Q);
+    }
+
+    if (o) {
+        o->F_ski = Fski;
+        o->F_rail = Frail;
+        o->F_lon = Flon;
+        o->slip = slip;
+        o->F_seat = Fs;
+        o->pen_max = pen_max;
+        o->tau = tau;
+        o->Dcs = mc * rg.df;
+        o->Dl = mr * k->q[SR_Q_DL];
+        o->Dp = rg.Dp;
+    }
+}
+
+double sr_potential(const sr_sim *s, const sr_kstate *k)
+{
+    const sr_vparams *p = &s->v.p;
+    const sr_derived *d = &s->v.d;
+    double V = 0.0;
+    sr_ppt pt;
+    for (int b = 0; b < SR_NBODY; b++) {
+        sr_point_eval(k, &d->body[b].at, &pt);
+        V += d->body[b].m * p->gravity * pt.r[1];
+    }
+    double mr = p->front.motion_ratio;
+    V += 2.0 * sr_shock_potential(&p->front, mr * k->q[SR_Q_DL]);
+    double ph = k->q[SR_Q_PHI_S];
+    V += 0.5 * p->ski_pitch_k * ph * ph;
+    if (ph > p->ski_pitch_max)
+        V += 0.5 * p->ski_pitch_stop_k * (ph - p->ski_pitch_max) * (ph - p->ski_pitch_max);
+    if (ph < p->ski_pitch_min)
+        V += 0.5 * p->ski_pitch_stop_k * (ph - p->ski_pitch_min) * (ph - p->ski_pitch_min);
+    sr_railgeo rg;
+    sr_rail_geometry(&s->v, k, &rg);
+    double mc = p->centre.motion_ratio;
+    V += sr_shock_potential(&p->centre, mc * rg.df);
+    V += rear_unit_potential(p, rg.dr);
+    double pen = rg.Dp < 0 ? rg.Dp : (rg.Dp > p->pivot_travel ? rg.Dp - p->pivot_travel : 0.0);
+    V += 0.5 * p->pivot_stop_k * pen * pen;
+    if (k->q[SR_Q_DS] > 0)
+        V += p->seat_spring_scale * sr_curve_integral(&p->seat_spring, k->q[SR_Q_DS]);
+    V += 0.5 * d->limb_k * k->q[SR_Q_DS] * k->q[SR_Q_DS];
+    double e = p->contact_exp;
+    for (size_t i = 0; i < d->ncontact; i++) {
+        const sr_contact *ct = &d->contact[i];
+        sr_point_eval(k, &ct->at, &pt);
+        double zx, zt;
+        double g = sr_ground_eval(s, ct->part, pt.r[0], 0.0, &zx, &zt) - pt.r[1];
+        if (g > 0)
+            V += ct->k * pow(g, e + 1.0) / (e + 1.0);
+    }
+    if (!(s->cfg.off & SR_OFF_TRACK)) {
+        /* pretension: constant tension around a belt of length L(q) */
+        double c[4][2];
+        for (int i = 0; i < 4; i++) {
+            sr_point_eval(k, &d->corner[i], &pt);
+            c[i][0] = pt.r[0];
+            c[i][1] = pt.r[1];
+        }
+        sr_track_geo g;
+        if (sr_track_geometry(c, d->corner_r, &g))
+            V += p->track_pretension * g.length;
+    }
+    return V;
+}

@@ -1,0 +1,255 @@
+/* sim_internal.h — the vehicle's parameter block, its derived geometry and
+ * the simulation workspace, shared by the sim/ sources (not installed). */
+#ifndef SNOWRIDE_SIM_INTERNAL_H
+#define SNOWRIDE_SIM_INTERNAL_H
+
+#include <math.h>
+#include <stdint.h>
+#include <gsl/gsl_odeiv2.h>
+#include "snowride/sim.h"
+
+#define SR_CURVE_MAX 16
+#define SR_CONTACT_MAX 48
+
+/* A point table, piecewise linear, extrapolated with the end slopes. */
+typedef struct sr_curve {
+    double n;                 /* number of points (double so the registry is uniform) */
+    double x[SR_CURVE_MAX];
+    double y[SR_CURVE_MAX];
+} sr_curve;
+
+/* Coil-over-shock: coil with preload, polytropic gas spring, damper table,
+ * bump stop at full travel, top-out at zero stroke. */
+typedef struct sr_shock_p {
+    double motion_ratio;      /* shock stroke per unit of body travel */
+    double rate, preload, scale;          /* coil: N/m, N, K factor */
+    double gas_pressure, gas_area, gas_volume, gas_exponent;  /* Pa, m^2, m^3, - */
+    sr_curve damper;          /* N vs m/s (compression > 0) */
+    double damper_scale;      /* D factor */
+    double travel;            /* m of stroke to the bump stop */
+    double bump_k, topout_k;  /* N/m */
+} sr_shock_p;
+
+typedef struct sr_vparams {
+    /* environment */
+    double gravity, air_density;
+    /* layout (Tables 4.2, 4.5, 5.1) */
+    double total_mass, a, sprung_inertia, frame_cm_z;
+    /* driver (§3.2.1, §3.2.4) */
+    double driver_mass, seat_fraction, driver_cm_x, driver_cm_z, driver_inertia, limb_c;
+    double seat_x, seat_z;
+    /* ski group and legs; the ski pivot in the design pose is the origin */
+    double ski_mass, ski_inertia, ski_cm_x, ski_cm_z, ski_bottom_z, ski_x_rear, ski_x_front;
+    double ski_tip_x, ski_tip_z, ski_points;
+    double ski_pitch_k, ski_pitch_c, ski_pitch_min, ski_pitch_max, ski_pitch_stop_k;
+    double leg_mass, leg_inertia, leg_cm_x, leg_cm_z, leg_axis_angle;
+    sr_shock_p front;
+    /* rail group */
+    double rail_mass, rail_inertia, rail_cm_x, rail_cm_z, rail_axis_angle;
+    double rail_x_front, rail_x_rear, rail_points;
+    double arm_front_x, arm_front_z, arm_rear_x, arm_rear_z;
+    double cell_front_x, cell_rear_x;
+    sr_shock_p centre;
+    double rear_rate, rear_preload, rear_scale;
+    sr_curve rear_damper;
+    double rear_damper_scale, rear_travel, rear_bump_k, rear_topout_k;
+    double pivot_ratio, pivot_offset, pivot_travel, pivot_stop_k, pivot_stop_c;
+    /* seat */
+    sr_curve seat_spring;
+    double seat_spring_scale, seat_c, seat_damper_scale, seat_ramp;
+    /* track */
+    double track_length, track_thickness, track_lug, track_density, track_pretension;
+    double axle_x, axle_z, axle_r, axle_inertia;
+    double front_x, front_z, front_r;
+    double w4_x, w4_z, w4_r, w4_inertia;
+    double w5_x, w5_z, w5_r, w5_inertia;
+    double railw_r, railw_inertia;
+    /* traction and drag */
+    double slip_min, slip_max, slip_v_eps;
+    double traction_scale;    /* multiplies eq. 3.16 (snow condition), 1 = the seed's law */
+    double rail_mu, rail_c, rail_exp, rail_split, ski_mu, fric_v_eps;
+    double aero_cda, aero_x, aero_z;
+    /* snow contact (§3.3) */
+    double contact_exp;
+    double ski_sinkage, ski_ref_load, ski_cmax, ski_dmax;
+    double rail_sinkage, rail_ref_load, rail_cmax, rail_dmax;
+} sr_vparams;
+
+/* A point carried by a body: frame-fixed p0 (relative to the frame CM),
+ * moved by slider coordinate `slide` along the frame-fixed unit e, plus the
+ * offset c in a frame rotated by coordinate `rot` (relative to the frame). */
+typedef struct sr_pdef {
+    double p0[2];
+    int slide;                /* -1 none */
+    double e[2];
+    int rot;                  /* -1 none (c then in frame axes) */
+    double c[2];
+} sr_pdef;
+
+typedef struct sr_body {
+    sr_pdef at;               /* its CM */
+    double m, I;
+} sr_body;
+
+enum { SR_BODY_FRAME, SR_BODY_SKI, SR_BODY_LEG, SR_BODY_RAIL, SR_BODY_DRIVER, SR_NBODY };
+
+typedef struct sr_contact {
+    sr_pdef at;
+    double k, c;              /* per point: N/m^e and N s/m (weights applied) */
+    double dmax;
+    int part;                 /* SR_GROUND_SKI / SR_GROUND_RAIL */
+} sr_contact;
+
+typedef struct sr_derived {
+    sr_body body[SR_NBODY];
+    double frame_ref[2];      /* frame CM in the reference (design) coordinates */
+    double e_leg[2], e_rail[2];
+    double I_drive;           /* eq. 3.4 denominator */
+    double limb_k;            /* N/m, limbs carrying (1 - seat_fraction) of the driver weight */
+    double r_eff;             /* r_b + th/2 */
+    /* rail attachment points relative to the rail CM (rail axes) */
+    double arm_f[2], arm_r[2];
+    /* track corners: axle and wheel 5 on the frame, rail front and wheel 4 on the rail */
+    sr_pdef corner[4];        /* 0 axle, 1 rail front, 2 wheel 4, 3 wheel 5 */
+    double corner_r[4];       /* belt centre-line radii */
+    double belt_length_design;
+    sr_pdef seat_pt, aero_pt, cell_ski, cell_ski2, cell_front, cell_rear;
+    size_t ncontact, nski;
+    sr_contact contact[SR_CONTACT_MAX];
+} sr_derived;
+
+struct sr_vehicle {
+    char name[128];
+    char file[512];
+    sr_vparams p;
+    sr_derived d;
+    char (*source)[192];      /* per registry entry; owned */
+};
+
+/* registry (vehicle_params.c) */
+typedef enum { SR_PK_SCALAR, SR_PK_CURVE, SR_PK_COUNT } sr_pkind;
+typedef struct sr_preg {
+    sr_param_info info;
+    size_t offset;            /* into sr_vparams */
+    sr_pkind kind;
+} sr_preg;
+size_t sr_preg_count(void);
+const sr_preg *sr_preg_at(size_t i);
+int sr_preg_find(const char *path);
+
+/* derived (vehicle_derive.c): recompute d from p; SR_E_RANGE when the
+ * parameters are inconsistent (e.g. negative frame mass). */
+sr_status sr_vehicle_derive(sr_vehicle *v, sr_error *err);
+
+/* x^e for x >= 0 with the common exponents done without pow() (the
+ * contact law runs for every point in every RHS call). */
+static inline double sr_powe(double x, double e)
+{
+    if (e == 1.0)
+        return x;
+    if (e == 1.5)
+        return x * sqrt(x);
+    if (e == 2.0)
+        return x * x;
+    return pow(x, e);
+}
+
+/* curves */
+double sr_curve_eval(const sr_curve *c, double x);
+double sr_curve_integral(const sr_curve *c, double x);  /* int_0^x */
+
+/* ---- kinematics (kinematics.c) ---- */
+typedef struct sr_kstate {
+    double q[SR_SIM_NQ], qd[SR_SIM_NQ];
+    double cphi, sphi;        /* frame pitch */
+    double crot[SR_SIM_NQ], srot[SR_SIM_NQ];  /* cos/sin of phi_c + q[rot] */
+} sr_kstate;
+void sr_kstate_set(sr_kstate *k, const double *y);
+
+/* Position, velocity and the non-zero columns of the Jacobian of a point. */
+typedef struct sr_ppt {
+    double r[2], v[2];
+    double d_phi[2];          /* column phi_c */
+    double d_slide[2];        /* column slide */
+    double d_rot[2];          /* column rot */
+    double acc_vp[2];         /* Jdot qdot */
+    int slide, rot;
+} sr_ppt;
+void sr_point_eval(const sr_kstate *k, const sr_pdef *d, sr_ppt *out);
+/* Q += J^T F */
+static inline void sr_point_force(const sr_ppt *pt, const double F[2], double *Q)
+{
+    Q[SR_Q_X] += F[0];
+    Q[SR_Q_Z] += F[1];
+    Q[SR_Q_PHI_C] += pt->d_phi[0] * F[0] + pt->d_phi[1] * F[1];
+    if (pt->slide >= 0)
+        Q[pt->slide] += pt->d_slide[0] * F[0] + pt->d_slide[1] * F[1];
+    if (pt->rot >= 0)
+        Q[pt->rot] += pt->d_rot[0] * F[0] + pt->d_rot[1] * F[1];
+}
+
+/* ---- the simulation object ---- */
+typedef struct sr_forces_out {
+    double F_ski, F_rail, F_lon, slip, T[8], F_seat, pen_max, tau;
+    double Dcs, Dl, Dp;
+} sr_forces_out;
+
+struct sr_sim {
+    sr_vehicle v;             /* own copy (source strings not copied) */
+    sr_sim_config cfg;
+    double X0_pd;             /* PD controller reference start */
+    uint64_t nrhs, nsteps;
+    double pen_max_run;
+    /* GSL */
+    gsl_odeiv2_system sys;
+    gsl_odeiv2_step *step;
+    gsl_odeiv2_control *control;
+    gsl_odeiv2_evolve *evolve;
+    gsl_odeiv2_driver *driver;  /* owns step, control, evolve (implicit steppers need it) */
+    sr_status rhs_status;
+    double *spl;              /* natural cubic spline of the profile: 4 coefficients per interval */
+    double spl_inv_h;
+    double h;                 /* current step size */
+    double last_tau;          /* drive torque of the last RHS call */
+    bool rig;                 /* static on the load-cell rig: cells instead of snow */
+    bool gravity_in_mass;     /* set during rhs_eval: gravity comes from sr_mass_matrix */
+    double g_lambda, g_mean;  /* equilibrium homotopy: profile z -> mean + lambda (z - mean) */
+    double rig_k;             /* N/m, stiffness standing in for the rigid cells */
+    double rig_F[4];          /* cell loads of the last force evaluation (ski block x2, centre, rear) */
+};
+
+/* forces.c: generalised forces Q(t, q, qd) (without inertia) and, when o is
+ * non-NULL, the force channels. Q is overwritten; gravity included unless
+ * s->gravity_in_mass (then sr_mass_matrix adds it). */
+void sr_forces(sr_sim *s, double t, const sr_kstate *k, double *Q, sr_forces_out *o);
+double sr_potential(const sr_sim *s, const sr_kstate *k);
+/* kinematics.c: M(q) (row-major 9x9) and h = sum m J^T Jdot qdot; when Qg
+ * is non-NULL the gravity forces are added to it. */
+void sr_mass_matrix(const sr_vehicle *v, const sr_kstate *k, double *M, double *h, double *Qg);
+/* Solve M x = b in place (Cholesky); false when not positive definite. */
+bool sr_chol_solve(double *M, double *b, int n);
+
+/* Ground height and its partials for a contact part. */
+double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt);
+/* Axle speed over which the brake's (and a negative axle torque's) Coulomb
+ * friction is regularised, rad/s: 1 rad/s is 0.1 m/s of belt (r_eff 0.098 m). */
+#define SR_BRAKE_W_EPS 1.0
+/* Axle torque at (t, state): the drive input of cfg.drive, its negative part
+ * and the brake acting as friction against the axle rotation (docs/sim/model.md §3). */
+double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k);
+
+/* shock force (one unit) at stroke x and stroke speed xd; V: potential */
+double sr_shock_force(const sr_shock_p *sp, double x, double xd, bool damping);
+double sr_shock_potential(const sr_shock_p *sp, double x);
+
+/* rail suspension deflections: front/rear arm point rise and Dp, with
+ * their partials in D_r and phi_r. */
+typedef struct sr_railgeo {
+    double df, dr;            /* front/rear arm attachment rise, m */
+    double df_Dr, df_phr, dr_Dr, dr_phr;
+    double dfd, drd;          /* rates */
+    double Dp, Dp_Dr, Dp_phr, Dpd;
+} sr_railgeo;
+void sr_rail_geometry(const sr_vehicle *v, const sr_kstate *k, sr_railgeo *g);
+
+#endif
