@@ -2,6 +2,7 @@
 #include "snowride/status.h"
 
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -82,10 +83,20 @@ const char *sr_error_format(const sr_error *err, char *buf, size_t size)
         snprintf(place, sizeof place, ":%lld", (long long)err->line);
     else if (err->offset >= 0)
         snprintf(place, sizeof place, ":%lld", (long long)err->offset);
+    /* The status message in parentheses says why, unless the description
+     * already is (or holds) it: never "output exists (...) (output exists
+     * (...))". */
+    const char *why = sr_strerror(err->status);
+    const char *what = err->what[0] ? err->what : why;
+    if (strstr(why, what)) /* "output exists" within "output exists (use --force ...)" */
+        what = why;
+    bool say_why = strstr(what, why) == NULL;
     if (err->file[0])
-        snprintf(buf, size, "%s%s: %s (%s)", err->file, place, err->what, sr_strerror(err->status));
+        snprintf(buf, size, "%s%s: %s%s%s%s", err->file, place, what, say_why ? " (" : "",
+                 say_why ? why : "", say_why ? ")" : "");
     else
-        snprintf(buf, size, "%s (%s)", err->what, sr_strerror(err->status));
+        snprintf(buf, size, "%s%s%s%s", what, say_why ? " (" : "", say_why ? why : "",
+                 say_why ? ")" : "");
     return buf;
 }
 
