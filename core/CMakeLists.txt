@@ -1,12 +1,21 @@
 # libsnowride-core and the `snowride` dispatcher.
 set(core_sources status.c log.c cli.c fsutil.c datapath.c json.c units.c channels.c
     runstore.c runstore_export.c profile.c integrate.c resample.c filter.c stats.c
-    cli_subcommand.c)
+    cli_subcommand.c lazylib.c lazy_sndfile.c lazy_matio.c)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plot.c)
-  list(APPEND core_sources plot.c)
+  list(APPEND core_sources plot.c lazy_plplot.c)
 endif()
 snowride_library(core ${core_sources})
-target_link_libraries(snowride-core PUBLIC sr::libcjson sr::sndfile sr::matio sr::plplot sr::gsl m)
+target_link_libraries(snowride-core PUBLIC sr::libcjson sr::gsl Threads::Threads m ${CMAKE_DL_LIBS})
+# libsndfile, matio and PLplot: headers only at build time; the libraries are
+# opened on first use (lazylib.h), so a program maps them only when it reads
+# or writes sample files, exports to MATLAB or draws.
+foreach(lazy sndfile matio plplot)
+  target_include_directories(snowride-core PRIVATE
+    $<TARGET_PROPERTY:PkgConfig::${lazy},INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_options(snowride-core PRIVATE
+    $<TARGET_PROPERTY:PkgConfig::${lazy},INTERFACE_COMPILE_OPTIONS>)
+endforeach()
 
 snowride_program(dispatch snowride_main.c snowride_tools.c LIBS snowride-core)
 set_target_properties(prog-dispatch PROPERTIES OUTPUT_NAME snowride)

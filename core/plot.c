@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "snowride/fsutil.h"
+#include "lazy_plplot.h" /* PLplot loaded on first use: only what draws maps it */
 
 /* Default size of a figure, px (plot.h). */
 enum { SR_PLOT_DEFAULT_W = 800, SR_PLOT_DEFAULT_H = 500 };
@@ -651,6 +652,9 @@ sr_status sr_plot_svg_string(sr_plot *p, char **svg, size_t *len, sr_error *err)
         return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1,
                             "figure '%s': a series could not be stored", p->title);
 
+    if (!sr_plplot())
+        return sr_error_set(err, SR_E_UNSUPPORTED, NULL, -1, -1, "figure '%s': %s", p->title,
+                            sr_plplot_why());
     const char *tmpdir = getenv("TMPDIR");
     char path[512];
     snprintf(path, sizeof path, "%s/snowride-plot-XXXXXX", tmpdir && *tmpdir ? tmpdir : "/tmp");

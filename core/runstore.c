@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sndfile.h>
+#include "lazy_sndfile.h" /* libsndfile loaded on first use */
 
 #include "snowride/fsutil.h"
 #include "snowride/json.h"

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <matio.h>
+#include "lazy_matio.h" /* libmatio loaded on first use */
 
 #include "snowride/fsutil.h"
 #include "snowride/runstore.h"
@@ -121,7 +122,8 @@ sr_status sr_run_export_mat(const sr_run *run, const char *path, bool force, sr_
     mat_t *mat = Mat_CreateVer(tmp, "MATLAB 5.0 MAT-file, written by snowride", MAT_FT_MAT5);
     if (!mat) {
         sr_afile_abort(a);
-        return sr_error_set(err, SR_E_IO, path, -1, -1, "cannot create MAT file");
+        return sr_error_set(err, SR_E_IO, path, -1, -1, "cannot create MAT file%s%s",
+                            sr_matio() ? "" : ": ", sr_matio_why());
     }
     const char *fields[] = {"data", "fs", "t0", "unit", "quantity"};
     size_t one[2] = {1, 1};
