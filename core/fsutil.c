@@ -1,6 +1,15 @@
 /* fsutil.c — atomic outputs: write under a temporary name beside the
- * target, fsync, rename into place, fsync the directory (ARCHITECTURE.md
- * "Conventions": an existing output is never overwritten without --force). */
+ * target, rename into place (ARCHITECTURE.md "Conventions": an existing
+ * output is never overwritten without --force). A reader sees the old output
+ * or the whole new one, never a part, and a program that fails or is killed
+ * leaves no partial output.
+ *
+ * Durability against a power cut (fsync of every file and folder before and
+ * after the rename) is asked for with SNOWRIDE_FSYNC=1 in the environment:
+ * on the reference VM each fsync costs 2-10 ms, which was 25 ms of a 35 ms
+ * `snowride-sim run` and is paid hundreds of times by a pipeline, for outputs
+ * that a re-run recreates. Off by default, as in most build and analysis
+ * tools; docs/formats.md says so. */
 #include "snowride/fsutil.h"
 
 #include <dirent.h>
@@ -9,6 +18,7 @@
 #include <libgen.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -163,8 +173,17 @@ static int tmp_sibling(char *buf, size_t size, const char *path)
     return (n > 0 && (size_t)n < size) ? 0 : -1;
 }
 
+/* SNOWRIDE_FSYNC=1 (or yes/true): fsync outputs before and after the rename. */
+static bool durable(void)
+{
+    const char *e = getenv("SNOWRIDE_FSYNC"); /* read each time: cheap beside the I/O, no shared state */
+    return e && (!strcmp(e, "1") || !strcasecmp(e, "yes") || !strcasecmp(e, "true"));
+}
+
 static void fsync_parent(const char *path)
 {
+    if (!durable())
+        return;
     char copy[4096];
     snprintf(copy, sizeof copy, "%s", path);
     int fd = open(dirname(copy), O_RDONLY | O_DIRECTORY);
@@ -214,7 +233,7 @@ sr_status sr_afile_commit(sr_afile *a, sr_error *err)
     sr_status s = SR_OK;
     if (fflush(a->f) != 0 || ferror(a->f))
         s = sr_error_set(err, SR_E_IO, a->path, -1, -1, "write failed: %s", strerror(errno));
-    else if (fsync(fileno(a->f)) != 0)
+    else if (durable() && fsync(fileno(a->f)) != 0)
         s = sr_error_set(err, SR_E_IO, a->path, -1, -1, "fsync failed: %s", strerror(errno));
     else if (sr_fs_injected_failure())
         s = sr_error_set(err, SR_E_IO, a->path, -1, -1, "injected write failure (test)");
@@ -324,7 +343,7 @@ sr_status sr_adir_commit(sr_adir *d, sr_error *err)
 {
     sr_status s = SR_OK;
     char old[4300] = "";
-    if (fsync_tree(d->tmp) != 0)
+    if (durable() && fsync_tree(d->tmp) != 0)
         s = sr_error_set(err, SR_E_IO, d->path, -1, -1, "fsync of the new files failed");
     else if (sr_fs_injected_failure())
         s = sr_error_set(err, SR_E_IO, d->path, -1, -1, "injected write failure (test)");

@@ -1,7 +1,7 @@
 /* fsutil.h — atomic outputs and small file-system helpers.
  *
  * ARCHITECTURE.md: outputs are written to a temporary name and renamed into
- * place (after fsync); an existing output is never overwritten without
+ * place (after fsync when SNOWRIDE_FSYNC=1: fsutil.c); an existing output is never overwritten without
  * --force; inputs are never modified. */
 #ifndef SNOWRIDE_FSUTIL_H
 #define SNOWRIDE_FSUTIL_H
@@ -18,7 +18,7 @@ typedef struct sr_afile sr_afile;
 sr_status sr_afile_open(const char *path, bool force, sr_afile **out, sr_error *err);
 FILE *sr_afile_stream(sr_afile *f);
 const char *sr_afile_tmp_path(const sr_afile *f);
-/* Flush, fsync, rename over path, fsync the directory; frees f. On failure
+/* Flush, (fsync,) rename over path, (fsync the directory); frees f. On failure
  * the temporary is removed and path is untouched. */
 sr_status sr_afile_commit(sr_afile *f, sr_error *err);
 /* Remove the temporary; frees f. Safe with NULL. */
@@ -34,7 +34,7 @@ typedef struct sr_adir sr_adir;
 /* Create the hidden sibling "<parent>/.<name>.tmp.<pid>" to fill. */
 sr_status sr_adir_begin(const char *path, bool force, sr_adir **out, sr_error *err);
 const char *sr_adir_path(const sr_adir *d);
-/* fsync every file inside, then move into place. With force an existing
+/* (fsync every file inside,) then move into place. With force an existing
  * folder is moved aside first and removed only after the new one is in
  * place, so a failure never leaves a damaged earlier output. Frees d. */
 sr_status sr_adir_commit(sr_adir *d, sr_error *err);
