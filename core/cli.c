@@ -31,15 +31,20 @@ void sr_cli_print_help(const sr_program *prog)
     size_t len = strlen(prog->usage);
     if (len && prog->usage[len - 1] != '\n')
         putchar('\n');
-    printf("\nCommon options:\n"
-           "  -h, --help       print this help and exit\n"
-           "  -V, --version    print the version and exit\n"
-           "  -v, --verbose    more messages on stderr (repeat for debug)\n"
-           "  -q, --quiet      errors only\n"
-           "  -o, --output P   output path\n"
-           "      --force      overwrite an existing output (never done otherwise)\n"
-           "      --progress   show progress on stderr even when it is not a terminal\n"
-           "\nExit status: 0 success, 1 bad input or failed check, 2 usage error, 3 internal error.\n");
+    sr_cli_print_common_help(stdout);
+}
+
+void sr_cli_print_common_help(FILE *out)
+{
+    fprintf(out, "\nCommon options (every program and command):\n"
+                 "  -h, --help       print this help and exit\n"
+                 "  -V, --version    print the version and exit\n"
+                 "  -v, --verbose    more messages on stderr (repeat for debug)\n"
+                 "  -q, --quiet      errors only: no summary or progress lines\n"
+                 "  -o, --output P   output path\n"
+                 "      --force      overwrite an existing output (never done otherwise)\n"
+                 "      --progress   show progress on stderr even when it is not a terminal\n"
+                 "\nExit status: 0 success, 1 bad input or failed check, 2 usage error, 3 internal error.\n");
 }
 
 int sr_cli_common(sr_cli *cli, int opt, const char *arg)

@@ -47,8 +47,9 @@ static void usage(FILE *out)
     fprintf(out, "\ntools over the formats:\n");
     for (size_t i = 0; i < NTOOLS; i++)
         fprintf(out, "  %-12s %s\n", tools[i].name, tools[i].what);
-    fprintf(out, "\nexample: snowride pipeline --default out/    (the embedded test day)\n"
-                 "exit status: that of the stage; 2 for an unknown stage.\n");
+    fprintf(out, "\nexample: snowride pipeline --default out/    (the embedded test day)\n");
+    sr_cli_print_common_help(out);
+    fprintf(out, "Through the dispatcher: the stage's own exit status; 2 for an unknown stage.\n");
 }
 
 int main(int argc, char **argv)

@@ -17,6 +17,7 @@
 
 #include <getopt.h>
 #include <stdbool.h>
+#include <stdio.h>
 
 #define SR_VERSION "0.1.0"
 
@@ -63,6 +64,9 @@ void sr_cli_finish(sr_cli *cli);
 int sr_cli_usage_error(const sr_cli *cli, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 void sr_cli_print_help(const sr_program *prog);
+/* The common options and the exit-status line, as sr_cli_print_help ends:
+ * for the top-level help of programs with subcommands. */
+void sr_cli_print_common_help(FILE *out);
 
 /* Strict number parsing for option values: whole string must parse and be
  * finite. Return false (and print a usage message naming opt) otherwise. */
