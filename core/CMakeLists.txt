@@ -1,9 +1,9 @@
 # libsnowride-core and the `snowride` dispatcher.
 set(core_sources status.c log.c cli.c fsutil.c datapath.c json.c units.c channels.c
     runstore.c runstore_export.c profile.c integrate.c resample.c filter.c stats.c
-    cli_subcommand.c lazylib.c lazy_sndfile.c lazy_matio.c)
+    cli_subcommand.c lazylib.c lazy_libs.c)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plot.c)
-  list(APPEND core_sources plot.c lazy_plplot.c)
+  list(APPEND core_sources plot.c)
 endif()
 snowride_library(core ${core_sources})
 target_link_libraries(snowride-core PUBLIC sr::libcjson sr::gsl Threads::Threads m ${CMAKE_DL_LIBS})

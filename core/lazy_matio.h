@@ -1,6 +1,6 @@
 /* lazy_matio.h — libmatio (MATLAB export), loaded on first use (core/lazylib.h).
  * Private to core. Include after <matio.h>; the names below then call through
- * the table. Define SR_LAZY_MATIO_IMPL before including to see the table alone. */
+ * the table. Defined in lazy_libs.c. */
 #ifndef SNOWRIDE_LAZY_MATIO_H
 #define SNOWRIDE_LAZY_MATIO_H
 

@@ -1,6 +1,6 @@
 /* lazy_plplot.h — PLplot (figures), loaded on first use (core/lazylib.h).
  * Private to core. Include after <plplot.h>; the names below then call through
- * the table. Define SR_LAZY_PLPLOT_IMPL before including to see the table alone. */
+ * the table. Defined in lazy_libs.c. */
 #ifndef SNOWRIDE_LAZY_PLPLOT_H
 #define SNOWRIDE_LAZY_PLPLOT_H
 

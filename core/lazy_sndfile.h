@@ -1,6 +1,6 @@
 /* lazy_sndfile.h — libsndfile (the run store's sample files), loaded on first use (core/lazylib.h).
  * Private to core. Include after <sndfile.h>; the names below then call through
- * the table. Define SR_LAZY_SNDFILE_IMPL before including to see the table alone. */
+ * the table. Defined in lazy_libs.c. */
 #ifndef SNOWRIDE_LAZY_SNDFILE_H
 #define SNOWRIDE_LAZY_SNDFILE_H
 
