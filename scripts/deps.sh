@@ -11,7 +11,8 @@ build_pkgs=(build-essential cmake pkg-config
 # Second readers of the run store (python3-soundfile, sox), the scipy
 # reference for Welch (tests keep stored values when it is absent), headless
 # Chromium for the report test, clang for the libFuzzer targets.
-test_pkgs=(python3 python3-numpy python3-scipy python3-soundfile sox chromium clang)
+test_pkgs=(python3 python3-numpy python3-scipy python3-soundfile sox chromium clang
+           slurmctld slurmd slurm-client munge)
 
 want=("${build_pkgs[@]}")
 if [ "${1:-}" = "--test" ]; then

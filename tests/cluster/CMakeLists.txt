@@ -1,0 +1,7 @@
+# Scale-out on Slurm (issue 19): job-array folders written by core/jobarray.c,
+# run on a real one-node cluster that the test starts and stops itself
+# (slurm_local.sh; skipped with the reason only when the daemons cannot start).
+add_executable(jobplan_tool jobplan_tool.c)
+target_link_libraries(jobplan_tool PRIVATE snowride-core)
+set_target_properties(jobplan_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+snowride_cli_test(slurm_jobarray COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_jobarray.sh TIMEOUT 300)
