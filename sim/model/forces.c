@@ -84,8 +84,14 @@ double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k)
         }
         break;
     }
+    case SR_DRIVE_TRACK: { /* driver_track.c */
+        double xr, vr;
+        sr_drive_track_ref(d, t, &xr, &vr);
+        tau = d->tau_ff + d->kp * (s->X0_pd + xr - k->q[SR_Q_X]) + d->kd * (vr - k->qd[SR_Q_X]);
+        break;
     }
-    if (d->mode == SR_DRIVE_SPEED_P || d->mode == SR_DRIVE_SPEED_PD) {
+    }
+    if (d->mode == SR_DRIVE_SPEED_P || d->mode == SR_DRIVE_SPEED_PD || d->mode == SR_DRIVE_TRACK) {
         if (tau < d->tau_min)
             tau = d->tau_min;
         if (tau > d->tau_max)

@@ -111,6 +111,7 @@ static const char *drive_name(sr_drive_mode m)
     case SR_DRIVE_SPEED_P: return "speed-p";
     case SR_DRIVE_SPEED_PD: return "speed-pd";
     case SR_DRIVE_TORQUE_TABLE: return "torque-table";
+    case SR_DRIVE_TRACK: return "track";
     default: return "none";
     }
 }

@@ -143,6 +143,11 @@ sr_status sr_sim_new(const sr_vehicle *v, const sr_sim_config *cfg, sr_sim **out
                                     "torque input: times must increase (sample %zu)", i);
         }
     }
+    if (d->mode == SR_DRIVE_TRACK) {
+        sr_status tst = sr_drive_track_check(d, err);
+        if (tst)
+            return tst;
+    }
     if (d->brake_torque < 0)
         return sr_error_set(err, SR_E_INVALID, NULL, -1, -1, "brake torque must be >= 0");
     sr_sim *s = calloc(1, sizeof *s);

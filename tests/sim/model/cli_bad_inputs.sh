@@ -41,10 +41,18 @@ printf '# t_s,tau_Nm\nt,tau\n0,0\n0.3,0\n0.35,400\n' >"$T/step.csv"
 expect 0 "rms Azb" snowride-sim run "$T/flat.csv" --torque-table "$T/step.csv" --v0 5 --duration 1 --rate 100 -o "$T/tt"
 expect 0 "rms Azb" snowride-sim run "$T/flat.csv" --coast --v0 15 --brake 500:0.2:1 --duration 1 --rate 100 -o "$T/br"
 expect 0 "rms Azb" snowride-sim run "$T/flat.csv" --torque-from "$T/tt" --v0 5 --rate 100 -o "$T/replay"
+# the track driver (issue 13): follows a run's Xg; a run without Xg is refused;
+# a run that would leave its profile is an error, never extended flat
+expect 0 "rms Azb" snowride-sim run "$T/flat.csv" --drive track --from "$T/ok" --rate 100 -o "$T/trk"
+sed 's/"name":[[:space:]]*"Xg"/"name": "X_other"/' "$T/ok/run.json" >"$T/ok/run.json.new"
+mkdir -p "$T/noxg" && cp "$T/ok/"* "$T/noxg/" && mv "$T/ok/run.json.new" "$T/noxg/run.json"
+expect 1 "no channel 'Xg'" snowride-sim run "$T/flat.csv" --drive track --from "$T/noxg" -o "$T/r6"
+expect 2 "needs --from" snowride-sim run "$T/flat.csv" --drive track -o "$T/r7"
+expect 1 "profile is too short" snowride-sim run "$T/short.csv" --coast --v0 10 --duration 3 -o "$T/r8"
 printf 't,tau\n0,0\n0.5,x\n' >"$T/bad.csv"
 expect 1 "bad.csv:3" snowride-sim run "$T/flat.csv" --torque-table "$T/bad.csv" --v0 5 -o "$T/r5"
 expect 1 "exists" snowride-sim run "$T/flat.csv" --speed 10 --distance 20 --rate 100 -o "$T/ok"
-for d in r1 r2 r3 r4 r5; do
+for d in r1 r2 r3 r4 r5 r6 r7 r8; do
     if [ -e "$T/$d" ]; then echo "FAIL: output $d written after an error"; fail=1; fi
 done
 exit $fail

@@ -197,8 +197,12 @@ typedef enum sr_drive_mode {
     SR_DRIVE_SPEED_P,        /* tau = ff + kp (v_target - Vxl), clamped to [tau_min, tau_max] */
     SR_DRIVE_SPEED_PD,       /* tau = kp (X0 + v_target t - X) + kd (v_target - dX/dt), clamped
                                 (§4.3.4: speed held at 4 m/s on a motion-generated ground) */
-    SR_DRIVE_TORQUE_TABLE    /* tau(t) piecewise linear through (t[i], tau[i]), held at the
+    SR_DRIVE_TORQUE_TABLE,   /* tau(t) piecewise linear through (t[i], tau[i]), held at the
                                 ends: a torque table, or the replay of a measured tau_b */
+    SR_DRIVE_TRACK           /* follow a measured distance-time history (driver_track.c):
+                                tau = ff + kp (X0 + x_ref(t) - X) + kd (v_ref(t) - dX/dt),
+                                clamped to [tau_min, tau_max] (§4.3.4's PD controller on
+                                position and speed, with a moving reference) */
 } sr_drive_mode;
 
 typedef struct sr_drive {
@@ -221,6 +225,16 @@ typedef struct sr_drive {
      * brake_torque = 0 disables. */
     double brake_torque;      /* N m, >= 0 */
     double brake_on, brake_off;
+    /* SR_DRIVE_TRACK: the reference, piecewise linear through (track_t[i],
+     * track_x[i] - track_x[0]) (m travelled by the frame CM since the first
+     * sample) and (track_t[i], track_v[i]) (m/s, dX/dt); held at the ends
+     * (position at its last value, speed 0 after the last sample). track_v
+     * NULL: the slope of the position table. Borrowed, must outlive the run.
+     * Gains: kp in N m/m, kd in N m/(m/s) (sr_drive_track_init's defaults). */
+    const double *track_t;    /* s, increasing */
+    const double *track_x;    /* m */
+    const double *track_v;    /* m/s, or NULL */
+    size_t track_n;
 } sr_drive;
 
 typedef enum sr_stepper {
@@ -357,6 +371,44 @@ void sr_sim_reset_stats(sr_sim *s);
  * run store's path) and the channel. */
 sr_status sr_sim_torque_from_run(const sr_run *run, const char *where, double **t, double **tau,
                                  size_t *n, sr_error *err);
+
+/* ---- The track driver (driver_track.c) ----
+ * A validation run that compares like with like rides the same stretch at
+ * the same speed as the field run: the drive-axle torque follows the field
+ * run's measured distance-time history Xg(t) with a PD controller on
+ * position and speed, the controller of the seed's §4.3.4 (there holding
+ * 4 m/s; here with the measured X(t) as a moving reference).
+ * Default gains: the drive axle's effective radius (about 0.1 m) turns
+ * 2000 N m/m into about 2e4 N/m on the 340 kg vehicle and driver, a 1.2 Hz
+ * tracking loop, and 600 N m/(m/s) into 6e3 N s/m, about critical damping
+ * (zeta ~ 1.1); the limits are the existing controller's (docs/sim/model.md). */
+#define SR_TRACK_KP_DEFAULT 2000.0    /* N m/m */
+#define SR_TRACK_KD_DEFAULT 600.0     /* N m/(m/s) */
+#define SR_TRACK_TAU_MAX_DEFAULT 800.0   /* N m */
+#define SR_TRACK_TAU_MIN_DEFAULT -400.0  /* N m (braking, as friction) */
+#define SR_TRACK_V_WINDOW 0.1         /* s, central-difference span of the speed reference */
+
+/* Set d to SR_DRIVE_TRACK over the borrowed tables (v may be NULL) with the
+ * default gains, no feed-forward and the default limits; other fields of d
+ * (the brake) are left as they are. */
+void sr_drive_track_init(sr_drive *d, const double *t, const double *x, const double *v, size_t n);
+/* Reference at time t: *x m since the first sample, *v m/s. */
+void sr_drive_track_ref(const sr_drive *d, double t, double *x, double *v);
+/* The tables of an SR_DRIVE_TRACK drive: at least 2 samples, finite,
+ * times increasing; SR_E_INVALID / SR_E_RANGE otherwise. */
+sr_status sr_drive_track_check(const sr_drive *d, sr_error *err);
+/* The track reference of a run store: its Xg channel (times from its t0,
+ * non-finite samples skipped) and the speed from central differences over
+ * SR_TRACK_V_WINDOW s. *t, *x, *v are malloc'ed. No Xg channel (the run
+ * has not been through `reconstruct motion`): SR_E_NOTFOUND naming `where`. */
+sr_status sr_sim_track_from_run(const sr_run *run, const char *where, double **t, double **x,
+                                double **v, size_t *n, sr_error *err);
+/* Distance travelled over a run store, m: its last finite Xg less its first
+ * (NaN without Xg); the end distance a validation run stops at. */
+double sr_sim_run_distance(const sr_run *run);
+/* Cut the channels of a simulated run at the first sample where Xg - Xg(0)
+ * reaches distance (the field run's end distance); unchanged when never. */
+void sr_sim_trim_at_distance(sr_run *run, double distance);
 
 /* Integrate from the initial state and append the channels, at cfg.rate,
  * into out (one channel per sr_sim_outputs field: the canonical names of
