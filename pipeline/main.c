@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
+#include <dirent.h>
 #include <unistd.h>
 
 #include "snowride/cli.h"
@@ -20,31 +21,51 @@ static const sr_program PROG = {
     "snowride-pipeline",
     "run a whole test day: ingest -> reconstruct -> spectral -> sim -> validate report",
     "Usage:\n"
-    "  snowride-pipeline DAY OUT [-j N] [--emit-jobs]\n"
-    "  snowride-pipeline OUT [-j N]            the embedded test day (generated into OUT/day)\n"
-    "  snowride-pipeline --default OUT [-j N]  same\n"
+    "  snowride-pipeline DAY OUT [-j N] [--drive both|track|torque] [--force]\n"
+    "  snowride-pipeline OUT [-j N] ...         the embedded test day (generated into OUT/day)\n"
+    "  snowride-pipeline --default OUT ...      same\n"
+    "  snowride-pipeline DAY OUT --emit-jobs DIR   the unit commands, not run\n"
     "\n"
-    "DAY holds manifest.json and the recordings it lists (docs/formats.md). Every unit of\n"
-    "work (one recording, one segment, one simulation) is a separate process: the\n"
-    "snowride-<stage> programs next to this one. A unit runs only when its output is\n"
-    "missing or older than one of its inputs; independent units run in parallel; a\n"
-    "failing unit is reported (with its log under OUT/logs/) and only the units that\n"
-    "need it are held back. Ends with the report's path and Table 4.3 per run.\n"
+    "DAY holds manifest.json and the recordings it lists (docs/formats.md); it is only\n"
+    "read. OUT is the pipeline's own folder: a new or empty folder, or one an earlier\n"
+    "pipeline run wrote (it holds OUT/.snowride-pipeline); any other existing folder is\n"
+    "refused (exit 1, nothing written), so a folder of recordings is never taken for\n"
+    "OUT. The embedded day is generated (and regenerated when the generator is newer)\n"
+    "only in OUT/day of such a folder.\n"
+    "\n"
+    "Every unit of work (one recording, one segment, one simulation) is a separate\n"
+    "process: the snowride-<stage> programs next to this one. A unit runs only when\n"
+    "its output is missing or older than one of its inputs (--force: every unit runs);\n"
+    "independent units run in parallel; a failing unit is reported (with its log under\n"
+    "OUT/logs/) and only the units that need it are held back. Each vehicle run is\n"
+    "simulated twice (--drive both): Sim_track follows the field run's distance-time\n"
+    "history (same stretch, same speed: the ride ratios of Tables 4.3/4.4) and\n"
+    "Sim_torque replays its measured drive torque (the seed's section 4.3; its Vxl\n"
+    "initial slope tests traction and drag). Ends with Table 4.3 per run, the\n"
+    "report's path and the wall time per stage.\n"
     "\n"
     "Options:\n"
-    "  -j, --jobs N     units run at once (default 2: the cores of the reference machine)\n"
-    "  --emit-jobs      print the unit commands, grouped by dependency level, for GNU\n"
-    "                   parallel or a cluster scheduler, instead of running them\n"
-    "  --default        use the embedded test day (snowride-testday OUT/day)\n"
+    "  -j, --jobs N      units run at once (default: the online processors)\n"
+    "  --drive D         both (default), track or torque: the simulations of each run\n"
+    "  --emit-jobs DIR   write DIR/jobs.txt (the unit commands grouped by dependency\n"
+    "                    level, for GNU parallel or a cluster scheduler; its first line\n"
+    "                    sets OUT up) and the files the units read (DIR/pipeline.json,\n"
+    "                    DIR/geometry/); nothing is written anywhere else\n"
+    "  --default         use the embedded test day (snowride-testday OUT/day)\n"
+    "  --force           run every unit, even the up-to-date ones\n"
+    "  -q                nothing on stdout or stderr but errors\n"
     "\n"
     "Progress (one line per unit, then the wall time per stage) goes to stderr when it\n"
     "is a terminal or with --progress; failures are always reported there.\n"
     "\n"
-    "Example:\n"
-    "  snowride pipeline out            # embedded day, report in out/report/index.html\n"};
+    "Examples:\n"
+    "  snowride pipeline out                # embedded day, report in out/report/index.html\n"
+    "  snowride pipeline /data/day1 out1    # a real day\n"};
 
-enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT };
+enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE };
 
+/* Marker of a folder the pipeline created (or adopted empty). */
+#define OUT_MARKER ".snowride-pipeline"
 static double now(void)
 {
     struct timespec ts;
@@ -59,7 +80,7 @@ static long long mtime(const char *path)
 }
 
 /* Generate the embedded day into dir unless it is newer than the generator. */
-static int make_default_day(const char *bindir, const char *dir, bool progress)
+static int make_default_day(const char *bindir, const char *dir, bool progress, bool force)
 {
     char gen[PATH_MAX + 32], manifest[PATH_MAX + 32];
     snprintf(gen, sizeof gen, "%s/snowride-testday", bindir);
@@ -68,7 +89,7 @@ static int make_default_day(const char *bindir, const char *dir, bool progress)
         sr_log_error("the embedded test day needs %s (not built)", gen);
         return SR_EXIT_INTERNAL;
     }
-    if (mtime(manifest) >= mtime(gen) && mtime(manifest) > 0) {
+    if (!force && mtime(manifest) >= mtime(gen) && mtime(manifest) > 0) {
         if (progress)
             fprintf(stderr, "[day] %s up to date\n", dir);
         return 0;
@@ -91,118 +112,196 @@ static int make_default_day(const char *bindir, const char *dir, bool progress)
     return 0;
 }
 
-int main(int argc, char **argv)
-{
+/* ---- options (GMT module shape: parse, check, run) ---- */
+typedef struct pipe_opts {
     sr_cli cli;
-    sr_cli_init(&cli, &PROG, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            {"jobs", required_argument, 0, 'j'},
-                            {"emit-jobs", no_argument, 0, OPT_EMIT},
-                            {"default", no_argument, 0, OPT_DEFAULT},
-                            {0, 0, 0, 0}};
-    long jobs = 2;
-    bool emit = false, use_default = false;
+    long jobs;
+    const char *emit;          /* --emit-jobs DIR */
+    bool use_default;
+    sr_pipe_drive drive;
+    const char *day, *out;
+} pipe_opts;
+
+static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
+{
+    memset(o, 0, sizeof *o);
+    sr_cli_init(&o->cli, &PROG, argc, argv);
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    o->jobs = ncpu >= 1 ? (ncpu > 256 ? 256 : ncpu) : 1;
+    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
+                                         {"jobs", required_argument, 0, 'j'},
+                                         {"emit-jobs", required_argument, 0, OPT_EMIT},
+                                         {"default", no_argument, 0, OPT_DEFAULT},
+                                         {"drive", required_argument, 0, OPT_DRIVE},
+                                         {0, 0, 0, 0}};
     int c, stop;
-    while ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts,
+    while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts,
                                    &stop)) != SR_CLI_END) {
         if (c == SR_CLI_STOP)
             return stop;
         switch (c) {
         case 'j':
-            if (!sr_cli_parse_long(&cli, "--jobs", optarg, &jobs))
+            if (!sr_cli_parse_long(&o->cli, "--jobs", optarg, &o->jobs))
                 return SR_EXIT_USAGE;
-            if (jobs < 1 || jobs > 256)
-                return sr_cli_usage_error(&cli, "--jobs must be 1..256, got %ld", jobs);
+            if (o->jobs < 1 || o->jobs > 256)
+                return sr_cli_usage_error(&o->cli, "--jobs must be 1..256, got %ld", o->jobs);
             break;
-        case OPT_EMIT:
-            emit = true;
+        case OPT_EMIT: o->emit = optarg; break;
+        case OPT_DEFAULT: o->use_default = true; break;
+        case OPT_DRIVE:
+            if (strcmp(optarg, "both") == 0)
+                o->drive = SR_PIPE_DRIVE_BOTH;
+            else if (strcmp(optarg, "track") == 0)
+                o->drive = SR_PIPE_DRIVE_TRACK;
+            else if (strcmp(optarg, "torque") == 0)
+                o->drive = SR_PIPE_DRIVE_TORQUE;
+            else
+                return sr_cli_usage_error(&o->cli, "--drive '%s': expected both, track or torque", optarg);
             break;
-        case OPT_DEFAULT:
-            use_default = true;
-            break;
-        default:
-            return sr_cli_usage_error(&cli, NULL);
+        default: return sr_cli_usage_error(&o->cli, NULL);
         }
     }
-    sr_cli_finish(&cli);
+    sr_cli_finish(&o->cli);
     int npos = argc - optind;
-    const char *day = NULL, *out = cli.output;
-    if (npos == 2 && !use_default) {
-        day = argv[optind];
-        out = argv[optind + 1];
+    o->out = o->cli.output;
+    if (npos == 2 && !o->use_default) {
+        o->day = argv[optind];
+        o->out = argv[optind + 1];
     } else if (npos == 1) {
-        out = argv[optind];
-        use_default = true;
-    } else if (!(npos == 0 && out)) {
-        return sr_cli_usage_error(&cli, "give DAY OUT, or OUT for the embedded test day");
+        o->out = argv[optind];
+        o->use_default = true;
+    } else if (npos == 0 && o->out) {
+        o->use_default = true;
     } else {
-        use_default = true;
+        return sr_cli_usage_error(&o->cli, "give DAY OUT, or OUT for the embedded test day");
     }
-    /* progress on stderr when it is a terminal, or with --progress
-     * (ARCHITECTURE.md "Conventions"); failures are always reported */
-    bool progress = !cli.quiet && (cli.progress || isatty(STDERR_FILENO));
+    return -1;
+}
 
-    char self[PATH_MAX];
-    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (n <= 0) {
-        sr_log_error("cannot find this program's folder (/proc/self/exe): %s", strerror(errno));
-        return SR_EXIT_INTERNAL;
-    }
-    self[n] = '\0';
-    char bindir[PATH_MAX];
-    snprintf(bindir, sizeof bindir, "%s", dirname(self));
+/* 0: absent or an empty folder; 1: a pipeline output (the marker, or an
+ * output of a version before the marker: pipeline.json and logs/); 2: any
+ * other file or folder. */
+static int out_kind(const char *out)
+{
+    struct stat sb;
+    if (stat(out, &sb) != 0)
+        return 0;
+    if (!S_ISDIR(sb.st_mode))
+        return 2;
+    char f[PATH_MAX + 32], g[PATH_MAX + 32];
+    snprintf(f, sizeof f, "%s/" OUT_MARKER, out);
+    if (access(f, F_OK) == 0)
+        return 1;
+    snprintf(f, sizeof f, "%s/pipeline.json", out);
+    snprintf(g, sizeof g, "%s/logs", out);
+    if (access(f, F_OK) == 0 && stat(g, &sb) == 0 && S_ISDIR(sb.st_mode))
+        return 1;
+    DIR *d = opendir(out);
+    if (!d)
+        return 2;
+    int kind = 0;
+    struct dirent *e;
+    while (kind == 0 && (e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
+            kind = 2;
+    closedir(d);
+    return kind;
+}
 
-    /* absolute paths in every unit: the emitted jobs run from anywhere */
-    char dayabs[PATH_MAX];
-    if (!use_default) {
-        if (!realpath(day, dayabs)) {
-            sr_log_error("%s: %s", day, strerror(errno));
+/* OUT (or the --emit-jobs folder) is safe to write; DAY is readable and not OUT. */
+static int check_pipe_opts(const pipe_opts *o)
+{
+    const char *target = o->emit ? o->emit : o->out;
+    int kind = out_kind(target);
+    if (o->emit) {
+        char jobs[PATH_MAX + 32];
+        snprintf(jobs, sizeof jobs, "%s/jobs.txt", o->emit);
+        if (kind == 2 && access(jobs, F_OK) != 0) {
+            sr_log_error("%s: exists and is not an --emit-jobs folder (no jobs.txt): refusing to "
+                         "write into it; give a new or empty folder", o->emit);
             return SR_EXIT_INPUT;
         }
-        day = dayabs;
+    } else if (kind == 2) {
+        char man[PATH_MAX + 32];
+        snprintf(man, sizeof man, "%s/manifest.json", o->out);
+        bool is_day = access(man, F_OK) == 0;
+        sr_log_error("%s: exists and is not a pipeline output folder (no %s): refusing to write "
+                     "into it; give a new or empty folder%s", o->out, OUT_MARKER,
+                     is_day ? " (it holds a manifest.json: to process that day, run "
+                              "`snowride pipeline DAY OUT` with a new OUT)" : "");
+        return SR_EXIT_INPUT;
     }
+    if (o->day) {
+        char a[PATH_MAX], b[PATH_MAX];
+        if (!realpath(o->day, a)) {
+            sr_log_error("%s: %s", o->day, strerror(errno));
+            return SR_EXIT_INPUT;
+        }
+        if (realpath(o->out, b) && strcmp(a, b) == 0) {
+            sr_log_error("%s: DAY and OUT are the same folder; OUT must be a folder of its own", o->out);
+            return SR_EXIT_INPUT;
+        }
+    }
+    return 0;
+}
+
+/* Create OUT and mark it as the pipeline's. */
+static int make_out(const char *out)
+{
     sr_error err;
     sr_error_clear(&err);
-    if (sr_mkdirs(out, &err) != SR_OK) {
+    char f[PATH_MAX + 32];
+    snprintf(f, sizeof f, "%s/" OUT_MARKER, out);
+    static const char text[] = "snowride-pipeline output folder (created by the pipeline; "
+                               "safe to regenerate)\n";
+    if (sr_mkdirs(out, &err) != SR_OK ||
+        (access(f, F_OK) != 0 &&
+         sr_write_file_atomic(f, text, sizeof text - 1, true, &err) != SR_OK)) {
         sr_error_print(&err);
         return SR_EXIT_INPUT;
     }
-    char outabs[PATH_MAX];
-    if (!realpath(out, outabs)) {
-        sr_log_error("%s: %s", out, strerror(errno));
-        return SR_EXIT_INPUT;
-    }
-    char daybuf[PATH_MAX + 8];
-    double t_start = now();
-    if (use_default) {
-        snprintf(daybuf, sizeof daybuf, "%s/day", outabs);
-        if (!emit) {
-            int rc = make_default_day(bindir, daybuf, progress);
-            if (rc)
-                return rc;
-        }
-        day = daybuf;
-    }
-    sr_pipeline *p = NULL;
-    sr_status st = sr_pipeline_plan(day, outabs, bindir, &p, &err);
-    if (st != SR_OK) {
-        sr_error_print(&err);
-        return sr_status_exit_code(st);
-    }
-    if (emit) {
-        if (use_default)
-            printf("# first: %s/snowride-testday -o %s --force\n", bindir, daybuf);
-        sr_pipeline_emit(p, stdout);
-        sr_pipeline_free(p);
-        return SR_EXIT_OK;
-    }
-    if (progress)
-        fprintf(stderr, "snowride-pipeline: %zu units, %ld at a time, logs in %s/logs\n", p->nunits,
-                jobs, outabs);
-    int failed = sr_pipeline_run(p, (int)jobs, progress);
-    double wall = now() - t_start;
+    return 0;
+}
 
-    /* the summary: Table 4.3 per run (validate's stdout), the report, times */
+static char *abs_path(const char *path, char *buf)
+{
+    if (!realpath(path, buf)) {
+        sr_log_error("%s: %s", path, strerror(errno));
+        return NULL;
+    }
+    return buf;
+}
+
+/* --emit-jobs DIR: DIR/jobs.txt, the setup line first. */
+static int emit_jobs(const pipe_opts *o, const sr_pipeline *p, const char *bindir, const char *day)
+{
+    char path[PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/jobs.txt", o->emit);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        sr_log_error("%s: %s", path, strerror(errno));
+        return SR_EXIT_INPUT;
+    }
+    fprintf(f, "# setup: mkdir -p '%s' && cp -R '%s/pipeline.json' '%s/geometry' '%s/' && touch "
+               "'%s/" OUT_MARKER "' && mkdir -p '%s'/logs '%s'/runs '%s'/profiles '%s'/roughness "
+               "'%s'/sim '%s'/sim_torque '%s'/sim_lp '%s'/stamps\n",
+            p->out, o->emit, o->emit, p->out, p->out, p->out, p->out, p->out, p->out, p->out,
+            p->out, p->out, p->out);
+    if (o->use_default)
+        fprintf(f, "# first: %s/snowride-testday -o %s --force\n", bindir, day);
+    sr_pipeline_emit(p, f);
+    fclose(f);
+    if (!o->cli.quiet)
+        printf("jobs: %s (%zu units)\n", path, p->nunits);
+    return 0;
+}
+
+/* The summary: Table 4.3 per run (validate's stdout), the report, times. */
+static void print_summary(const pipe_opts *o, const sr_pipeline *p, bool progress, double wall,
+                          int failed, const char *outabs)
+{
+    if (o->cli.quiet)
+        return;
     char *summary = NULL;
     size_t slen = 0;
     if (p->summary[0] && sr_read_file(p->summary, &summary, &slen, NULL) == SR_OK && slen)
@@ -217,6 +316,93 @@ int main(int argc, char **argv)
         printf("report: %s\n", p->report);
     else
         printf("report: not written (see %s/logs)\n", outabs);
+}
+
+static int run_pipeline(const pipe_opts *o)
+{
+    /* progress on stderr when it is a terminal, or with --progress
+     * (ARCHITECTURE.md "Conventions"); failures are always reported */
+    bool progress = !o->cli.quiet && (o->cli.progress || isatty(STDERR_FILENO));
+    char self[PATH_MAX], bindir[PATH_MAX], dayabs[PATH_MAX], outabs[PATH_MAX], emitabs[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+        sr_log_error("cannot find this program's folder (/proc/self/exe): %s", strerror(errno));
+        return SR_EXIT_INTERNAL;
+    }
+    self[n] = '\0';
+    snprintf(bindir, sizeof bindir, "%s", dirname(self));
+    /* absolute paths in every unit: the emitted jobs run from anywhere */
+    const char *day = o->day;
+    if (day && !(day = abs_path(day, dayabs)))
+        return SR_EXIT_INPUT;
+    sr_error err;
+    sr_error_clear(&err);
+    const char *aux = NULL;
+    if (o->emit) {
+        if (sr_mkdirs(o->emit, &err) != SR_OK) {
+            sr_error_print(&err);
+            return SR_EXIT_INPUT;
+        }
+        if (!(aux = abs_path(o->emit, emitabs)))
+            return SR_EXIT_INPUT;
+        /* OUT need not exist: its absolute path from its parent */
+        char parent[PATH_MAX], base[PATH_MAX], tmp[PATH_MAX];
+        snprintf(tmp, sizeof tmp, "%s", o->out);
+        snprintf(base, sizeof base, "%s", basename(tmp));
+        snprintf(tmp, sizeof tmp, "%s", o->out);
+        if (!abs_path(dirname(tmp), parent))
+            return SR_EXIT_INPUT;
+        snprintf(outabs, sizeof outabs, "%.2000s/%.1000s", parent, base);
+    } else {
+        int rc = make_out(o->out);
+        if (rc || !abs_path(o->out, outabs))
+            return rc ? rc : SR_EXIT_INPUT;
+    }
+    char daybuf[PATH_MAX + 8];
+    double t_start = now();
+    if (o->use_default) {
+        snprintf(daybuf, sizeof daybuf, "%s/day", outabs);
+        if (!o->emit) {
+            int rc = make_default_day(bindir, daybuf, progress, o->cli.force);
+            if (rc)
+                return rc;
+        }
+        day = daybuf;
+    }
+    sr_pipeline_opts po;
+    sr_pipeline_opts_init(&po);
+    po.day = day;
+    po.out = outabs;
+    po.bindir = bindir;
+    po.aux = aux;
+    po.drive = o->drive;
+    sr_pipeline *p = NULL;
+    sr_status st = sr_pipeline_plan(&po, &p, &err);
+    if (st != SR_OK) {
+        sr_error_print(&err);
+        return sr_status_exit_code(st);
+    }
+    p->force = o->cli.force;
+    if (o->emit) {
+        int rc = emit_jobs(o, p, bindir, daybuf);
+        sr_pipeline_free(p);
+        return rc;
+    }
+    if (progress)
+        fprintf(stderr, "snowride-pipeline: %zu units, %ld at a time, logs in %s/logs\n",
+                p->nunits, o->jobs, outabs);
+    int failed = sr_pipeline_run(p, (int)o->jobs, progress);
+    print_summary(o, p, progress, now() - t_start, failed, outabs);
     sr_pipeline_free(p);
     return failed ? SR_EXIT_INPUT : SR_EXIT_OK;
+}
+
+int main(int argc, char **argv)
+{
+    pipe_opts o;
+    int rc = parse_pipe_opts(&o, argc, argv);
+    if (rc >= 0)
+        return rc;
+    rc = check_pipe_opts(&o);
+    return rc ? rc : run_pipeline(&o);
 }

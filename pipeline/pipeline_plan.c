@@ -137,392 +137,538 @@ static int add_psd_unit(sr_pipeline *p, const char *command, const seg_info *seg
     return (int)(u - p->units);
 }
 
-sr_status sr_pipeline_plan(const char *day, const char *out, const char *bindir,
-                           sr_pipeline **pp, sr_error *err)
-{
-    *pp = NULL;
+/* ---- the plan, step by step (each step one kind of unit) ---- */
+
+#define MAX_RUNS SR_PIPE_MAX_UNITS
+
+typedef struct plan {
+    sr_pipeline *p;
+    const sr_pipeline_opts *o;
+    const char *out;                    /* OUT: every unit's paths */
+    cJSON *m;                           /* the manifest */
     char mpath[SR_PIPE_PATH];
-    sr_path_join(mpath, sizeof mpath, day, "manifest.json");
-    cJSON *m = NULL;
-    sr_status st = sr_json_read_file(mpath, &m, err);
-    if (st != SR_OK)
-        return st;
-    sr_pipeline *p = calloc(1, sizeof *p);
-    if (p)
-        p->units = calloc(SR_PIPE_MAX_UNITS, sizeof *p->units);
-    if (!p || !p->units) {
-        free(p);
-        cJSON_Delete(m);
-        return sr_error_set(err, SR_E_NOMEM, mpath, -1, -1, "pipeline");
+    const cJSON *runs, *segs;
+    char ski_geom[SR_PIPE_PATH], frame_geom[SR_PIPE_PATH];
+    seg_info seg[MAX_SEGS];
+    size_t nseg;
+    int ingest_unit[MAX_RUNS];
+    int env_unit, fit_unit;
+    char envelope[SR_PIPE_PATH], fitpath[SR_PIPE_PATH];
+    int sim_units[SR_PIPE_MAX_UNITS], nsim;
+    int motion_units[SR_PIPE_MAX_UNITS], nmot;
+    cJSON *index;                       /* pipeline.json */
+    cJSON *jruns;
+} plan;
+
+/* Where a file of the plan itself goes (pipeline.json, geometry): the
+ * aux folder (--emit-jobs DIR) or OUT. */
+static void aux_path(const plan *pl, char *buf, size_t size, const char *rel)
+{
+    sr_path_join(buf, size, pl->o->aux ? pl->o->aux : pl->out, rel);
+}
+
+static const char *const OUT_SUBDIRS[] = {"logs", "runs", "profiles", "roughness", "sim",
+                                          "sim_torque", "sim_lp", "geometry", "stamps"};
+
+static sr_status plan_dirs(plan *pl, sr_error *err)
+{
+    char path[SR_PIPE_PATH];
+    sr_status st = SR_OK;
+    if (pl->o->aux) {
+        sr_path_join(path, sizeof path, pl->o->aux, "geometry");
+        return sr_mkdirs(path, err);
     }
-    snprintf(p->day, sizeof p->day, "%s", day);
-    snprintf(p->out, sizeof p->out, "%s", out);
-    snprintf(p->bindir, sizeof p->bindir, "%s", bindir);
-    char path[SR_PIPE_PATH], path2[SR_PIPE_PATH - 16];
-    const char *sub[] = {"logs", "runs", "profiles", "roughness", "sim", "sim_lp", "geometry",
-                         "stamps"};
-    for (size_t i = 0; i < sizeof sub / sizeof *sub && st == SR_OK; i++) {
-        sr_path_join(path, sizeof path, out, sub[i]);
+    for (size_t i = 0; i < sizeof OUT_SUBDIRS / sizeof *OUT_SUBDIRS && st == SR_OK; i++) {
+        sr_path_join(path, sizeof path, pl->out, OUT_SUBDIRS[i]);
         st = sr_mkdirs(path, err);
     }
-    const cJSON *runs = cJSON_GetObjectItemCaseSensitive(m, "runs");
-    const cJSON *segs = cJSON_GetObjectItemCaseSensitive(m, "segments");
-    const cJSON *geom = cJSON_GetObjectItemCaseSensitive(m, "geometry");
-    if (st == SR_OK && (!cJSON_IsArray(runs) || cJSON_GetArraySize(runs) == 0))
-        st = sr_error_set(err, SR_E_FORMAT, mpath, -1, -1, "no \"runs\" array");
-    char ski_geom[SR_PIPE_PATH] = "", frame_geom[SR_PIPE_PATH] = "";
-    const cJSON *g;
-    if (st == SR_OK && (g = cJSON_GetObjectItemCaseSensitive(geom, "ski"))) {
-        sr_path_join(ski_geom, sizeof ski_geom, out, "geometry/ski.json");
-        st = write_part(g, ski_geom, err);
+    return st;
+}
+
+/* The manifest's geometry objects as files the reconstruct units take. */
+static sr_status plan_geometry(plan *pl, sr_error *err)
+{
+    const cJSON *geom = cJSON_GetObjectItemCaseSensitive(pl->m, "geometry"), *g;
+    const char *part[2] = {"ski", "frame"};
+    char *dst[2] = {pl->ski_geom, pl->frame_geom};
+    sr_status st = SR_OK;
+    for (int i = 0; i < 2 && st == SR_OK; i++) {
+        if (!(g = cJSON_GetObjectItemCaseSensitive(geom, part[i])))
+            continue;
+        char rel[64], where[SR_PIPE_PATH];
+        snprintf(rel, sizeof rel, "geometry/%s.json", part[i]);
+        sr_path_join(dst[i], SR_PIPE_PATH, pl->out, rel);
+        aux_path(pl, where, sizeof where, rel);
+        st = write_part(g, where, err);
     }
-    if (st == SR_OK && (g = cJSON_GetObjectItemCaseSensitive(geom, "frame"))) {
-        sr_path_join(frame_geom, sizeof frame_geom, out, "geometry/frame.json");
-        st = write_part(g, frame_geom, err);
-    }
-    seg_info seg[MAX_SEGS];
-    size_t nseg = 0;
+    return st;
+}
+
+static void plan_segments(plan *pl)
+{
     const cJSON *s;
-    cJSON_ArrayForEach(s, segs)
+    cJSON_ArrayForEach(s, pl->segs)
     {
         const char *id = sr_json_string_or(s, "id", NULL);
-        if (!id || nseg >= MAX_SEGS)
+        if (!id || pl->nseg >= MAX_SEGS)
             continue;
-        seg_info *si = &seg[nseg++];
+        seg_info *si = &pl->seg[pl->nseg++];
         memset(si, 0, sizeof *si);
         si->id = id;
         si->profile_unit = si->psd_unit = -1;
         const char *sv = sr_json_string_or(s, "survey", NULL);
         if (sv)
-            sr_path_join(si->survey, sizeof si->survey, day, sv);
+            sr_path_join(si->survey, sizeof si->survey, pl->o->day, sv);
     }
+}
 
-    /* ingest: one unit per recording */
-    int ingest_unit[SR_PIPE_MAX_UNITS];
+/* ingest: one unit per recording */
+static sr_status plan_ingest(plan *pl, sr_error *err)
+{
+    sr_pipeline *p = pl->p;
+    char path[SR_PIPE_PATH], path2[SR_PIPE_PATH - 16];
     int nrun = 0;
     const cJSON *r;
-    cJSON_ArrayForEach(r, runs)
+    cJSON_ArrayForEach(r, pl->runs)
     {
-        if (st != SR_OK)
-            break;
         const char *id = sr_json_string_or(r, "id", NULL), *file = sr_json_string_or(r, "file", NULL);
-        if (!id || !file) {
-            st = sr_error_set(err, SR_E_FORMAT, mpath, -1, -1, "runs[%d] needs \"id\" and \"file\"",
-                              nrun);
-            break;
-        }
-        sr_unit *u = new_unit(p, "ingest", id);
-        if (!u) {
-            st = sr_error_set(err, SR_E_RANGE, mpath, -1, -1, "more than %d units",
-                              SR_PIPE_MAX_UNITS);
-            break;
-        }
-        ingest_unit[nrun++] = (int)(u - p->units);
-        sr_path_join(path, sizeof path, day, file);
-        snprintf(path2, sizeof path2, "%s/runs/%s", out, id);
+        if (!id || !file)
+            return sr_error_set(err, SR_E_FORMAT, pl->mpath, -1, -1,
+                                "runs[%d] needs \"id\" and \"file\"", nrun);
+        sr_unit *u = nrun < MAX_RUNS ? new_unit(p, "ingest", id) : NULL;
+        if (!u)
+            return sr_error_set(err, SR_E_RANGE, pl->mpath, -1, -1, "more than %d units",
+                                SR_PIPE_MAX_UNITS);
+        pl->ingest_unit[nrun++] = (int)(u - p->units);
+        sr_path_join(path, sizeof path, pl->o->day, file);
+        snprintf(path2, sizeof path2, "%s/runs/%s", pl->out, id);
         program(p, u, "ingest");
         arg(u, "convert");
         arg(u, "%s", path);
         arg(u, "--manifest");
-        arg(u, "%s", mpath);
+        arg(u, "%s", pl->mpath);
         arg(u, "-o");
         arg(u, "%s", path2);
         arg(u, "--force");
         input(u, path);
-        input(u, mpath);
+        input(u, pl->mpath);
         snprintf(u->output, sizeof u->output, "%s/run.json", path2);
     }
+    return SR_OK;
+}
 
-    /* profiles and their PSDs: the first profiling run of each segment */
+/* The profile of one segment from a profiling run, and its PSD. */
+static sr_status plan_profile(plan *pl, seg_info *si, const char *run_id, int iu, sr_error *err)
+{
+    sr_pipeline *p = pl->p;
+    sr_unit *u = new_unit(p, "profile", si->id);
+    if (!u)
+        return sr_error_set(err, SR_E_RANGE, pl->mpath, -1, -1, "too many units");
+    si->profile_unit = (int)(u - p->units);
+    snprintf(si->profile, sizeof si->profile, "%s/profiles/%s.csv", pl->out, si->id);
+    program(p, u, "reconstruct");
+    arg(u, "profile");
+    arg(u, "%s/runs/%s", pl->out, run_id);
+    if (pl->ski_geom[0]) {
+        arg(u, "--geometry");
+        arg(u, "%s", pl->ski_geom);
+        input(u, pl->ski_geom);
+    }
+    if (si->survey[0]) {
+        arg(u, "--survey");
+        arg(u, "%s", si->survey);
+        arg(u, "--drift");
+        arg(u, "survey");
+        input(u, si->survey);
+    }
+    arg(u, "--events");
+    arg(u, "-o");
+    arg(u, "%s", si->profile);
+    arg(u, "--force");
+    input(u, p->units[iu].output);
+    dep(u, iu);
+    snprintf(u->output, sizeof u->output, "%s", si->profile);
+
+    sr_unit *v = new_unit(p, "psd", si->id);
+    if (!v)
+        return sr_error_set(err, SR_E_RANGE, pl->mpath, -1, -1, "too many units");
+    si->psd_unit = (int)(v - p->units);
+    snprintf(si->psd, sizeof si->psd, "%s/roughness/%s.csv", pl->out, si->id);
+    program(p, v, "spectral");
+    arg(v, "psd");
+    arg(v, "--profile");
+    arg(v, "%s", si->profile);
+    arg(v, "-o");
+    arg(v, "%s", si->psd);
+    arg(v, "--force");
+    input(v, si->profile);
+    dep(v, si->profile_unit);
+    snprintf(v->output, sizeof v->output, "%s", si->psd);
+    return SR_OK;
+}
+
+/* profiles and their PSDs: the first profiling run of each segment; then
+ * the day's roughness envelope (Fig. 2.8) and power-law fit (Table 2.5) */
+static sr_status plan_roughness(plan *pl, sr_error *err)
+{
     int k = 0;
-    cJSON_ArrayForEach(r, runs)
+    const cJSON *r;
+    sr_status st = SR_OK;
+    cJSON_ArrayForEach(r, pl->runs)
     {
-        if (st != SR_OK)
-            break;
-        int iu = ingest_unit[k++];
+        int iu = pl->ingest_unit[k++];
         const char *kind = sr_json_string_or(r, "kind", "");
-        seg_info *si = find_seg(seg, nseg, sr_json_string_or(r, "segment", NULL));
+        seg_info *si = find_seg(pl->seg, pl->nseg, sr_json_string_or(r, "segment", NULL));
         if (strcmp(kind, "profiling") != 0 || !si || si->profile_unit >= 0)
             continue;
-        const char *id = sr_json_string_or(r, "id", "");
-        sr_unit *u = new_unit(p, "profile", si->id);
-        if (!u)
-            break;
-        si->profile_unit = (int)(u - p->units);
-        snprintf(si->profile, sizeof si->profile, "%s/profiles/%s.csv", out, si->id);
-        program(p, u, "reconstruct");
-        arg(u, "profile");
-        arg(u, "%s/runs/%s", out, id);
-        if (ski_geom[0]) {
-            arg(u, "--geometry");
-            arg(u, "%s", ski_geom);
-            input(u, ski_geom);
-        }
-        if (si->survey[0]) {
-            arg(u, "--survey");
-            arg(u, "%s", si->survey);
-            arg(u, "--drift");
-            arg(u, "survey");
-            input(u, si->survey);
-        }
-        arg(u, "--events");
-        arg(u, "-o");
-        arg(u, "%s", si->profile);
-        arg(u, "--force");
-        input(u, p->units[iu].output);
-        dep(u, iu);
-        snprintf(u->output, sizeof u->output, "%s", si->profile);
-
-        sr_unit *v = new_unit(p, "psd", si->id);
-        if (!v)
-            break;
-        si->psd_unit = (int)(v - p->units);
-        snprintf(si->psd, sizeof si->psd, "%s/roughness/%s.csv", out, si->id);
-        program(p, v, "spectral");
-        arg(v, "psd");
-        arg(v, "--profile");
-        arg(v, "%s", si->profile);
-        arg(v, "-o");
-        arg(v, "%s", si->psd);
-        arg(v, "--force");
-        input(v, si->profile);
-        dep(v, si->profile_unit);
-        snprintf(v->output, sizeof v->output, "%s", si->psd);
+        if ((st = plan_profile(pl, si, sr_json_string_or(r, "id", ""), iu, err)) != SR_OK)
+            return st;
     }
-    /* the roughness envelope over the segments (seed Fig. 2.8) */
-    int env_unit = -1;
-    char envelope[SR_PIPE_PATH];
-    snprintf(envelope, sizeof envelope, "%s/roughness/envelope.csv", out);
+    pl->env_unit = pl->fit_unit = -1;
+    snprintf(pl->envelope, sizeof pl->envelope, "%s/roughness/envelope.csv", pl->out);
+    snprintf(pl->fitpath, sizeof pl->fitpath, "%s/roughness/fit.json", pl->out);
     size_t npsd = 0;
-    for (size_t i = 0; i < nseg; i++)
-        npsd += seg[i].psd_unit >= 0;
-    if (st == SR_OK && npsd >= 2)
-        env_unit = add_psd_unit(p, "envelope", seg, nseg, envelope);
+    for (size_t i = 0; i < pl->nseg; i++)
+        npsd += pl->seg[i].psd_unit >= 0;
+    if (npsd >= 2)
+        pl->env_unit = add_psd_unit(pl->p, "envelope", pl->seg, pl->nseg, pl->envelope);
+    if (npsd >= 1)
+        pl->fit_unit = add_psd_unit(pl->p, "fit", pl->seg, pl->nseg, pl->fitpath);
+    return SR_OK;
+}
 
-    /* the power law of eq. 2.1 fitted to every segment (Table 2.5's method) */
-    int fit_unit = -1;
-    char fitpath[SR_PIPE_PATH];
-    snprintf(fitpath, sizeof fitpath, "%s/roughness/fit.json", out);
-    if (st == SR_OK && npsd >= 1)
-        fit_unit = add_psd_unit(p, "fit", seg, nseg, fitpath);
-
-    /* vehicle runs: motion rebuild, then the simulation on the segment */
-    cJSON *index = cJSON_CreateObject();
-    cJSON_AddStringToObject(index, "day_name", sr_json_string_or(m, "day", day));
+/* pipeline.json: the day, its segments and roughness files (runs follow) */
+static void plan_index(plan *pl, const char *day_name)
+{
+    char path[SR_PIPE_PATH];
+    cJSON *index = pl->index = cJSON_CreateObject();
+    cJSON_AddStringToObject(index, "day_name", sr_json_string_or(pl->m, "day", day_name));
+    cJSON_AddStringToObject(index, "drive", sr_pipeline_drive_name(pl->o->drive));
     cJSON *jsegs = cJSON_AddArrayToObject(index, "segments");
-    for (size_t i = 0; i < nseg; i++) {
+    for (size_t i = 0; i < pl->nseg; i++) {
         cJSON *e = cJSON_CreateObject();
-        cJSON_AddStringToObject(e, "name", seg[i].id);
-        if (seg[i].profile_unit >= 0) {
-            snprintf(path, sizeof path, "profiles/%s.csv", seg[i].id);
+        cJSON_AddStringToObject(e, "name", pl->seg[i].id);
+        if (pl->seg[i].profile_unit >= 0) {
+            snprintf(path, sizeof path, "profiles/%s.csv", pl->seg[i].id);
             cJSON_AddStringToObject(e, "profile", path);
-            snprintf(path, sizeof path, "roughness/%s.csv", seg[i].id);
+            snprintf(path, sizeof path, "roughness/%s.csv", pl->seg[i].id);
             cJSON_AddStringToObject(e, "psd", path);
         }
-        if (seg[i].survey[0])
-            cJSON_AddStringToObject(e, "survey", seg[i].survey);
+        if (pl->seg[i].survey[0])
+            cJSON_AddStringToObject(e, "survey", pl->seg[i].survey);
         cJSON_AddItemToArray(jsegs, e);
     }
-    cJSON *jruns = cJSON_AddArrayToObject(index, "runs");
+    pl->jruns = cJSON_AddArrayToObject(index, "runs");
     cJSON *jrough = cJSON_AddArrayToObject(index, "roughness");
-    if (env_unit >= 0)
+    if (pl->env_unit >= 0)
         cJSON_AddItemToArray(jrough, cJSON_CreateString("roughness/envelope.csv"));
-    if (fit_unit >= 0)
+    if (pl->fit_unit >= 0)
         cJSON_AddStringToObject(index, "fit", "roughness/fit.json");
-    int sim_units[SR_PIPE_MAX_UNITS], nsim = 0, motion_units[SR_PIPE_MAX_UNITS], nmot = 0;
-    k = 0;
-    cJSON_ArrayForEach(r, runs)
+}
+
+/* motion: the frame sensors -> Vxl Vzl Xg Zg phi_c of a vehicle run */
+static int plan_motion(plan *pl, const cJSON *r, const char *id, int iu)
+{
+    sr_pipeline *p = pl->p;
+    sr_unit *u = new_unit(p, "motion", id);
+    if (!u)
+        return -1;
+    int mu = (int)(u - p->units);
+    pl->motion_units[pl->nmot++] = mu;
+    program(p, u, "reconstruct");
+    arg(u, "motion");
+    arg(u, "%s/runs/%s", pl->out, id);
+    if (pl->frame_geom[0]) {
+        arg(u, "--geometry");
+        arg(u, "%s", pl->frame_geom);
+        input(u, pl->frame_geom);
+    }
+    /* the protractor readings of the frame at the rests (§2.4.2) and the
+     * surveyed final CM position: the manifest run's "measured" object
+     * (docs/formats.md "Manifest"; ingest also copies it into run.json
+     * extra.measured, the options make the unit's command self-contained) */
+    const cJSON *meas = cJSON_GetObjectItemCaseSensitive(r, "measured");
+    double th0 = meas ? sr_json_number_or(meas, "inclination_start_deg", NAN) : NAN;
+    double th1 = meas ? sr_json_number_or(meas, "inclination_end_deg", NAN) : NAN;
+    const cJSON *fin = meas ? cJSON_GetObjectItemCaseSensitive(meas, "final_position_m") : NULL;
+    if (isfinite(th0)) {
+        arg(u, "--theta0");
+        arg(u, "%.10g", th0);
+    }
+    if (isfinite(th1)) {
+        arg(u, "--theta1");
+        arg(u, "%.10g", th1);
+    }
+    if (cJSON_IsArray(fin) && cJSON_GetArraySize(fin) == 2 &&
+        cJSON_IsNumber(cJSON_GetArrayItem(fin, 0)) && cJSON_IsNumber(cJSON_GetArrayItem(fin, 1))) {
+        arg(u, "--final");
+        arg(u, "%.10g,%.10g", cJSON_GetArrayItem(fin, 0)->valuedouble,
+            cJSON_GetArrayItem(fin, 1)->valuedouble);
+    }
+    arg(u, "--force");
+    input(u, p->units[iu].output);
+    dep(u, iu);
+    /* motion edits the run store in place: a stamp marks it done */
+    snprintf(u->output, sizeof u->output, "%s/stamps/motion-%s", pl->out, id);
+    snprintf(u->stamp, sizeof u->stamp, "%s", u->output);
+    return mu;
+}
+
+/* One simulation unit: `snowride-sim run PROFILE <drive> -o OUT/<dir>/<id>`,
+ * listed in the run's "sims" with its label and drive. */
+static sr_unit *plan_sim(plan *pl, cJSON *jsims, const char *unit_name, const char *profile,
+                         const char *dir, const char *id, const char *label, const char *drive,
+                         const char *from, double speed)
+{
+    sr_pipeline *p = pl->p;
+    sr_unit *v = new_unit(p, "sim", unit_name);
+    if (!v)
+        return NULL;
+    pl->sim_units[pl->nsim++] = (int)(v - p->units);
+    char rel[SR_PIPE_PATH - 64], path[SR_PIPE_PATH - 16];
+    snprintf(rel, sizeof rel, "%s/%s", dir, id);
+    sr_path_join(path, sizeof path, pl->out, rel);
+    program(p, v, "sim");
+    arg(v, "run");
+    arg(v, "%s", profile);
+    if (strcmp(drive, "speed") == 0) {
+        arg(v, "--speed");
+        arg(v, "%g", speed);
+    } else {
+        /* the field run's own drive (torque replay, §4.3) or its distance-
+         * time history (track, §4.3.4's controller), over the part of the
+         * field run that lies on the segment's profile (the cut is recorded
+         * and validate compares the distance ranges) */
+        arg(v, "--drive");
+        arg(v, "%s", drive);
+        arg(v, "--from");
+        arg(v, "%s", from);
+        arg(v, "--on-profile");
+    }
+    arg(v, "-o");
+    arg(v, "%s", path);
+    arg(v, "--force");
+    input(v, profile);
+    snprintf(v->output, sizeof v->output, "%s/run.json", path);
+    cJSON *js = cJSON_CreateObject();
+    cJSON_AddStringToObject(js, "label", label);
+    cJSON_AddStringToObject(js, "path", rel);
+    cJSON_AddStringToObject(js, "drive", drive);
+    cJSON_AddItemToArray(jsims, js);
+    return v;
+}
+
+/* The seed's second simulation of Table 4.3: the same run over the profile
+ * low-pass filtered at the run's speed (§4.3.1, lowpass.h), for the runs
+ * the manifest marks ("sim_lowpass": true); driven as the first sim. */
+static void plan_lowpass(plan *pl, cJSON *jsims, const seg_info *si, const char *id, int mu,
+                         const char *drive, const char *from, double speed)
+{
+    sr_pipeline *p = pl->p;
+    sr_unit *w = new_unit(p, "lowpass", id);
+    if (!w)
+        return;
+    int wu = (int)(w - p->units);
+    char lp[SR_PIPE_PATH];
+    snprintf(lp, sizeof lp, "%s/profiles/%s-lp.csv", pl->out, id);
+    program(p, w, "validate");
+    arg(w, "lowpass");
+    arg(w, "%s", si->profile);
+    arg(w, "--speed");
+    arg(w, "%g", speed);
+    arg(w, "-o");
+    arg(w, "%s", lp);
+    arg(w, "--force");
+    input(w, si->profile);
+    dep(w, si->profile_unit);
+    snprintf(w->output, sizeof w->output, "%s", lp);
+    char lpid[96];
+    snprintf(lpid, sizeof lpid, "%s-lp", id);
+    sr_unit *x = plan_sim(pl, jsims, lpid, lp, "sim_lp", id, "Sim_LP", drive, from, speed);
+    if (!x)
+        return;
+    input(x, p->units[mu].output);
+    dep(x, wu);
+    dep(x, mu);
+}
+
+/* The simulations of one vehicle run: track (ride ratios, listed first),
+ * torque (the seed's replay), and Sim_LP when marked. */
+static void plan_run_sims(plan *pl, const cJSON *r, cJSON *jsims, const seg_info *si,
+                          const char *id, int mu)
+{
+    sr_pipeline *p = pl->p;
+    char from[SR_PIPE_PATH];
+    snprintf(from, sizeof from, "%s/runs/%s", pl->out, id);
+    double speed = sr_json_number_or(r, "speed_mps", 0);
+    bool by_speed = strcmp(sr_json_string_or(r, "drive", "torque"), "speed") == 0 && speed > 0;
+    struct { const char *label, *drive, *dir; bool on; } kinds[] = {
+        {"Sim_track", "track", "sim", pl->o->drive != SR_PIPE_DRIVE_TORQUE},
+        {"Sim_torque", "torque", "sim_torque", pl->o->drive != SR_PIPE_DRIVE_TRACK},
+    };
+    const char *first = NULL;
+    for (size_t k = 0; k < 2; k++) {
+        if (!kinds[k].on)
+            continue;
+        const char *drive = by_speed ? "speed" : kinds[k].drive;
+        if (by_speed && first)
+            break; /* no field drive to follow: one speed-controlled run */
+        char uname[96];
+        snprintf(uname, sizeof uname, "%s%s", id, k ? "-torque" : "");
+        sr_unit *v = plan_sim(pl, jsims, uname, si->profile, kinds[k].dir, id,
+                              by_speed ? "Sim_speed" : kinds[k].label, drive, from, speed);
+        if (!v)
+            return;
+        input(v, p->units[mu].output);
+        dep(v, si->profile_unit);
+        dep(v, mu);
+        if (!first)
+            first = drive;
+    }
+    if (first && sr_json_bool_or(r, "sim_lowpass", false) && speed > 0)
+        plan_lowpass(pl, jsims, si, id, mu, first, from, speed);
+}
+
+/* vehicle runs: motion rebuild, then the simulations on the segment */
+static sr_status plan_vehicle_runs(plan *pl, sr_error *err)
+{
+    int k = 0;
+    const cJSON *r;
+    cJSON_ArrayForEach(r, pl->runs)
     {
-        if (st != SR_OK)
-            break;
-        int iu = ingest_unit[k++];
+        int iu = pl->ingest_unit[k++];
         if (strcmp(sr_json_string_or(r, "kind", ""), "vehicle") != 0)
             continue;
         const char *id = sr_json_string_or(r, "id", "");
-        seg_info *si = find_seg(seg, nseg, sr_json_string_or(r, "segment", NULL));
-        sr_unit *u = new_unit(p, "motion", id);
-        if (!u)
-            break;
-        int mu = (int)(u - p->units);
-        motion_units[nmot++] = mu;
-        program(p, u, "reconstruct");
-        arg(u, "motion");
-        arg(u, "%s/runs/%s", out, id);
-        if (frame_geom[0]) {
-            arg(u, "--geometry");
-            arg(u, "%s", frame_geom);
-            input(u, frame_geom);
-        }
-        /* the protractor readings of the frame at the rests (§2.4.2) and
-         * the surveyed final CM position: the manifest run's "measured"
-         * object (docs/formats.md "Manifest"; ingest also copies it into
-         * run.json extra.measured, the options make the unit's command
-         * self-contained) */
-        const cJSON *meas = cJSON_GetObjectItemCaseSensitive(r, "measured");
-        double th0 = meas ? sr_json_number_or(meas, "inclination_start_deg", NAN) : NAN;
-        double th1 = meas ? sr_json_number_or(meas, "inclination_end_deg", NAN) : NAN;
-        const cJSON *fin = meas ? cJSON_GetObjectItemCaseSensitive(meas, "final_position_m") : NULL;
-        if (isfinite(th0)) {
-            arg(u, "--theta0");
-            arg(u, "%.10g", th0);
-        }
-        if (isfinite(th1)) {
-            arg(u, "--theta1");
-            arg(u, "%.10g", th1);
-        }
-        if (cJSON_IsArray(fin) && cJSON_GetArraySize(fin) == 2 &&
-            cJSON_IsNumber(cJSON_GetArrayItem(fin, 0)) &&
-            cJSON_IsNumber(cJSON_GetArrayItem(fin, 1))) {
-            arg(u, "--final");
-            arg(u, "%.10g,%.10g", cJSON_GetArrayItem(fin, 0)->valuedouble,
-                cJSON_GetArrayItem(fin, 1)->valuedouble);
-        }
-        arg(u, "--force");
-        input(u, p->units[iu].output);
-        dep(u, iu);
-        /* motion edits the run store in place: a stamp marks it done */
-        snprintf(u->output, sizeof u->output, "%s/stamps/motion-%s", out, id);
-        snprintf(u->stamp, sizeof u->stamp, "%s", u->output);
-
+        seg_info *si = find_seg(pl->seg, pl->nseg, sr_json_string_or(r, "segment", NULL));
+        int mu = plan_motion(pl, r, id, iu);
+        if (mu < 0)
+            return sr_error_set(err, SR_E_RANGE, pl->mpath, -1, -1, "too many units");
         cJSON *jr = cJSON_CreateObject();
+        char path[SR_PIPE_PATH];
         cJSON_AddStringToObject(jr, "id", id);
         cJSON_AddStringToObject(jr, "segment", si ? si->id : "");
         snprintf(path, sizeof path, "runs/%s", id);
         cJSON_AddStringToObject(jr, "measured", path);
         cJSON *jsims = cJSON_AddArrayToObject(jr, "sims");
-        cJSON_AddItemToArray(jruns, jr);
-        if (!si || si->profile_unit < 0)
-            continue; /* no profile: validate lists the run as not simulated */
-        sr_unit *v = new_unit(p, "sim", id);
-        if (!v)
-            break;
-        sim_units[nsim++] = (int)(v - p->units);
-        snprintf(path2, sizeof path2, "%s/sim/%s", out, id);
-        program(p, v, "sim");
-        arg(v, "run");
-        arg(v, "%s", si->profile);
-        /* driven by the measured drive torque from rest, as the field run
-         * started (§2.4.2); the speed controller when no torque was logged */
-        double speed = sr_json_number_or(r, "speed_mps", 0);
-        if (strcmp(sr_json_string_or(r, "drive", "torque"), "speed") == 0 && speed > 0) {
-            arg(v, "--speed");
-            arg(v, "%g", speed);
-        } else {
-            arg(v, "--torque-from");
-            arg(v, "%s/runs/%s", out, id);
-        }
-        arg(v, "-o");
-        arg(v, "%s", path2);
-        arg(v, "--force");
-        input(v, si->profile);
-        input(v, u->output);
-        dep(v, si->profile_unit);
-        dep(v, mu);
-        snprintf(v->output, sizeof v->output, "%s/run.json", path2);
-        cJSON *js = cJSON_CreateObject();
-        cJSON_AddStringToObject(js, "label", "Sim_orig");
-        snprintf(path, sizeof path, "sim/%s", id);
-        cJSON_AddStringToObject(js, "path", path);
-        cJSON_AddItemToArray(jsims, js);
-
-        /* the seed's second simulation of Table 4.3: the same run over the
-         * profile low-pass filtered at the run's speed (§4.3.1, lowpass.h),
-         * for the runs the manifest marks ("sim_lowpass": true) */
-        if (!sr_json_bool_or(r, "sim_lowpass", false) || !(speed > 0))
-            continue;
-        sr_unit *w = new_unit(p, "lowpass", id);
-        if (!w)
-            break;
-        int wu = (int)(w - p->units);
-        char lp[SR_PIPE_PATH];
-        snprintf(lp, sizeof lp, "%s/profiles/%s-lp.csv", out, id);
-        program(p, w, "validate");
-        arg(w, "lowpass");
-        arg(w, "%s", si->profile);
-        arg(w, "--speed");
-        arg(w, "%g", speed);
-        arg(w, "-o");
-        arg(w, "%s", lp);
-        arg(w, "--force");
-        input(w, si->profile);
-        dep(w, si->profile_unit);
-        snprintf(w->output, sizeof w->output, "%s", lp);
-        char lpid[96];
-        snprintf(lpid, sizeof lpid, "%s-lp", id);
-        sr_unit *x = new_unit(p, "sim", lpid);
-        if (!x)
-            break;
-        sim_units[nsim++] = (int)(x - p->units);
-        snprintf(path2, sizeof path2, "%s/sim_lp/%s", out, id);
-        program(p, x, "sim");
-        arg(x, "run");
-        arg(x, "%s", lp);
-        for (int a = 3; a < v->argc && strcmp(v->argv[a], "-o") != 0; a++)
-            arg(x, "%s", v->argv[a]); /* the same drive as Sim_orig */
-        arg(x, "-o");
-        arg(x, "%s", path2);
-        arg(x, "--force");
-        input(x, lp);
-        input(x, u->output);
-        dep(x, wu);
-        dep(x, mu);
-        snprintf(x->output, sizeof x->output, "%s/run.json", path2);
-        js = cJSON_CreateObject();
-        cJSON_AddStringToObject(js, "label", "Sim_LP");
-        snprintf(path, sizeof path, "sim_lp/%s", id);
-        cJSON_AddStringToObject(js, "path", path);
-        cJSON_AddItemToArray(jsims, js);
+        cJSON_AddItemToArray(pl->jruns, jr);
+        if (si && si->profile_unit >= 0) /* no profile: validate lists it as not simulated */
+            plan_run_sims(pl, r, jsims, si, id, mu);
     }
-    char ipath[SR_PIPE_PATH];
-    sr_path_join(ipath, sizeof ipath, out, "pipeline.json");
-    if (st == SR_OK)
-        st = write_part(index, ipath, err);
-    cJSON_Delete(index);
-
-    /* the report over everything */
-    if (st == SR_OK) {
-        sr_unit *u = new_unit(p, "validate", "day");
-        if (u) {
-            u->soft = true;
-            program(p, u, "validate");
-            arg(u, "--day");
-            arg(u, "%s", out);
-            arg(u, "-o");
-            arg(u, "%s/report", out);
-            arg(u, "--force");
-            input(u, ipath);
-            for (int i = 0; i < nsim; i++) {
-                input(u, p->units[sim_units[i]].output);
-                dep(u, sim_units[i]);
-            }
-            for (int i = 0; i < nmot; i++) {
-                input(u, p->units[motion_units[i]].output);
-                dep(u, motion_units[i]);
-            }
-            for (size_t i = 0; i < nseg; i++)
-                if (seg[i].psd_unit >= 0) {
-                    input(u, seg[i].psd);
-                    dep(u, seg[i].psd_unit);
-                }
-            if (env_unit >= 0) {
-                input(u, envelope);
-                dep(u, env_unit);
-            }
-            if (fit_unit >= 0) {
-                input(u, fitpath);
-                dep(u, fit_unit);
-            }
-            snprintf(u->output, sizeof u->output, "%s/report/index.html", out);
-            snprintf(u->out, sizeof u->out, "%s/logs/validate-summary.txt", out);
-            snprintf(p->report, sizeof p->report, "%s", u->output);
-            snprintf(p->summary, sizeof p->summary, "%s", u->out);
-        }
-    }
-    cJSON_Delete(m);
-    if (st != SR_OK) {
-        sr_pipeline_free(p);
-        return st;
-    }
-    *pp = p;
     return SR_OK;
+}
+
+/* the report over everything */
+static void plan_report(plan *pl, const char *ipath)
+{
+    sr_pipeline *p = pl->p;
+    sr_unit *u = new_unit(p, "validate", "day");
+    if (!u)
+        return;
+    u->soft = true;
+    program(p, u, "validate");
+    arg(u, "--day");
+    arg(u, "%s", pl->out);
+    arg(u, "-o");
+    arg(u, "%s/report", pl->out);
+    arg(u, "--force");
+    input(u, ipath);
+    for (int i = 0; i < pl->nsim; i++) {
+        input(u, p->units[pl->sim_units[i]].output);
+        dep(u, pl->sim_units[i]);
+    }
+    for (int i = 0; i < pl->nmot; i++) {
+        input(u, p->units[pl->motion_units[i]].output);
+        dep(u, pl->motion_units[i]);
+    }
+    for (size_t i = 0; i < pl->nseg; i++)
+        if (pl->seg[i].psd_unit >= 0) {
+            input(u, pl->seg[i].psd);
+            dep(u, pl->seg[i].psd_unit);
+        }
+    int day_units[2] = {pl->env_unit, pl->fit_unit};
+    const char *day_files[2] = {pl->envelope, pl->fitpath};
+    for (int i = 0; i < 2; i++)
+        if (day_units[i] >= 0) {
+            input(u, day_files[i]);
+            dep(u, day_units[i]);
+        }
+    snprintf(u->output, sizeof u->output, "%s/report/index.html", pl->out);
+    snprintf(u->out, sizeof u->out, "%s/logs/validate-summary.txt", pl->out);
+    snprintf(p->report, sizeof p->report, "%s", u->output);
+    snprintf(p->summary, sizeof p->summary, "%s", u->out);
+}
+
+const char *sr_pipeline_drive_name(sr_pipe_drive d)
+{
+    return d == SR_PIPE_DRIVE_TRACK ? "track" : d == SR_PIPE_DRIVE_TORQUE ? "torque" : "both";
+}
+
+void sr_pipeline_opts_init(sr_pipeline_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->drive = SR_PIPE_DRIVE_BOTH;
+}
+
+static sr_pipeline *pipeline_new(const sr_pipeline_opts *o)
+{
+    sr_pipeline *p = calloc(1, sizeof *p);
+    if (p)
+        p->units = calloc(SR_PIPE_MAX_UNITS, sizeof *p->units);
+    if (!p || !p->units) {
+        free(p);
+        return NULL;
+    }
+    snprintf(p->day, sizeof p->day, "%s", o->day);
+    snprintf(p->out, sizeof p->out, "%s", o->out);
+    snprintf(p->bindir, sizeof p->bindir, "%s", o->bindir);
+    return p;
+}
+
+sr_status sr_pipeline_plan(const sr_pipeline_opts *o, sr_pipeline **pp, sr_error *err)
+{
+    *pp = NULL;
+    plan *pl = calloc(1, sizeof *pl);
+    if (!pl)
+        return sr_error_set(err, SR_E_NOMEM, o->day, -1, -1, "pipeline plan");
+    pl->o = o;
+    pl->out = o->out;
+    sr_path_join(pl->mpath, sizeof pl->mpath, o->day, "manifest.json");
+    sr_status st = sr_json_read_file(pl->mpath, &pl->m, err);
+    if (st == SR_OK && !(pl->p = pipeline_new(o)))
+        st = sr_error_set(err, SR_E_NOMEM, pl->mpath, -1, -1, "pipeline");
+    if (st == SR_OK) {
+        pl->runs = cJSON_GetObjectItemCaseSensitive(pl->m, "runs");
+        pl->segs = cJSON_GetObjectItemCaseSensitive(pl->m, "segments");
+        if (!cJSON_IsArray(pl->runs) || cJSON_GetArraySize(pl->runs) == 0)
+            st = sr_error_set(err, SR_E_FORMAT, pl->mpath, -1, -1, "no \"runs\" array");
+    }
+    if (st == SR_OK)
+        st = plan_dirs(pl, err);
+    if (st == SR_OK)
+        st = plan_geometry(pl, err);
+    plan_segments(pl);
+    if (st == SR_OK)
+        st = plan_ingest(pl, err);
+    if (st == SR_OK)
+        st = plan_roughness(pl, err);
+    char ipath[SR_PIPE_PATH];
+    if (st == SR_OK) {
+        plan_index(pl, o->day);
+        st = plan_vehicle_runs(pl, err);
+        aux_path(pl, ipath, sizeof ipath, "pipeline.json");
+        if (st == SR_OK)
+            st = write_part(pl->index, ipath, err);
+        sr_path_join(ipath, sizeof ipath, pl->out, "pipeline.json");
+    }
+    if (st == SR_OK)
+        plan_report(pl, ipath);
+    cJSON_Delete(pl->index);
+    cJSON_Delete(pl->m);
+    if (st == SR_OK)
+        *pp = pl->p;
+    else
+        sr_pipeline_free(pl->p);
+    free(pl);
+    return st;
 }

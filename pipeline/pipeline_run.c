@@ -259,7 +259,7 @@ int sr_pipeline_run(sr_pipeline *p, int jobs, bool progress)
                             p->nunits, u->name);
                 continue;
             }
-            if (!dep_ran && up_to_date(u)) {
+            if (!dep_ran && !p->force && up_to_date(u)) {
                 u->state = SR_UNIT_UPTODATE;
                 finished++;
                 if (progress)

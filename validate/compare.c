@@ -45,6 +45,9 @@ void sr_cmp_opts_default(sr_cmp_opts *o)
     o->hist_bins = 41;
     o->dp_stop_tol = 0.001;
     o->iso_max_points = 2000;
+    o->band_lo = 0.6; /* §4.3: the seed's ratios spread 0.59-1.6 */
+    o->band_hi = 1.6;
+    o->comparable_tol = 0.10;
 }
 
 void sr_cmp_free(sr_cmp *c)

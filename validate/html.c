@@ -146,6 +146,14 @@ sr_status sr_html_figure(sr_html *h, sr_plot *p, const char *caption, sr_error *
     return h->failed ? sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "report page") : SR_OK;
 }
 
+void sr_html_raw_buffer(sr_html *h, const sr_html *part)
+{
+    if (part->failed)
+        h->failed = true;
+    else if (part->len)
+        append(h, part->buf, part->len);
+}
+
 size_t sr_html_figure_count(const sr_html *h)
 {
     return h->nfig;
@@ -174,7 +182,9 @@ static const char CSS[] =
     "th,td{padding:2px 8px;border-bottom:1px solid #e3e3e3;text-align:right;white-space:nowrap}"
     "th{background:#f3f6f9}td.l,th.l{text-align:left}"
     ".flag{color:#b00020}.ok{color:#1b7f3b}.note{font-size:0.8em;color:#555}"
-    "nav a{margin-right:10px}"
+    "nav{position:sticky;top:0;background:#fff;z-index:2;padding:6px 0;border-bottom:1px solid #ddd}"
+    "nav a{margin-right:10px}td.in{background:#e6f4ea}td.out{background:#fde7e9;color:#b00020}"
+    "td.na{color:#888}td.rest{color:#666}"
     "@media (max-width:600px){body{padding:0 6px}table{font-size:0.75em}}";
 
 sr_status sr_html_write(const sr_html *h, const char *path, bool force, sr_error *err)
@@ -191,7 +201,11 @@ sr_status sr_html_write(const sr_html *h, const char *path, bool force, sr_error
             "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
             "<meta name=\"generator\" content=\"snowride-validate\">\n"
             "<meta name=\"snowride-figures\" content=\"%zu\">\n"
-            "<link rel=\"icon\" href=\"data:,\">\n<title>",
+            "<link rel=\"icon\" href=\"data:,\">\n"
+            /* the page's own load time (navigation start to the load event) in
+             * its DOM, read by the headless-Chromium checks and bench */
+            "<script>addEventListener('load',function(){document.documentElement."
+            "setAttribute('data-load-ms',Math.round(performance.now()))})</script>\n<title>",
             h->nfig);
     for (const char *c = h->title; *c; c++)
         if (*c == '<')

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "snowride/cli.h"
+#include "snowride/comparable.h"
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
 #include "snowride/log.h"
@@ -29,6 +30,9 @@ typedef struct item {
 typedef struct report_in {
     size_t nruns;
     sr_cmp *cmps[MAX_RUNS];
+    sr_comparable comp[MAX_RUNS];     /* same stretch, same speed? (comparable.h) */
+    size_t nwarn;                     /* comparability warnings over every run */
+    sr_cmp_opts opts;
     char names[MAX_RUNS][128];
     sr_run *measured[MAX_RUNS];
     size_t nprofiles, npsds;
@@ -180,40 +184,35 @@ static sr_status roughness_section(sr_html *h, report_in *r, sr_error *err)
     return SR_OK;
 }
 
-static sr_status write_outputs(report_in *r, const char *out, bool force, FILE *summary,
-                               sr_error *err)
+/* The main page: summary, ingest QA, profiles, roughness; the runs on
+ * pages of their own (runs/<run>.html), so the page a reader opens first
+ * stays small and quick (issue 13: <= 2 MB, <= 1.5 s in headless Chromium). */
+static sr_status main_page(report_in *r, sr_html *h, sr_error *err)
 {
-    sr_adir *dir = NULL;
-    sr_status st = sr_adir_begin(out, force, &dir, err);
-    if (st != SR_OK)
-        return st;
-    const char *tmp = sr_adir_path(dir);
-    sr_html *h = sr_html_new(r->title);
-    if (!h) {
-        sr_adir_abort(dir);
-        return sr_error_set(err, SR_E_NOMEM, out, -1, -1, "report");
-    }
-    sr_html_raw(h, "<h1>");
-    sr_html_text(h, r->title);
-    sr_html_raw(h, "</h1>\n<nav><a href=\"#summary\">Summary</a><a href=\"#qa\">Ingest QA</a>");
+    sr_html_raw(h, "<nav><a href=\"#summary\">Summary</a><a href=\"#qa\">Ingest QA</a>");
     if (r->nprofiles)
         sr_html_raw(h, "<a href=\"#profiles\">Profiles</a>");
     if (r->npsds)
         sr_html_raw(h, "<a href=\"#roughness\">Roughness</a>");
+    sr_html_raw(h, "<span class=\"note\">runs:</span> ");
     for (size_t i = 0; i < r->nruns; i++) {
-        sr_html_raw(h, "<a href=\"#run-");
+        sr_html_raw(h, "<a href=\"runs/");
         sr_html_text(h, r->names[i]);
-        sr_html_raw(h, "\">");
+        sr_html_raw(h, ".html\">");
         sr_html_text(h, r->names[i]);
         sr_html_raw(h, "</a>");
     }
-    sr_html_raw(h, "</nav>\n<p>Simulated against measured responses, the metrics of the seed's "
-                   "§4.3.1&ndash;4.3.2 and the ISO/TS 18571 rating (docs/validate.md).</p>\n");
+    sr_html_raw(h, "</nav>\n<h1>");
+    sr_html_text(h, r->title);
+    sr_html_raw(h, "</h1>\n<p>Simulated against measured responses, the metrics of the seed's "
+                   "§4.3.1&ndash;4.3.2 and the ISO/TS 18571 rating (docs/validate.md). Each run's "
+                   "figures and tables are on its own page.</p>\n");
     sr_html_raw(h, "<section id=\"summary\"><h2>Summary</h2>\n");
     const char *names[MAX_RUNS];
     for (size_t i = 0; i < r->nruns; i++)
         names[i] = r->names[i];
-    sr_vreport_summary(h, (const sr_cmp *const *)r->cmps, names, r->nruns);
+    sr_vreport_summary(h, (const sr_cmp *const *)r->cmps, r->comp, names, r->nruns,
+                       r->opts.band_lo, r->opts.band_hi, "runs/");
     if (r->nfail) {
         sr_html_raw(h, "<p class=\"flag\">Failed units (the rest went on):</p><ul class=\"flag\">");
         for (size_t i = 0; i < r->nfail; i++) {
@@ -226,7 +225,8 @@ static sr_status write_outputs(report_in *r, const char *out, bool force, FILE *
     sr_html_raw(h, "</section>\n<section id=\"qa\"><h2>Ingest QA</h2>\n");
     sr_vreport_qa(h, (const sr_run *const *)r->measured, r->nruns);
     sr_html_raw(h, "</section>\n");
-    if (st == SR_OK && r->nprofiles) {
+    sr_status st = SR_OK;
+    if (r->nprofiles) {
         sr_html_raw(h, "<section id=\"profiles\"><h2>Trail profiles</h2><div class=\"sr-grid\">\n");
         st = profile_section(h, r, err);
         sr_html_raw(h, "</div></section>\n");
@@ -236,41 +236,139 @@ static sr_status write_outputs(report_in *r, const char *out, bool force, FILE *
         st = roughness_section(h, r, err);
         sr_html_raw(h, "</div></section>\n");
     }
-    for (size_t i = 0; i < r->nruns && st == SR_OK; i++)
-        st = sr_vreport_run(h, r->cmps[i], r->names[i], err);
+    return st;
+}
 
+/* runs/<run>.html for every run; their figure counts into pages. */
+static sr_status run_pages(report_in *r, const char *tmp, cJSON *pages, size_t *figures,
+                           sr_error *err)
+{
+    char path[4096];
+    sr_path_join(path, sizeof path, tmp, "runs");
+    sr_status st = sr_mkdirs(path, err);
+    for (size_t i = 0; i < r->nruns && st == SR_OK; i++) {
+        char title[400];
+        snprintf(title, sizeof title, "%s: run %s", r->title, r->names[i]);
+        sr_html *h = sr_html_new(title);
+        if (!h)
+            return sr_error_set(err, SR_E_NOMEM, tmp, -1, -1, "report page");
+        sr_html_raw(h, "<nav><a href=\"../index.html\">&larr; Summary</a>");
+        for (size_t j = 0; j < r->nruns; j++) {
+            sr_html_raw(h, "<a href=\"");
+            sr_html_text(h, r->names[j]);
+            sr_html_raw(h, ".html\"%s>", j == i ? " class=\"ok\"" : "");
+            sr_html_text(h, r->names[j]);
+            sr_html_raw(h, "</a>");
+        }
+        sr_html_raw(h, "</nav>\n");
+        st = sr_vreport_run(h, r->cmps[i], r->names[i], err);
+        char rel[300];
+        snprintf(rel, sizeof rel, "runs/%s.html", r->names[i]);
+        sr_path_join(path, sizeof path, tmp, rel);
+        if (st == SR_OK)
+            st = sr_html_write(h, path, true, err);
+        if (st == SR_OK) {
+            cJSON *e = cJSON_CreateObject();
+            cJSON_AddStringToObject(e, "page", rel);
+            cJSON_AddNumberToObject(e, "figures", (double)sr_html_figure_count(h));
+            cJSON_AddItemToArray(pages, e);
+            *figures += sr_html_figure_count(h);
+        }
+        sr_html_free(h);
+    }
+    return st;
+}
+
+static sr_status write_metrics(report_in *r, const char *path, size_t main_figs, cJSON *pages,
+                               sr_error *err)
+{
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "tool", "snowride-validate");
+    cJSON_AddStringToObject(root, "version", SR_VERSION);
+    cJSON_AddNumberToObject(root, "figures", (double)main_figs);
+    cJSON_AddItemToObject(root, "pages", pages);
+    cJSON *runs = cJSON_AddArrayToObject(root, "runs");
+    for (size_t i = 0; i < r->nruns; i++) {
+        cJSON *jr = sr_vtable_json(r->cmps[i], r->names[i]);
+        cJSON_AddItemToObject(jr, "comparability", sr_comparable_json(&r->comp[i]));
+        cJSON_AddItemToArray(runs, jr);
+    }
+    sr_json_add_number(root, "comparability_warnings", (double)r->nwarn);
+    cJSON *band = cJSON_AddArrayToObject(root, "acceptance_band");
+    cJSON_AddItemToArray(band, cJSON_CreateNumber(r->opts.band_lo));
+    cJSON_AddItemToArray(band, cJSON_CreateNumber(r->opts.band_hi));
+    cJSON *fails = cJSON_AddArrayToObject(root, "failures");
+    for (size_t i = 0; i < r->nfail; i++)
+        cJSON_AddItemToArray(fails, cJSON_CreateString(r->fail[i]));
+    sr_status st = sr_json_write_file(path, root, true, err);
+    cJSON_Delete(root);
+    return st;
+}
+
+static sr_status write_csv(report_in *r, const char *path, sr_error *err)
+{
+    sr_afile *f = NULL;
+    sr_status st = sr_afile_open(path, true, &f, err);
+    if (st != SR_OK)
+        return st;
+    for (size_t i = 0; i < r->nruns; i++)
+        sr_vtable_csv(r->cmps[i], r->names[i], sr_afile_stream(f), i == 0);
+    if (r->nruns == 0)
+        fputs("run,channel,metric,unit,series,value,comparison,note\n", sr_afile_stream(f));
+    return sr_afile_commit(f, err);
+}
+
+static void print_summary(const report_in *r, FILE *summary)
+{
+    for (size_t i = 0; i < r->nruns; i++) {
+        sr_vtable_print_43(r->cmps[i], r->names[i], summary);
+        for (size_t w = 0; w < r->comp[i].nwarn; w++)
+            fprintf(summary, "WARNING %s: %s\n", r->names[i], r->comp[i].warn[w]);
+        fputc('\n', summary);
+    }
+    for (size_t i = 0; i < r->nfail; i++)
+        fprintf(summary, "FAILED %s\n", r->fail[i]);
+}
+
+static sr_status write_outputs(report_in *r, const char *out, bool force, FILE *summary,
+                               sr_error *err)
+{
+    if (r->opts.strict && r->nwarn) {
+        for (size_t i = 0; i < r->nruns; i++)
+            for (size_t w = 0; w < r->comp[i].nwarn; w++)
+                sr_log_error("%s: %s", r->names[i], r->comp[i].warn[w]);
+        return sr_error_set(err, SR_E_MISMATCH, out, -1, -1,
+                            "%zu comparability warning(s) (--strict): nothing written", r->nwarn);
+    }
+    sr_adir *dir = NULL;
+    sr_status st = sr_adir_begin(out, force, &dir, err);
+    if (st != SR_OK)
+        return st;
+    const char *tmp = sr_adir_path(dir);
+    sr_html *h = sr_html_new(r->title);
+    if (!h) {
+        sr_adir_abort(dir);
+        return sr_error_set(err, SR_E_NOMEM, out, -1, -1, "report");
+    }
+    st = main_page(r, h, err);
     char path[4096];
     if (st == SR_OK) {
         sr_path_join(path, sizeof path, tmp, "index.html");
         st = sr_html_write(h, path, true, err);
     }
+    cJSON *pages = cJSON_CreateArray();
+    size_t run_figs = 0;
+    if (st == SR_OK)
+        st = run_pages(r, tmp, pages, &run_figs, err);
     if (st == SR_OK) {
-        cJSON *root = cJSON_CreateObject();
-        cJSON_AddStringToObject(root, "tool", "snowride-validate");
-        cJSON_AddStringToObject(root, "version", SR_VERSION);
-        cJSON_AddNumberToObject(root, "figures", (double)sr_html_figure_count(h));
-        cJSON *runs = cJSON_AddArrayToObject(root, "runs");
-        for (size_t i = 0; i < r->nruns; i++)
-            cJSON_AddItemToArray(runs, sr_vtable_json(r->cmps[i], r->names[i]));
-        cJSON *fails = cJSON_AddArrayToObject(root, "failures");
-        for (size_t i = 0; i < r->nfail; i++)
-            cJSON_AddItemToArray(fails, cJSON_CreateString(r->fail[i]));
         sr_path_join(path, sizeof path, tmp, "metrics.json");
-        st = sr_json_write_file(path, root, true, err);
-        cJSON_Delete(root);
+        st = write_metrics(r, path, sr_html_figure_count(h), pages, err);
+    } else {
+        cJSON_Delete(pages);
     }
     if (st == SR_OK) {
         sr_path_join(path, sizeof path, tmp, "metrics.csv");
-        sr_afile *f = NULL;
-        st = sr_afile_open(path, true, &f, err);
-        if (st == SR_OK) {
-            for (size_t i = 0; i < r->nruns; i++)
-                sr_vtable_csv(r->cmps[i], r->names[i], sr_afile_stream(f), i == 0);
-            if (r->nruns == 0)
-                fputs("run,channel,metric,unit,series,value,comparison,note\n",
-                      sr_afile_stream(f));
-            st = sr_afile_commit(f, err);
-        }
+        st = write_csv(r, path, err);
     }
     sr_html_free(h);
     if (st != SR_OK) {
@@ -278,17 +376,9 @@ static sr_status write_outputs(report_in *r, const char *out, bool force, FILE *
         return st;
     }
     st = sr_adir_commit(dir, err);
-    if (st != SR_OK)
-        return st;
-    if (summary) {
-        for (size_t i = 0; i < r->nruns; i++) {
-            sr_vtable_print_43(r->cmps[i], r->names[i], summary);
-            fputc('\n', summary);
-        }
-        for (size_t i = 0; i < r->nfail; i++)
-            fprintf(summary, "FAILED %s\n", r->fail[i]);
-    }
-    return SR_OK;
+    if (st == SR_OK && summary)
+        print_summary(r, summary);
+    return st;
 }
 
 /* Read the measured run and its simulations and compare them; on success
@@ -309,12 +399,17 @@ static sr_status compare_one(report_in *r, const char *name, const char *measure
     sr_cmp *c = NULL;
     if (st == SR_OK)
         st = sr_cmp_run((const sr_run *const *)runs, labels, nsims + 1, o, measured, &c, err);
+    if (st == SR_OK)
+        st = sr_comparable_check((const sr_run *const *)runs, nsims + 1, c, o->comparable_tol,
+                                 measured, &r->comp[r->nruns], err);
     for (size_t s = 1; s <= nsims; s++)
         sr_run_free(runs[s]);
     if (st != SR_OK) {
+        sr_cmp_free(c);
         sr_run_free(runs[0]);
         return st;
     }
+    r->nwarn += r->comp[r->nruns].nwarn;
     r->cmps[r->nruns] = c;
     r->measured[r->nruns] = runs[0];
     snprintf(r->names[r->nruns], sizeof r->names[0], "%s", name);
@@ -328,6 +423,7 @@ sr_status sr_vjob_single(const sr_vjob *job, const char *out, bool force, FILE *
     report_in *r = calloc(1, sizeof *r);
     if (!r)
         return sr_error_set(err, SR_E_NOMEM, out, -1, -1, "report");
+    r->opts = job->cmp;
     const char *labels[SR_CMP_MAX_SERIES];
     const char *const *lab = NULL;
     if (job->labels) {
@@ -398,6 +494,7 @@ sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out
         cJSON_Delete(root);
         return sr_error_set(err, SR_E_NOMEM, out, -1, -1, "report");
     }
+    r->opts = *o;
     snprintf(r->title, sizeof r->title, "snowride validation: test day %s",
              sr_json_string_or(root, "day_name", pipeout));
     const cJSON *segs = cJSON_GetObjectItemCaseSensitive(root, "segments");

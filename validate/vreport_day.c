@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "snowride/channels.h"
+#include "snowride/comparable.h"
 #include "snowride/json.h"
 #include "snowride/powerlaw.h"
 #include "snowride/vreport.h"
@@ -22,13 +23,52 @@
 static const double ISO8608_LIMITS[] = {32, 128, 512, 2048, 8192, 32768, 131072};
 #define ISO8608_N0 0.1
 
+/* A flat stretch of a channel is a rest, not a sensor failure, when the
+ * vehicle stands still over it: the run's Vxl (motion rebuild) stays below
+ * REST_V (the logger runs before the launch and after the stop, §2.4.2). */
+#define REST_V 0.2 /* m/s */
+static bool range_is_rest(const sr_run *r, double a, double b)
+{
+    const sr_channel *v = sr_run_find(r, "Vxl");
+    if (!v || !v->data || v->n < 1)
+        return false;
+    bool any = false;
+    for (int64_t i = 0; i < v->n; i++) {
+        double t = sr_channel_time(v, i);
+        if (t < a || t > b)
+            continue;
+        if (!(fabs(v->data[i]) < REST_V))
+            return false;
+        any = true;
+    }
+    return any;
+}
+
+/* A flag whose every range is a rest. */
+static bool flag_is_rest(const sr_run *r, const cJSON *f)
+{
+    if (strcmp(sr_json_string_or(f, "check", ""), "flatline") != 0)
+        return false;
+    const cJSON *rg, *ranges = cJSON_GetObjectItemCaseSensitive(f, "ranges");
+    if (cJSON_GetArraySize(ranges) < 1)
+        return false;
+    cJSON_ArrayForEach(rg, ranges)
+    {
+        if (cJSON_GetArraySize(rg) != 2 ||
+            !range_is_rest(r, cJSON_GetArrayItem(rg, 0)->valuedouble, cJSON_GetArrayItem(rg, 1)->valuedouble))
+            return false;
+    }
+    return true;
+}
+
 /* One channel's QA in a few words: "saturation x19 (fail, 6.23-6.26 s ...)"
  * for each flag of the ingest's qa object ({"flags": [{"check", "severity",
  * "count", "ranges"}], "status"}, docs/ingest.md); any other shape is shown
- * as its JSON. */
-static void qa_words(sr_html *h, const sr_channel *ch)
+ * as its JSON. *real_fail: a failing flag that is not a rest. */
+static void qa_words(sr_html *h, const sr_run *r, const sr_channel *ch, bool *real_fail)
 {
     const cJSON *flags = cJSON_GetObjectItemCaseSensitive(ch->qa, "flags"), *f;
+    *real_fail = strcmp(sr_json_string_or(ch->qa, "status", ""), "fail") == 0;
     if (!cJSON_IsArray(flags)) {
         char *txt = cJSON_PrintUnformatted(ch->qa);
         if (txt && strlen(txt) > 200)
@@ -38,18 +78,22 @@ static void qa_words(sr_html *h, const sr_channel *ch)
         return;
     }
     bool first = true;
+    *real_fail = false;
     cJSON_ArrayForEach(f, flags)
     {
         const char *check = sr_json_string_or(f, "check", "?");
         const char *sev = sr_json_string_or(f, "severity", "");
+        bool rest = flag_is_rest(r, f);
+        if (!rest && strcmp(sev, "fail") == 0)
+            *real_fail = true;
         double count = sr_json_number_or(f, "count", NAN);
         const cJSON *r0 = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(f, "ranges"), 0);
         char buf[200];
-        int n = snprintf(buf, sizeof buf, "%s%s", first ? "" : "; ", check);
-        if (isfinite(count) && n > 0 && (size_t)n < sizeof buf)
+        int n = snprintf(buf, sizeof buf, "%s%s", first ? "" : "; ", rest ? "rest" : check);
+        if (isfinite(count) && n > 0 && (size_t)n < sizeof buf && !rest)
             n += snprintf(buf + n, sizeof buf - (size_t)n, " x%.0f", count);
         if (n > 0 && (size_t)n < sizeof buf)
-            n += snprintf(buf + n, sizeof buf - (size_t)n, " (%s", sev);
+            n += snprintf(buf + n, sizeof buf - (size_t)n, " (%s", rest ? "vehicle still" : sev);
         if (cJSON_GetArraySize(r0) == 2 && n > 0 && (size_t)n < sizeof buf)
             n += snprintf(buf + n, sizeof buf - (size_t)n, ", first %.2f-%.2f s",
                           cJSON_GetArrayItem(r0, 0)->valuedouble,
@@ -65,7 +109,7 @@ void sr_vreport_qa(sr_html *h, const sr_run *const *runs, size_t nruns)
 {
     sr_html_raw(h, "<div class=\"sr-table\"><table><tr><th class=\"l\">run</th>"
                    "<th class=\"l\">channel</th><th class=\"l\">QA flags (ingest)</th></tr>\n");
-    size_t rows = 0, clean = 0;
+    size_t rows = 0, clean = 0, fails = 0;
     for (size_t r = 0; r < nruns; r++) {
         for (size_t i = 0; i < runs[r]->nchannels; i++) {
             const sr_channel *ch = &runs[r]->channels[i];
@@ -76,24 +120,33 @@ void sr_vreport_qa(sr_html *h, const sr_run *const *runs, size_t nruns)
                 clean++;
                 continue;
             }
-            const char *status = sr_json_string_or(ch->qa, "status", "");
+            sr_html *cell = sr_html_new(NULL);
+            bool real_fail = false;
+            if (cell)
+                qa_words(cell, runs[r], ch, &real_fail);
             sr_html_raw(h, "<tr><td class=\"l\">");
             sr_html_text(h, runs[r]->id);
             sr_html_raw(h, "</td><td class=\"l\">");
             sr_html_text(h, ch->name);
-            sr_html_raw(h, "</td><td class=\"l %s\">", strcmp(status, "fail") == 0 ? "flag" : "");
-            qa_words(h, ch);
+            sr_html_raw(h, "</td><td class=\"l %s\">", real_fail ? "flag" : "rest");
+            if (cell)
+                sr_html_raw_buffer(h, cell);
+            sr_html_free(cell);
             sr_html_raw(h, "</td></tr>\n");
             rows++;
+            fails += real_fail;
         }
     }
     if (rows == 0)
         sr_html_raw(h, "<tr><td class=\"l ok\" colspan=\"3\">no QA flag on any channel of the "
                        "%zu runs</td></tr>\n",
                     nruns);
-    sr_html_raw(h, "</table></div>\n<p class=\"note\">%zu flagged channel(s) listed; %zu channel(s) "
-                   "without a flag. Flags and thresholds: docs/ingest.md.</p>\n",
-                rows, clean);
+    sr_html_raw(h, "</table></div>\n<p class=\"note\">%zu flagged channel(s) listed, %zu of them "
+                   "with a failing check (red) that is not a rest; a flat stretch while the "
+                   "vehicle stands still (Vxl below %.1f m/s: the logger runs before the launch "
+                   "and after the stop, §2.4.2) reads \"rest\". %zu channel(s) without a flag. "
+                   "Flags and thresholds: docs/ingest.md.</p>\n",
+                rows, fails, REST_V, clean);
 }
 
 sr_status sr_vreport_profile(sr_html *h, const char *name, const sr_profile *p,
@@ -202,55 +255,117 @@ sr_status sr_vreport_roughness(sr_html *h, const char *title, const double *n, s
     return st;
 }
 
-void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const char *const *runs,
-                        size_t n)
+/* One ratio cell, coloured against the acceptance band. */
+static void ratio_cell(sr_html *h, double v, const char *note, double lo, double hi)
 {
-    bool present[16] = {false};
-    for (size_t i = 0; i < SR_VTABLE_43_NCHANNELS && i < 16; i++)
-        for (size_t r = 0; r < n; r++)
-            present[i] |= sr_cmp_find(cmps[r], SR_VTABLE_43_CHANNELS[i]) != NULL;
-    sr_html_raw(h, "<div class=\"sr-table\"><table><tr><th class=\"l\">Run</th>");
-    for (size_t i = 0; i < SR_VTABLE_43_NCHANNELS; i++)
-        if (present[i])
-            sr_html_raw(h, "<th>%s RMS</th><th>%s Peak@99%%</th>", SR_VTABLE_43_CHANNELS[i],
-                        SR_VTABLE_43_CHANNELS[i]);
-    sr_html_raw(h, "<th>Vxl init. slope</th><th>Dcs mean</th><th>ISO 18571 Azl</th></tr>\n");
-    for (size_t r = 0; r < n; r++) {
-        const sr_cmp *c = cmps[r];
-        sr_html_raw(h, "<tr><td class=\"l\"><a href=\"#run-");
-        sr_html_text(h, runs[r]);
-        sr_html_raw(h, "\">");
-        sr_html_text(h, runs[r]);
-        sr_html_raw(h, "</a></td>");
-        struct {
-            const char *ch;
-            sr_cmp_metric m;
-        } cols[16];
-        size_t nc = 0;
-        for (size_t i = 0; i < SR_VTABLE_43_NCHANNELS; i++) {
-            if (!present[i])
-                continue;
-            cols[nc].ch = SR_VTABLE_43_CHANNELS[i], cols[nc++].m = SR_CM_RMS;
-            cols[nc].ch = SR_VTABLE_43_CHANNELS[i], cols[nc++].m = SR_CM_PEAK99;
-        }
-        cols[nc].ch = "Vxl", cols[nc++].m = SR_CM_INIT_SLOPE;
-        cols[nc].ch = "Dcs", cols[nc++].m = SR_CM_MEAN;
-        cols[nc].ch = "Azl", cols[nc++].m = SR_CM_ISO_OVERALL;
-        for (size_t k = 0; k < nc; k++) {
-            const sr_cmp_channel *ch = sr_cmp_find(c, cols[k].ch);
-            char note[SR_CMP_NOTE] = "channel not compared";
-            double v = ch ? sr_cmp_mean_ratio(c, ch, cols[k].m, note, sizeof note) : NAN;
-            if (isfinite(v))
-                sr_html_raw(h, "<td>%.3g</td>", v);
-            else {
-                sr_html_raw(h, "<td class=\"flag\" title=\"");
-                sr_html_text(h, note);
-                sr_html_raw(h, "\">&ndash;</td>");
-            }
-        }
-        sr_html_raw(h, "</tr>\n");
+    if (!isfinite(v)) {
+        sr_html_raw(h, "<td class=\"na\" title=\"");
+        sr_html_text(h, note);
+        sr_html_raw(h, "\">&ndash;</td>");
+        return;
     }
-    sr_html_raw(h, "</table></div>\n<p class=\"note\">Ratios of the simulations' mean to the "
-                   "measured value (§4.3.1); the ISO/TS 18571 column is the rating itself "
-                   "(1 = identical). Hover a dash for the reason it is empty.</p>\n");
+    sr_html_raw(h, "<td class=\"%s\">%.3g</td>", v >= lo && v <= hi ? "in" : "out", v);
+}
+
+/* A comparability cell: a ratio within tol of 1 is fine. */
+static void check_cell(sr_html *h, double v, double tol)
+{
+    if (!isfinite(v))
+        sr_html_raw(h, "<td class=\"na\">&ndash;</td>");
+    else
+        sr_html_raw(h, "<td class=\"%s\">%.3f</td>", fabs(v - 1.0) <= tol ? "in" : "out", v);
+}
+
+static const char *const SUMMARY_CH[] = {"Azl", "Axl", "phi_pc", "Azs"};
+
+/* Series of a comparison with this label, -1 when absent. */
+static int series_of(const sr_cmp *c, const char *label)
+{
+    for (size_t s = 1; s < c->nseries; s++)
+        if (strcmp(c->label[s], label) == 0)
+            return (int)s;
+    return -1;
+}
+
+static void summary_row(sr_html *h, const sr_cmp *c, const sr_comparable *k, const char *run,
+                        const char *href, double lo, double hi)
+{
+    sr_html_raw(h, "<tr><td class=\"l\"><a href=\"%s", href);
+    sr_html_text(h, run);
+    sr_html_raw(h, ".html\">");
+    sr_html_text(h, run);
+    sr_html_raw(h, "</a></td><td class=\"l\">");
+    sr_html_text(h, c->nseries > 1 ? c->label[1] : "");
+    sr_html_raw(h, "</td>");
+    check_cell(h, k->speed_ratio[1], k->tol);
+    if (isfinite(k->coverage[1]))
+        sr_html_raw(h, "<td class=\"%s\">%.0f %%</td>", k->coverage[1] >= 1 - k->tol ? "in" : "out",
+                    100 * k->coverage[1]);
+    else
+        sr_html_raw(h, "<td class=\"na\">&ndash;</td>");
+    char note[SR_CMP_NOTE];
+    for (size_t i = 0; i < sizeof SUMMARY_CH / sizeof *SUMMARY_CH; i++) {
+        const sr_cmp_channel *ch = sr_cmp_find(c, SUMMARY_CH[i]);
+        snprintf(note, sizeof note, "channel not compared");
+        double v = ch ? sr_cmp_ratio(ch, SR_CM_RMS, 1, note, sizeof note) : NAN;
+        ratio_cell(h, v, note, lo, hi);
+    }
+    const char *mean_ch[] = {"Dcs", "Dll"};
+    for (size_t i = 0; i < 2; i++) {
+        const sr_cmp_channel *ch = sr_cmp_find(c, mean_ch[i]);
+        snprintf(note, sizeof note, "channel not compared");
+        ratio_cell(h, ch ? sr_cmp_ratio(ch, SR_CM_MEAN, 1, note, sizeof note) : NAN, note, lo, hi);
+    }
+    /* the Vxl initial slope tests traction and drag under the replayed torque */
+    int tq = series_of(c, "Sim_torque");
+    const sr_cmp_channel *vx = sr_cmp_find(c, "Vxl");
+    snprintf(note, sizeof note, "no torque-driven simulation");
+    ratio_cell(h, vx && tq > 0 ? sr_cmp_ratio(vx, SR_CM_INIT_SLOPE, (size_t)tq, note, sizeof note) : NAN,
+               note, lo, hi);
+    const sr_cmp_channel *az = sr_cmp_find(c, "Azl");
+    double iso = az && c->nseries > 1 ? az->cell[SR_CM_ISO_OVERALL][1].v : NAN;
+    /* ISO/TS 18571 grades: excellent > 0.94, good > 0.8, fair > 0.58, else poor */
+    const char *grade = !isfinite(iso) ? "&ndash;" : iso > 0.94 ? "excellent" : iso > 0.8 ? "good"
+                                                   : iso > 0.58 ? "fair" : "poor";
+    sr_html_raw(h, "<td class=\"%s\">%s%s", isfinite(iso) && iso > 0.58 ? "in" : "out",
+                isfinite(iso) ? "" : "", grade);
+    if (isfinite(iso))
+        sr_html_raw(h, " (%.2f)", iso);
+    sr_html_raw(h, "</td><td class=\"l%s\">%zu</td></tr>\n", k->nwarn ? " flag" : "", k->nwarn);
+}
+
+void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const sr_comparable *comps,
+                        const char *const *runs, size_t n, double lo, double hi, const char *href)
+{
+    sr_html_raw(h, "<div class=\"sr-table\"><table><tr><th class=\"l\">Run</th>"
+                   "<th class=\"l\">series</th><th>speed ratio</th><th>distance covered</th>");
+    for (size_t i = 0; i < sizeof SUMMARY_CH / sizeof *SUMMARY_CH; i++)
+        sr_html_raw(h, "<th>%s RMS</th>", SUMMARY_CH[i]);
+    sr_html_raw(h, "<th>Dcs mean</th><th>Dll mean</th><th>Vxl init. slope (torque)</th>"
+                   "<th>ISO 18571 Azl</th><th class=\"l\">warnings</th></tr>\n");
+    for (size_t r = 0; r < n; r++)
+        summary_row(h, cmps[r], &comps[r], runs[r], href, lo, hi);
+    sr_html_raw(h, "</table></div>\n<p class=\"note\">Ratios simulated / measured of the first "
+                   "simulation (Sim_track when present: it rides the field run's stretch at its "
+                   "speed); green inside the acceptance band %.2g&ndash;%.2g, red outside; the "
+                   "speed ratio (median Vxl over the window) and the share of the field run's "
+                   "flag-to-flag range the simulation covers are green within %.0f %%. The Vxl "
+                   "initial slope comes from Sim_torque (the replayed drive torque, §4.3.1). "
+                   "ISO/TS 18571 grades of the overall rating: excellent &gt; 0.94, good &gt; "
+                   "0.8, fair &gt; 0.58, poor. Hover a dash for the reason it is empty.</p>\n",
+                lo, hi, 100 * (n ? comps[0].tol : SR_COMPARABLE_TOL));
+    bool any = false;
+    for (size_t r = 0; r < n; r++)
+        for (size_t w = 0; w < comps[r].nwarn; w++) {
+            if (!any)
+                sr_html_raw(h, "<p class=\"flag\">Comparability warnings:</p><ul class=\"flag\">");
+            any = true;
+            sr_html_raw(h, "<li>");
+            sr_html_text(h, runs[r]);
+            sr_html_raw(h, ": ");
+            sr_html_text(h, comps[r].warn[w]);
+            sr_html_raw(h, "</li>");
+        }
+    if (any)
+        sr_html_raw(h, "</ul>\n");
 }

@@ -39,7 +39,11 @@ static const sr_program prog = {
     "  --torque-table F   piecewise-linear torque table, CSV lines 't_s,tau_Nm'\n"
     "  --coast            no torque\n"
     "  With --from, the run lasts as long as RUN and stops at RUN's end distance\n"
-    "  (its last Xg less its first, when RUN has Xg).\n"
+    "  (its last Xg less its first, when RUN has Xg). Under track it joins RUN where\n"
+    "  RUN reaches the run's start on the profile (RUN's speed there; its channels'\n"
+    "  times are RUN's). Needing more profile than PROFILE holds is an error, unless\n"
+    "  --on-profile: then the run covers the part of RUN that lies on the profile\n"
+    "  and records the cut (extra.sim.cut; validate compares the distance ranges).\n"
     "options:\n"
     "  --v0 V             initial speed, m/s (default: the --speed/--pd value;\n"
     "                     with --from, RUN's first Vxl sample if present)\n"
@@ -60,6 +64,7 @@ static const sr_program prog = {
     "  --vehicle FILE     vehicle JSON (default: built-in mxz800-2004.json)\n"
     "  --set PATH=VALUE   override a vehicle parameter (repeatable)\n"
     "  --id ID            run id (default: sim)\n"
+    "  --on-profile       with --from: stop where the profile ends (recorded), not an error\n"
     "  -o, --output DIR   the run store to write (required)\n"
     "  --force            overwrite an existing output\n"
     "  -v, -q, --progress, -h/--help, --version\n"};
@@ -140,11 +145,12 @@ typedef struct run_opts {
     drive_kind drive;
     const char *profile, *from, *table, *id;
     double speed, v0, kp, kd, ff, tmax, tmin, distance;
+    bool on_profile;          /* --on-profile: cover the part of --from RUN on the profile */
 } run_opts;
 
 enum { O_VEH = SR_OPT_FIRST_FREE, O_SET, O_SPEED, O_PD, O_FROM_T, O_TRACK_FROM, O_DRIVE, O_FROM,
        O_TABLE, O_COAST, O_V0, O_KP, O_KD, O_FF, O_TMAX, O_TMIN, O_BRAKE, O_DIST, O_DUR, O_XS,
-       O_RATE, O_STEP, O_RTOL, O_ATOL, O_ID };
+       O_RATE, O_STEP, O_RTOL, O_ATOL, O_ID, O_ONPROF };
 static const struct option run_longopts[] = {
     SR_CLI_COMMON_LONGOPTS,
     {"vehicle", 1, 0, O_VEH}, {"set", 1, 0, O_SET}, {"speed", 1, 0, O_SPEED},
@@ -156,7 +162,7 @@ static const struct option run_longopts[] = {
     {"brake", 1, 0, O_BRAKE}, {"distance", 1, 0, O_DIST},
     {"duration", 1, 0, O_DUR}, {"x-start", 1, 0, O_XS}, {"rate", 1, 0, O_RATE},
     {"stepper", 1, 0, O_STEP}, {"rtol", 1, 0, O_RTOL}, {"atol", 1, 0, O_ATOL},
-    {"id", 1, 0, O_ID}, {0, 0, 0, 0}};
+    {"id", 1, 0, O_ID}, {"on-profile", 0, 0, O_ONPROF}, {0, 0, 0, 0}};
 
 /* One option into o: 0 continue, else the exit code (usage errors 2). */
 static int parse_one(run_opts *o, int c, const char *arg)
@@ -209,6 +215,7 @@ static int parse_one(run_opts *o, int c, const char *arg)
     case O_RTOL: ok = sr_cli_parse_double(cli, "--rtol", arg, &cfg->rtol); break;
     case O_ATOL: ok = sr_cli_parse_double(cli, "--atol", arg, &cfg->atol); break;
     case O_ID: o->id = arg; break;
+    case O_ONPROF: o->on_profile = true; break;
     default: return sr_cli_usage_error(cli, NULL);
     }
     return ok ? 0 : SR_EXIT_USAGE;
@@ -247,6 +254,8 @@ static int parse_run_opts(run_opts *o, int argc, char **argv)
                                   o->drive == D_TORQUE ? "torque" : "track");
     if (o->from && o->drive != D_TORQUE && o->drive != D_TRACK)
         return sr_cli_usage_error(&o->cli, "--from RUN goes with --drive torque or --drive track");
+    if (o->on_profile && (!o->from || !isnan(o->distance)))
+        return sr_cli_usage_error(&o->cli, "--on-profile goes with --from RUN (and no --distance)");
     sr_cli_finish(&o->cli);
     return -1;
 }
@@ -282,6 +291,12 @@ typedef struct run_inputs {
     double *tt, *tx, *tv;     /* torque table (tt, tx) or track reference (tt, tx, tv) */
     size_t tn;
     double end_distance;      /* m, the --from run's end distance (NaN: none) */
+    /* --from: how the run covers it */
+    double field_x0;          /* m, trail abscissa of RUN's start (extra.trail/sim.x_start, else 0) */
+    double join_t;            /* s, RUN's time at which the run starts (track; 0 under torque) */
+    double join_x;            /* m, RUN's distance travelled by then */
+    double stop;              /* m, distance this run travels before it is cut (NaN: none) */
+    const char *cut;          /* why it stops there: "field end" or "profile end" */
 } run_inputs;
 
 static void run_inputs_free(run_inputs *in)
@@ -402,7 +417,84 @@ static sr_status check_on_profile(const run_opts *o, const sr_sim *s, const sr_r
                         dmax, xs, far, o->from ? " before reaching its input's end distance" : "");
 }
 
-static void update_meta(sr_run *run, const run_opts *o, double end_distance)
+/* Trail abscissa at which a run store starts: extra.trail.x_start or
+ * extra.sim.x_start (what validate aligns on, align.h), else 0. */
+static double run_x_start(const sr_run *r)
+{
+    const char *keys[] = {"trail", "sim"};
+    for (size_t k = 0; k < 2; k++) {
+        const cJSON *o = r->extra ? cJSON_GetObjectItemCaseSensitive(r->extra, keys[k]) : NULL;
+        const cJSON *x = o ? cJSON_GetObjectItemCaseSensitive(o, "x_start") : NULL;
+        if (cJSON_IsNumber(x) && isfinite(x->valuedouble))
+            return x->valuedouble;
+    }
+    return 0.0;
+}
+
+/* With --from: where the run joins RUN and where it stops. The run starts
+ * at xs on the profile (the first place that carries the whole vehicle).
+ * Under track it joins RUN when RUN's position reaches xs, at RUN's speed
+ * there, so both ride the same stretch at the same time and speed (the
+ * reference is shifted to start there); under torque it starts from rest
+ * at t = 0, as the field run did (the seed's §4.3 replay). It stops at
+ * RUN's end distance, or with --on-profile where the profile ends. */
+static sr_status plan_from(const run_opts *o, sr_sim_config *cfg, const sr_vehicle *v,
+                           run_inputs *in, sr_error *err)
+{
+    in->stop = NAN;
+    in->field_x0 = run_x_start(in->src);
+    in->join_t = in->join_x = 0.0;
+    sr_sim *s = NULL;
+    sr_status st = sr_sim_new(v, cfg, &s, err);
+    if (st)
+        return st;
+    double xs, dmax;
+    sr_sim_profile_span(s, &xs, &dmax);
+    sr_sim_free(s);
+    if (o->drive == D_TRACK && xs > in->field_x0) {
+        size_t j = 0;
+        while (j + 1 < in->tn && in->tx[j] - in->tx[0] < xs - in->field_x0)
+            j++;
+        if (j + 1 >= in->tn)
+            return sr_error_set(err, SR_E_RANGE, o->from, -1, -1,
+                                "the run never reaches x = %.2f m, where the simulation starts on %s",
+                                xs, o->profile);
+        in->join_t = in->tt[j];
+        in->join_x = in->tx[j] - in->tx[0];
+        size_t m = in->tn - j;
+        for (size_t i = 0; i < m; i++) {
+            in->tt[i] = in->tt[i + j] - in->join_t;
+            in->tx[i] = in->tx[i + j];
+            in->tv[i] = in->tv[i + j];
+        }
+        in->tn = m;
+        sr_drive_track_init(&cfg->drive, in->tt, in->tx, in->tv, in->tn);
+        cfg->drive.brake_torque = o->cfg.drive.brake_torque;
+        cfg->drive.brake_on = o->cfg.drive.brake_on - in->join_t;
+        cfg->drive.brake_off = o->cfg.drive.brake_off - in->join_t;
+        cfg->drive.kd = o->kd;
+        cfg->drive.tau_ff = o->ff;
+        cfg->drive.tau_max = o->tmax;
+        cfg->drive.tau_min = o->tmin;
+        if (!isnan(o->kp))
+            cfg->drive.kp = o->kp;
+        if (isnan(o->v0))
+            cfg->v0 = in->tv[0];
+    }
+    cfg->duration = in->tt[in->tn - 1];
+    if (isfinite(in->end_distance)) {
+        in->stop = in->end_distance - in->join_x;
+        in->cut = "field end";
+    }
+    /* margin: the cut falls on the first sample past stop (4.4 cm at 22 m/s, 500 Hz) */
+    if (o->on_profile && isfinite(dmax) && !(in->stop <= dmax - 0.1)) {
+        in->stop = dmax - 0.1;
+        in->cut = "profile end";
+    }
+    return SR_OK;
+}
+
+static void update_meta(sr_run *run, const run_opts *o, const run_inputs *in)
 {
     cJSON *m = run->extra ? cJSON_GetObjectItemCaseSensitive(run->extra, "sim") : NULL;
     if (!m)
@@ -412,12 +504,24 @@ static void update_meta(sr_run *run, const run_opts *o, double end_distance)
         cJSON_DeleteItemFromObject(m, "distance");
         cJSON_DeleteItemFromObject(m, "duration");
         sr_json_add_number(m, "distance", xg->data[xg->n - 1] - xg->data[0]);
-        sr_json_add_number(m, "duration", sr_channel_time(xg, xg->n - 1));
+        sr_json_add_number(m, "duration", sr_channel_time(xg, xg->n - 1) - xg->t0);
     }
     if (o->from) {
         cJSON_AddStringToObject(m, "drive_from", o->from);
-        sr_json_add_number(m, "end_distance", end_distance);
+        sr_json_add_number(m, "field_end_distance", in->end_distance);
+        sr_json_add_number(m, "field_x_start", in->field_x0);
+        sr_json_add_number(m, "join_t", in->join_t);
+        sr_json_add_number(m, "join_x", in->join_x);
+        if (in->cut)
+            cJSON_AddStringToObject(m, "cut", in->cut);
     }
+}
+
+/* Under track the run's clock is RUN's: its samples start at join_t. */
+static void shift_time(sr_run *run, double dt)
+{
+    for (size_t c = 0; c < run->nchannels && dt != 0; c++)
+        run->channels[c].t0 += dt;
 }
 
 static int run_sim(const run_opts *o)
@@ -440,6 +544,8 @@ static int run_sim(const run_opts *o)
         st = setup_drive(o, &cfg, &in, &err);
     if (!st)
         st = setup_extent(o, &cfg, v, &in, &err);
+    if (!st && o->from && isnan(o->distance))
+        st = plan_from(o, &cfg, v, &in, &err);
     if (!st)
         st = sr_sim_new(v, &cfg, &s, &err);
     if (!st && !(run = sr_run_new(o->id)))
@@ -451,17 +557,18 @@ static int run_sim(const run_opts *o)
             snprintf(err.file, sizeof err.file, "%s", o->profile);
     }
     if (!st && o->from && isnan(o->distance))
-        sr_sim_trim_at_distance(run, in.end_distance);
+        sr_sim_trim_at_distance(run, in.stop);
     if (!st)
         st = check_on_profile(o, s, run, &err);
     if (!st) {
-        update_meta(run, o, in.end_distance);
+        update_meta(run, o, &in);
+        shift_time(run, in.join_t);
         st = sr_run_write(run, o->cli.output, o->cli.force, &err);
     }
     if (!st && !o->cli.quiet) {
         const sr_channel *azb = sr_run_find(run, "Azb"), *xg = sr_run_find(run, "Xg");
         double dist = xg && xg->n ? xg->data[xg->n - 1] - xg->data[0] : stats.distance;
-        double t_end = xg && xg->n ? sr_channel_time(xg, xg->n - 1) : stats.t_end;
+        double t_end = xg && xg->n ? sr_channel_time(xg, xg->n - 1) - xg->t0 : stats.t_end;
         printf("%s: %.2f m in %.3f s, %lld samples at %g Hz; %llu steps, %llu RHS evaluations (%s); "
                "rms Azb %.3f m/s^2; peak penetration %.1f mm\n",
                o->cli.output, dist, t_end, azb ? (long long)azb->n : 0LL, cfg.rate,

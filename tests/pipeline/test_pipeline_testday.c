@@ -5,11 +5,16 @@
  *   - the truth-vs-default differences come out in the expected direction
  *     on every run of the long segments S1, S2, S4 (testday.h: the truth has
  *     a stiffer centre spring, softer front coils, stickier snow):
- *       Dcs mean sim/field > 1, Dll and Dlr mean < 1, Vxl initial slope > 1;
+ *       Dcs mean Sim_track/field > 1, Dll and Dlr mean < 1, Vxl initial
+ *       slope Sim_torque/field > 1;
  *   - no ratio of those is 1 (the pipeline must find the differences);
  *   - the report renders in headless Chromium with every figure (skip that
  *     part with a message when Chromium is absent);
- *   - a second run finds every unit up to date; --emit-jobs lists them.
+ *   - a second run finds every unit up to date; --force re-runs them all;
+ *     --emit-jobs DIR lists them into DIR only;
+ *   - the data-loss case of issue 13: `snowride pipeline DIR` on a folder of
+ *     recordings is refused (exit 1), the folder unchanged;
+ *   - comparability: Sim_track within 10 % of the field's speed and range.
  * Registered as a cli test: it runs programs, not under the sanitizers. */
 #include <math.h>
 #include <stdio.h>
@@ -17,16 +22,46 @@
 #include <string.h>
 
 #include "../validate/chromium_check.h"
+#include <sys/stat.h>
+
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
 #include "testlib.h"
 
-static double mean_ratio(const cJSON *run, const char *ch, const char *metric)
+/* The comparison of the series labelled `label` for a metric of a channel. */
+static double ratio_of(const cJSON *run, const char *label, const char *ch, const char *metric)
 {
+    const cJSON *ser = cJSON_GetObjectItemCaseSensitive(run, "series"), *e;
+    int idx = -1, k = 0;
+    cJSON_ArrayForEach(e, ser)
+    {
+        if (strcmp(sr_json_string_or(e, "label", ""), label) == 0)
+            idx = k;
+        k++;
+    }
     const cJSON *c = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(run, "channels"), ch);
     const cJSON *m = cJSON_GetObjectItemCaseSensitive(c, metric);
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(m, "mean_ratio");
+    const cJSON *v = idx >= 1 ? cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(m, "comparison"), idx - 1) : NULL;
     return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* The comparability entry of series `label`: its speed ratio and coverage. */
+static void comparability(const cJSON *run, const char *label, double *speed, double *cover)
+{
+    *speed = *cover = NAN;
+    const cJSON *ser = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(run, "comparability"), "series"), *e;
+    cJSON_ArrayForEach(e, ser)
+        if (strcmp(sr_json_string_or(e, "label", ""), label) == 0) {
+            *speed = sr_json_number_or(e, "speed_ratio", NAN);
+            *cover = sr_json_number_or(e, "coverage", NAN);
+        }
+}
+
+static off_t file_size(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 ? sb.st_size : -1;
 }
 
 static size_t count(const char *hay, const char *needle)
@@ -69,33 +104,66 @@ int main(void)
     cJSON_ArrayForEach(r, runs)
     {
         const char *id = sr_json_string_or(r, "run", "");
+        /* comparability (issue 13): the track-driven simulation rides the
+         * field run's speed and covers its flag-to-flag range within 10 %;
+         * S3 (22 m) is the exception: the vehicle is 3.8 m long (rail 2.4 m
+         * behind the ski pivot, skis 1.4 m ahead), so a simulation that keeps
+         * the whole vehicle on the 22 m profile covers at most 83 % of it */
+        double sp, cov;
+        comparability(r, "Sim_track", &sp, &cov);
+        SR_CHECK(fabs(sp - 1) <= 0.10, "%s: Sim_track median speed / field %.3f within 10 %%", id, sp);
+        if (id[1] != '3')
+            SR_CHECK(cov >= 0.90, "%s: Sim_track covers %.1f %% of the field range (>= 90 %%)", id,
+                     100 * cov);
         if (id[1] == '3')
             continue; /* S3, the 22 m jump: launch and landing dominate it */
-        double dcs = mean_ratio(r, "Dcs", "mean"), dll = mean_ratio(r, "Dll", "mean");
-        double dlr = mean_ratio(r, "Dlr", "mean"), vx = mean_ratio(r, "Vxl", "init_slope");
+        /* the truth differences, in the expected direction (testday.h):
+         * ride means from Sim_track (same stretch, same speed), the initial
+         * slope from Sim_torque (same torque: the default vehicle, with less
+         * rail drag, accelerates faster) */
+        double dcs = ratio_of(r, "Sim_track", "Dcs", "mean"), dll = ratio_of(r, "Sim_track", "Dll", "mean");
+        double dlr = ratio_of(r, "Sim_track", "Dlr", "mean");
+        double vx = ratio_of(r, "Sim_torque", "Vxl", "init_slope");
         SR_CHECK(dcs > 1.0, "%s: centre spring mean compression sim/field %.3f > 1 (truth stiffer)",
                  id, dcs);
         SR_CHECK(dll < 1.0 && dlr < 1.0,
                  "%s: front springs sim/field %.3f, %.3f < 1 (truth softer)", id, dll, dlr);
-        SR_CHECK(vx > 1.0, "%s: Vxl initial slope sim/field %.3f > 1 (truth snow stickier)", id,
-                 vx);
+        SR_CHECK(vx > 1.0, "%s: Vxl initial slope Sim_torque/field %.3f > 1 (truth snow stickier)",
+                 id, vx);
         SR_CHECK(fabs(dcs - 1) > 0.02 && fabs(dll - 1) > 0.02,
                  "%s: the differences are found (ratios not 1)", id);
         checked++;
     }
     SR_CHECK(checked == 9, "signs checked on the 9 runs of S1, S2, S4 (%d)", checked);
     double figures = sr_json_number_or(m, "figures", 0);
-    cJSON_Delete(m);
 
+    /* the report: a main page <= 2 MB, one page per run, each rendered */
     snprintf(path, sizeof path, "%s/report/index.html", out);
+    off_t main_size = file_size(path);
+    printf("main page %s: %.2f MB\n", path, (double)main_size / 1e6);
+    SR_CHECK(main_size > 0 && main_size <= 2000000, "main page <= 2 MB (%.2f MB)",
+             (double)main_size / 1e6);
     char why[512];
     size_t figs = 0;
     int cr = chromium_check_report(path, &figs, why, sizeof why);
     if (cr == 77)
         printf("SKIP: Chromium check: %s\n", why);
     else
-        SR_CHECK(cr == 0 && (double)figs == figures, "report renders in Chromium: %s (%zu of %g)",
+        SR_CHECK(cr == 0 && (double)figs == figures, "main page renders in Chromium: %s (%zu of %g)",
                  why, figs, figures);
+    const cJSON *pages = cJSON_GetObjectItemCaseSensitive(m, "pages"), *pg;
+    SR_CHECK(cJSON_GetArraySize(pages) == 12, "one page per run (%d)", cJSON_GetArraySize(pages));
+    cJSON_ArrayForEach(pg, pages)
+    {
+        if (cr == 77)
+            break;
+        snprintf(path, sizeof path, "%s/report/%s", out, sr_json_string_or(pg, "page", ""));
+        double want = sr_json_number_or(pg, "figures", -1);
+        int pr = chromium_check_report(path, &figs, why, sizeof why);
+        SR_CHECK(pr == 0 && (double)figs == want, "%s renders: %s (%zu of %g)",
+                 sr_json_string_or(pg, "page", ""), why, figs, want);
+    }
+    cJSON_Delete(m);
 
     /* again: nothing to do */
     snprintf(cmd, sizeof cmd, "%s/snowride-pipeline %s --progress 2>&1", bin, out);
@@ -141,11 +209,42 @@ int main(void)
         cJSON_Delete(m);
     }
 
-    snprintf(cmd, sizeof cmd, "%s/snowride-pipeline %s/day %s --emit-jobs", bin, out, out);
+    /* --emit-jobs DIR writes DIR/jobs.txt and the plan's files, nothing else:
+     * OUT2 is not even created */
+    snprintf(cmd, sizeof cmd,
+             "%s/snowride-pipeline %s/day %s/out2 --emit-jobs %s/jobs && test ! -e %s/out2 && "
+             "grep -q '# level 0' %s/jobs/jobs.txt && grep -q snowride-ingest %s/jobs/jobs.txt && "
+             "grep -q snowride-validate %s/jobs/jobs.txt && test -f %s/jobs/pipeline.json",
+             bin, out, tmp, tmp, tmp, tmp, tmp, tmp, tmp);
     rc = sr_test_run(cmd, &log);
-    SR_CHECK(rc == 0 && strstr(log, "# level 0") && strstr(log, "snowride-ingest") &&
-                 strstr(log, "snowride-validate"),
-             "--emit-jobs prints the commands by level");
+    SR_CHECK(rc == 0, "--emit-jobs DIR: the commands by level in DIR/jobs.txt, OUT untouched (%d) %s",
+             rc, log ? log : "");
+    free(log);
+
+    /* the data-loss case (issue 13): one argument naming a folder that holds
+     * a user's manifest and recording is refused, exit 1, nothing written */
+    snprintf(cmd, sizeof cmd,
+             "mkdir -p %s/user && cp %s/day/manifest.json %s/user/ && cp %s/day/raw/C2P3.sie %s/user/ && "
+             "(cd %s/user && find . -type f -exec md5sum {} + | sort) > %s/user.md5 && "
+             "touch -d '2000-01-01' %s/user/manifest.json && "
+             "%s/snowride pipeline %s/user 2>&1; echo \"rc=$?\"; "
+             "(cd %s/user && find . -type f -exec md5sum {} + | sort) | cmp - %s/user.md5 && echo same",
+             tmp, out, tmp, out, tmp, tmp, tmp, tmp, bin, tmp, tmp, tmp);
+    rc = sr_test_run(cmd, &log);
+    SR_CHECK(log && strstr(log, "rc=1") && strstr(log, "not a pipeline output folder") &&
+                 strstr(log, "same") && !strstr(log, "report:"),
+             "a folder of the user's data as OUT: refused, exit 1, nothing changed: %s", log ? log : "");
+    free(log);
+    /* and an existing pipeline output is reused; --force re-runs every unit */
+    snprintf(cmd, sizeof cmd, "%s/snowride-pipeline %s --force -j 2 --progress 2>&1; echo rc=$?", bin, out);
+    rc = sr_test_run(cmd, &log);
+    SR_CHECK(log && strstr(log, "rc=0") && !strstr(log, "up to date") && count(log, " ok (") >= 50,
+             "--force re-runs every unit (%zu ran)", count(log, " ok ("));
+    free(log);
+    snprintf(cmd, sizeof cmd, "%s/snowride-pipeline %s -q --progress 2>&1; echo rc=$?", bin, out);
+    rc = sr_test_run(cmd, &log);
+    SR_CHECK(log && strcmp(log, "rc=0\n") == 0, "-q: nothing on stdout or stderr ('%.200s')",
+             log ? log : "");
     free(log);
     return sr_test_end();
 }

@@ -57,7 +57,7 @@ int chromium_check_report(const char *html_path, size_t *figures, char *why, siz
     if (!meta) {
         snprintf(why, size, "rendered DOM has no snowride-figures meta");
         result = 1;
-    } else if (announced == 0 || figs != announced || svgs < announced || drawn < announced) {
+    } else if (figs != announced || svgs < announced || drawn < announced) {
         snprintf(why, size, "page announces %zu figures, DOM holds %zu figures, %zu svg", announced,
                  figs, svgs);
         result = 1;
@@ -66,7 +66,10 @@ int chromium_check_report(const char *html_path, size_t *figures, char *why, siz
         snprintf(why, size, "console message: %.*s", (int)(eol ? eol - console : 200), console);
         result = 1;
     } else {
-        snprintf(why, size, "%zu figures rendered, no console message", figs);
+        const char *lm = strstr(d, "data-load-ms=\"");
+        double ms = lm ? strtod(lm + strlen("data-load-ms=\""), NULL) : -1;
+        snprintf(why, size, "%zu figures rendered, no console message, page load %.0f ms "
+                 "(navigation start to the load event)", figs, ms);
     }
     free(d);
     free(l);

@@ -1,7 +1,8 @@
 /* test_report_chromium.c — the report opens in a browser (issue 8): a
- * comparison of three series is written by snowride-validate and loaded in
- * headless Chromium; every announced figure must be in the rendered DOM
- * with its SVG, and the console must stay silent. Skips (77) with a
+ * comparison of three series is written by snowride-validate and its pages
+ * (index.html, runs/C2P3.html: issue 13) loaded in headless Chromium; every
+ * announced figure must be in the rendered DOM with its SVG, and the
+ * console must stay silent. Skips (77) with a
  * message where Chromium is absent. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,13 +39,17 @@ int main(void)
     int rc = sr_test_run(cmd, &log);
     SR_CHECK(rc == 0, "snowride-validate exits 0 (%d) %s", rc, log ? log : "");
     free(log);
+    /* the main page holds the summary; the run's figures are on its page */
     snprintf(html, sizeof html, "%s/index.html", out);
     char why[512];
     size_t figs = 0;
     int r = chromium_check_report(html, &figs, why, sizeof why);
     if (r == 77)
         sr_test_skip("%s: cannot open the report in a browser", why);
-    SR_CHECK(r == 0, "report renders in Chromium: %s", why);
+    SR_CHECK(r == 0, "main page renders in Chromium: %s", why);
+    snprintf(html, sizeof html, "%s/runs/C2P3.html", out);
+    r = chromium_check_report(html, &figs, why, sizeof why);
+    SR_CHECK(r == 0, "run page renders in Chromium: %s", why);
     /* 6 channels compared -> 6 overlays, 2 PSDs (Azl, Axl), 2 velocity
      * histograms (Dcs, Dp), 1 ratio chart */
     SR_CHECK(figs == 11, "11 figures expected, %zu rendered", figs);

@@ -6,7 +6,10 @@
  *   psd          profile                 -> OUT/roughness/<segment>.csv
  *   envelope     every segment's PSD     -> OUT/roughness/envelope.csv
  *   motion       vehicle run             -> Vxl Vzl Xg Zg phi_c added to OUT/runs/<run>/
- *   sim          vehicle run's segment profile, its speed -> OUT/sim/<run>/
+ *   sim          vehicle run's segment profile, driven as the field run:
+ *                track (follows its Xg(t))  -> OUT/sim/<run>/         label Sim_track
+ *                torque (replays its tau_b) -> OUT/sim_torque/<run>/  label Sim_torque
+ *                (the manifest's "drive": "speed" runs: a speed-controlled Sim_speed)
  *   validate     everything              -> OUT/report/index.html, metrics.json/.csv
  *
  * A unit runs when its output is missing or older than one of its inputs;
@@ -52,17 +55,33 @@ typedef struct sr_unit {
 
 typedef struct sr_pipeline {
     char day[SR_PIPE_PATH], out[SR_PIPE_PATH], bindir[SR_PIPE_PATH];
+    bool force;                     /* run every unit, up to date or not (--force) */
     size_t nunits;
     sr_unit *units;
     char report[SR_PIPE_PATH];      /* OUT/report/index.html */
     char summary[SR_PIPE_PATH];     /* validate's stdout (Table 4.3) */
 } sr_pipeline;
 
-/* Plan the units of DAY (its manifest.json) into OUT, programs from bindir.
- * Writes OUT/pipeline.json (the index validate reads) and the geometry files
- * the reconstruct units take. */
-sr_status sr_pipeline_plan(const char *day, const char *out, const char *bindir,
-                           sr_pipeline **p, sr_error *err);
+/* Which simulations a vehicle run gets (both: track first, its ride
+ * ratios are the headline; torque second, its Vxl initial slope measures
+ * the traction and drag models as the seed's §4.3 did). */
+typedef enum { SR_PIPE_DRIVE_BOTH = 0, SR_PIPE_DRIVE_TRACK, SR_PIPE_DRIVE_TORQUE } sr_pipe_drive;
+const char *sr_pipeline_drive_name(sr_pipe_drive d);   /* "both", "track", "torque" */
+
+typedef struct sr_pipeline_opts {
+    const char *day, *out, *bindir;  /* DAY (manifest.json), OUT, the programs' folder */
+    const char *aux;                 /* NULL: the plan's own files (pipeline.json, geometry/)
+                                        go into OUT, its folders are created; else they go
+                                        into aux only and nothing else is written
+                                        (--emit-jobs DIR) */
+    sr_pipe_drive drive;
+} sr_pipeline_opts;
+void sr_pipeline_opts_init(sr_pipeline_opts *o);
+
+/* Plan the units of DAY into OUT. Writes pipeline.json (the index validate
+ * reads) and the geometry files the reconstruct units take (into OUT, or
+ * o->aux). */
+sr_status sr_pipeline_plan(const sr_pipeline_opts *o, sr_pipeline **p, sr_error *err);
 void sr_pipeline_free(sr_pipeline *p);
 
 /* Print every unit's command line, shell-quoted, grouped by dependency level

@@ -101,6 +101,10 @@ typedef struct sr_cmp_opts {
     size_t iso_max_points;     /* ISO/TS 18571 on at most this many grid points (2000) */
     const char *const *channels; /* NULL: sr_cmp_default_channels */
     size_t nchannels;
+    /* report and checks (issue 13; not used by sr_cmp_run itself) */
+    double band_lo, band_hi;   /* acceptance band of a ratio (default the seed's 0.6-1.6, §4.3) */
+    double comparable_tol;     /* speed / distance-range tolerance (default 0.10, comparable.h) */
+    bool strict;               /* a comparability warning is an error */
 } sr_cmp_opts;
 
 void sr_cmp_opts_default(sr_cmp_opts *o);

@@ -27,6 +27,8 @@ void sr_html_text(sr_html *h, const char *text);
 sr_status sr_html_figure(sr_html *h, sr_plot *p, const char *caption, sr_error *err);
 size_t sr_html_figure_count(const sr_html *h);
 bool sr_html_failed(const sr_html *h);
+/* Append the markup of another buffer (built aside, e.g. a table cell). */
+void sr_html_raw_buffer(sr_html *h, const sr_html *part);
 /* The whole page, written atomically. */
 sr_status sr_html_write(const sr_html *h, const char *path, bool force, sr_error *err);
 
@@ -49,9 +51,13 @@ sr_status sr_vreport_roughness(sr_html *h, const char *title, const double *n, s
 /* One run: overlays on the common abscissa, PSD overlays, velocity
  * histograms, the ratio chart and the metrics tables. */
 sr_status sr_vreport_run(sr_html *h, const sr_cmp *c, const char *run, sr_error *err);
-/* Summary over runs: per run the mean ratios of the Table 4.3 metrics and
- * the ISO/TS 18571 ratings. */
-void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const char *const *runs,
-                        size_t n);
+/* Summary over runs: per run the headline simulation's speed ratio and
+ * distance coverage (comparable.h), its Table 4.3 RMS and Table 4.4 mean
+ * ratios coloured against the acceptance band lo..hi, the torque run's Vxl
+ * initial slope, the ISO/TS 18571 grade and the warnings; each run links to
+ * <href><run>.html. */
+struct sr_comparable;
+void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const struct sr_comparable *comps,
+                        const char *const *runs, size_t n, double lo, double hi, const char *href);
 
 #endif
