@@ -344,6 +344,11 @@ static void plan_index(plan *pl, const char *day_name)
     cJSON *index = pl->index = cJSON_CreateObject();
     cJSON_AddStringToObject(index, "day_name", sr_json_string_or(pl->m, "day", day_name));
     cJSON_AddStringToObject(index, "drive", sr_pipeline_drive_name(pl->o->drive));
+    /* a field vehicle known to differ from the default (the embedded day's
+     * truth): validate shows where each difference is detected */
+    const cJSON *tv = cJSON_GetObjectItemCaseSensitive(pl->m, "truth_vehicle");
+    if (tv)
+        cJSON_AddItemToObject(index, "truth_vehicle", cJSON_Duplicate(tv, true));
     cJSON *jsegs = cJSON_AddArrayToObject(index, "segments");
     for (size_t i = 0; i < pl->nseg; i++) {
         cJSON *e = cJSON_CreateObject();

@@ -9,6 +9,7 @@
 
 #include "snowride/cli.h"
 #include "snowride/comparable.h"
+#include "snowride/detect.h"
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
 #include "snowride/log.h"
@@ -33,6 +34,8 @@ typedef struct report_in {
     sr_comparable comp[MAX_RUNS];     /* same stretch, same speed? (comparable.h) */
     size_t nwarn;                     /* comparability warnings over every run */
     sr_cmp_opts opts;
+    cJSON *truth;                     /* pipeline.json truth_vehicle (owned), NULL none */
+    cJSON *detect;                    /* sr_detect_json of it, NULL none */
     char names[MAX_RUNS][128];
     sr_run *measured[MAX_RUNS];
     size_t nprofiles, npsds;
@@ -49,6 +52,8 @@ static void report_free(report_in *r)
         sr_cmp_free(r->cmps[i]);
         sr_run_free(r->measured[i]);
     }
+    cJSON_Delete(r->truth);
+    cJSON_Delete(r->detect);
     free(r);
 }
 
@@ -222,6 +227,12 @@ static sr_status main_page(report_in *r, sr_html *h, sr_error *err)
         }
         sr_html_raw(h, "</ul>\n");
     }
+    if (r->truth)
+        r->detect = sr_detect_json(r->truth, (const sr_cmp *const *)r->cmps, names, r->nruns);
+    if (r->detect) {
+        sr_html_raw(h, "<h3 id=\"detect\">Known differences of the field vehicle</h3>\n");
+        sr_detect_html(h, r->detect);
+    }
     sr_html_raw(h, "</section>\n<section id=\"qa\"><h2>Ingest QA</h2>\n");
     sr_vreport_qa(h, (const sr_run *const *)r->measured, r->nruns);
     sr_html_raw(h, "</section>\n");
@@ -300,6 +311,8 @@ static sr_status write_metrics(report_in *r, const char *path, size_t main_figs,
     cJSON *fails = cJSON_AddArrayToObject(root, "failures");
     for (size_t i = 0; i < r->nfail; i++)
         cJSON_AddItemToArray(fails, cJSON_CreateString(r->fail[i]));
+    if (r->detect)
+        cJSON_AddItemToObject(root, "detectability", cJSON_Duplicate(r->detect, true));
     sr_status st = sr_json_write_file(path, root, true, err);
     cJSON_Delete(root);
     return st;
@@ -519,6 +532,9 @@ sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out
             }
         }
     }
+    const cJSON *tv = cJSON_GetObjectItemCaseSensitive(root, "truth_vehicle");
+    if (tv)
+        r->truth = cJSON_Duplicate(tv, true);
     if (!member_path(root, "fit", pipeout, r->fit, sizeof r->fit))
         r->fit[0] = '\0';
     const cJSON *rough = cJSON_GetObjectItemCaseSensitive(root, "roughness");

@@ -14,3 +14,6 @@ foreach(p dispatch ingest reconstruct spectral sim validate pipeline testday)
 endforeach()
 snowride_cli_test(pipeline_testday COMMAND $<TARGET_FILE:test_pipeline_testday> TIMEOUT 600)
 snowride_unit_test(pipeline_engine test_pipeline_engine.c LIBS snowride-pipeline)
+# The null test (issue 13): the truth vehicle replaying its own logged torque
+# reproduces every truth pass over the validation window.
+snowride_unit_test(null_truth test_null_truth.c LIBS snowride-fixtures snowride-sim-model)

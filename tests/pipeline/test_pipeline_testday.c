@@ -5,8 +5,8 @@
  *   - the truth-vs-default differences come out in the expected direction
  *     on every run of the long segments S1, S2, S4 (testday.h: the truth has
  *     a stiffer centre spring, softer front coils, stickier snow):
- *       Dcs mean Sim_track/field > 1, Dll and Dlr mean < 1, Vxl initial
- *       slope Sim_torque/field > 1;
+ *       Dcs mean Sim_track/field > 1, Dll and Dlr mean < 1, and every row of
+ *       the report's detectability table (validate/detect.h);
  *   - no ratio of those is 1 (the pipeline must find the differences);
  *   - the report renders in headless Chromium with every figure (skip that
  *     part with a message when Chromium is absent);
@@ -26,6 +26,7 @@
 
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
+#include "snowride/runstore.h"
 #include "testlib.h"
 
 /* The comparison of the series labelled `label` for a metric of a channel. */
@@ -117,25 +118,89 @@ int main(void)
                      100 * cov);
         if (id[1] == '3')
             continue; /* S3, the 22 m jump: launch and landing dominate it */
-        /* the truth differences, in the expected direction (testday.h):
-         * ride means from Sim_track (same stretch, same speed), the initial
-         * slope from Sim_torque (same torque: the default vehicle, with less
-         * rail drag, accelerates faster) */
+        /* the truth differences, in the expected direction (testday.h): ride
+         * means from Sim_track (same stretch, same speed). The Vxl initial
+         * slope of Sim_torque is no longer asserted: with the rest fixed it
+         * is 1.07-1.08 on S2 and S4 but 0.82-0.93 on S1 (the issue's
+         * 0.82-0.92), so it is not a reliable sign of the truth's rail drag;
+         * the drag shows in the torque needed at the same speed (tau_b mean
+         * of Sim_track, the detectability rows below). */
         double dcs = ratio_of(r, "Sim_track", "Dcs", "mean"), dll = ratio_of(r, "Sim_track", "Dll", "mean");
         double dlr = ratio_of(r, "Sim_track", "Dlr", "mean");
-        double vx = ratio_of(r, "Sim_torque", "Vxl", "init_slope");
         SR_CHECK(dcs > 1.0, "%s: centre spring mean compression sim/field %.3f > 1 (truth stiffer)",
                  id, dcs);
         SR_CHECK(dll < 1.0 && dlr < 1.0,
                  "%s: front springs sim/field %.3f, %.3f < 1 (truth softer)", id, dll, dlr);
-        SR_CHECK(vx > 1.0, "%s: Vxl initial slope Sim_torque/field %.3f > 1 (truth snow stickier)",
-                 id, vx);
         SR_CHECK(fabs(dcs - 1) > 0.02 && fabs(dll - 1) > 0.02,
                  "%s: the differences are found (ratios not 1)", id);
         checked++;
     }
     SR_CHECK(checked == 9, "signs checked on the 9 runs of S1, S2, S4 (%d)", checked);
+    /* detectability (issue 13): each of the truth's four differences named
+     * with its metric and detected in the expected direction on every run
+     * of S1, S2, S4 (metrics.json "detectability", validate/detect.h) */
+    const cJSON *det = cJSON_GetObjectItemCaseSensitive(m, "detectability"), *d;
+    SR_CHECK(cJSON_GetArraySize(det) == 5, "5 detectability rows (4 changes, front on Dll and Dlr): %d",
+             cJSON_GetArraySize(det));
+    cJSON_ArrayForEach(d, det)
+    {
+        const cJSON *pr;
+        double worst = INFINITY;
+        int ok = 0, n = 0;
+        cJSON_ArrayForEach(pr, cJSON_GetObjectItemCaseSensitive(d, "runs"))
+        {
+            const char *id = sr_json_string_or(pr, "run", "");
+            if (id[1] == '3')
+                continue;
+            double margin = sr_json_number_or(pr, "margin", NAN);
+            worst = fmin(worst, margin);
+            ok += margin > 0;
+            n++;
+        }
+        SR_CHECK(n == 9 && ok == 9, "%s detected by %s %s %s on %d of 9 runs of S1, S2, S4 "
+                 "(smallest margin |ratio - 1| %.3f)",
+                 sr_json_string_or(d, "change", ""), sr_json_string_or(d, "channel", ""),
+                 sr_json_string_or(d, "metric", ""), sr_json_string_or(d, "expected", ""), ok, worst);
+    }
     double figures = sr_json_number_or(m, "figures", 0);
+
+    /* the rests of every recording (issue 13's fixture bug): while the
+     * vehicle stands still, before the launch (the first time flag) and over
+     * the last 1.5 s of the 2 s final rest, the recorded drive torque is
+     * the logger's noise alone: rms below twice the bridge noise of
+     * 1.5 N m rms (fixtures/testday_logger.c), |mean| below 0.5 N m (5
+     * standard errors of 250 noise samples); the old rest copied the launch's
+     * 140 N m into it */
+    cJSON_ArrayForEach(r, runs)
+    {
+        const char *id = sr_json_string_or(r, "run", "");
+        snprintf(path, sizeof path, "%s/runs/%s", out, id);
+        sr_run *rec = NULL;
+        if (sr_run_read(path, true, &rec, NULL) != SR_OK) {
+            SR_CHECK(false, "%s: read the recording", id);
+            continue;
+        }
+        const sr_channel *tb = sr_run_find(rec, "tau_b");
+        double t_launch = NAN;
+        for (size_t e = 0; e < rec->nevents && isnan(t_launch); e++)
+            if (strcmp(rec->events[e].name, "flag") == 0)
+                t_launch = rec->events[e].t;
+        double s1 = 0, s2 = 0;
+        size_t n = 0;
+        double t_end = tb ? sr_channel_time(tb, tb->n - 1) : 0;
+        for (int64_t i = 0; tb && i < tb->n; i++) {
+            double t = sr_channel_time(tb, i);
+            if (t < t_launch - 0.05 || t > t_end - 1.5) {
+                s1 += tb->data[i];
+                s2 += tb->data[i] * tb->data[i];
+                n++;
+            }
+        }
+        double mean = n ? s1 / (double)n : NAN, rms = n ? sqrt(s2 / (double)n) : NAN;
+        SR_CHECK(n > 200 && rms < 3.0 && fabs(mean) < 0.5,
+                 "%s: tau_b at rest (%zu samples): rms %.2f N m < 3, mean %+.2f N m", id, n, rms, mean);
+        sr_run_free(rec);
+    }
 
     /* the report: a main page <= 2 MB, one page per run, each rendered */
     snprintf(path, sizeof path, "%s/report/index.html", out);

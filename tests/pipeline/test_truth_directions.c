@@ -11,7 +11,14 @@
  * the same torque and less resistance the default accelerates faster. The
  * truth's lower grip (traction.scale 0.8) does not add to that sign: the same
  * torque carries the same force at more slip (0.94 -> 0.98 with the springs
- * alone; fixtures/testday_truth.c), so the slope tests the drag. */
+ * alone; fixtures/testday_truth.c), so the slope tests the drag.
+ * Re-checked with the fixed test day (issue 13: the rest before the launch
+ * carries no torque now): on S2 the ratios are Dcs 1.20, Dll and Dlr 0.86,
+ * Vxl initial slope 1.07 (1.12 with the old rest's early launch). The slope
+ * holds on S2 and S4 for the drag's reason, but reverses on S1 (0.82-0.93,
+ * the pipeline's Sim_torque at 7 m/s over moguls): it stays asserted here,
+ * on S2 only, and the pipeline test detects the drag by the torque needed
+ * at the same speed instead (validate/detect.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
