@@ -230,6 +230,24 @@ int main(void)
     }
     cJSON_Delete(m);
 
+    /* comparability (issue 13): a "simulation" that is a field run of
+     * another segment is refused; --strict turns the day's warnings (Sim_torque
+     * rides 11-31 % faster than the field; on S3 no simulation can keep the
+     * vehicle on the profile over more than 83 % of it) into exit 1, and
+     * neither writes anything */
+    snprintf(cmd, sizeof cmd,
+             "%s/snowride-validate %s/runs/C2P1 %s/runs/C1P1 -o %s/v_other 2>&1; echo rc=$?; "
+             "test -e %s/v_other || echo none; "
+             "%s/snowride-validate --day %s --strict -o %s/v_strict 2>&1 | tail -1; "
+             "test -e %s/v_strict || echo none2",
+             bin, out, out, tmp, tmp, bin, out, tmp, tmp);
+    rc = sr_test_run(cmd, &log);
+    SR_CHECK(log && strstr(log, "another segment") && strstr(log, "rc=1") && strstr(log, "none\n") &&
+                 strstr(log, "(--strict)") && strstr(log, "none2"),
+             "another segment's recording refused, --strict refuses the warnings, nothing written: %.600s",
+             log ? log : "");
+    free(log);
+
     /* again: nothing to do */
     snprintf(cmd, sizeof cmd, "%s/snowride-pipeline %s --progress 2>&1", bin, out);
     rc = sr_test_run(cmd, &log);
