@@ -280,10 +280,18 @@ sr_status sr_sim_outputs_at(sr_sim *s, double t, const double y[SR_SIM_NY], sr_s
     point_acc(&k, &d->body[SR_BODY_FRAME].at, qdd, a);
     o->Azl = a[0] * sn + a[1] * c;
     o->Axl = a[0] * c - a[1] * sn;
-    point_acc(&k, &d->seat_pt, qdd, a);
-    o->Azs = a[0] * sn + a[1] * c;
     point_acc(&k, &d->body[SR_BODY_DRIVER].at, qdd, a);
     o->Azb = a[0] * sn + a[1] * c;
+    /* Azs is the seed's seat-pad accelerometer (§2.3: a pad on the seat
+     * surface under the driver's buttock): squeezed between buttock and
+     * seat it moves with the buttock; with the driver off the seat it lies
+     * on the (massless) foam, back at the frame's seat point. */
+    if (fo.F_seat > 0) {
+        o->Azs = o->Azb;
+    } else {
+        point_acc(&k, &d->seat_pt, qdd, a);
+        o->Azs = a[0] * sn + a[1] * c;
+    }
     o->phi_pc = k.qd[SR_Q_PHI_C];
     o->Dcs = fo.Dcs;
     o->Dll = o->Dlr = fo.Dl;

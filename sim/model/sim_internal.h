@@ -34,7 +34,7 @@ typedef struct sr_vparams {
     /* environment */
     double gravity, air_density;
     /* layout (Tables 4.2, 4.5, 5.1) */
-    double total_mass, a, sprung_inertia, frame_cm_z;
+    double total_mass, a, sprung_inertia, frame_cm_z, layout_driver_mass;
     /* driver (§3.2.1, §3.2.4) */
     double driver_mass, seat_fraction, driver_cm_x, driver_cm_z, driver_inertia, limb_c;
     double seat_x, seat_z;

@@ -76,7 +76,14 @@ sr_status sr_vehicle_derive(sr_vehicle *v, sr_error *err)
      * frame) the rest through a linear spring sized so that the split holds
      * at the nominal seat curve. */
     double m_drv = p->driver_mass;
-    double m_f = p->total_mass - m_drv - p->ski_mass - p->leg_mass - p->rail_mass;
+    /* The layout figures (total mass, CM position a, sprung inertia) are
+     * those of the seed's vehicle with its 83.9 kg test driver (Tables 4.2,
+     * 4.5, 5.1): the frame is solved from them with that driver
+     * (layout.driver_mass), then the actual driver.mass rides on the seat, so
+     * a heavier or lighter rider changes the total mass, its CM and the
+     * sprung inertia (issue 17: one parameter for a rider-mass study). */
+    double m_ref = p->layout_driver_mass;
+    double m_f = p->total_mass - m_ref - p->ski_mass - p->leg_mass - p->rail_mass;
     {
         double Ws = p->seat_fraction * m_drv * p->gravity, lo = 0.0, hi = 1.0;
         if (p->seat_fraction < 1.0) {
@@ -96,21 +103,21 @@ sr_status sr_vehicle_derive(sr_vehicle *v, sr_error *err)
     }
     if (m_f <= 0)
         return sr_error_set(err, SR_E_RANGE, NULL, -1, -1,
-                            "frame mass %g kg <= 0: layout.total_mass is smaller than the driver "
-                            "plus skis, legs and rail", m_f);
+                            "frame mass %g kg <= 0: layout.total_mass is smaller than "
+                            "layout.driver_mass plus skis, legs and rail", m_f);
     /* Frame CM from the whole-system CM position a (Table 5.1). */
-    double sum = -p->a * p->total_mass - m_drv * p->driver_cm_x - p->ski_mass * p->ski_cm_x -
+    double sum = -p->a * p->total_mass - m_ref * p->driver_cm_x - p->ski_mass * p->ski_cm_x -
                  p->leg_mass * p->leg_cm_x - p->rail_mass * p->rail_cm_x;
     double rf[2] = {sum / m_f, p->frame_cm_z};
     d->frame_ref[0] = rf[0];
     d->frame_ref[1] = rf[1];
     /* Frame inertia from the sprung (frame + driver) inertia of Table 4.5. */
-    double ms = m_f + m_drv;
-    double xs = (m_f * rf[0] + m_drv * p->driver_cm_x) / ms;
-    double zs = (m_f * rf[1] + m_drv * p->driver_cm_z) / ms;
+    double ms = m_f + m_ref;
+    double xs = (m_f * rf[0] + m_ref * p->driver_cm_x) / ms;
+    double zs = (m_f * rf[1] + m_ref * p->driver_cm_z) / ms;
     double I_f = p->sprung_inertia - p->driver_inertia -
                  m_f * ((rf[0] - xs) * (rf[0] - xs) + (rf[1] - zs) * (rf[1] - zs)) -
-                 m_drv * ((p->driver_cm_x - xs) * (p->driver_cm_x - xs) +
+                 m_ref * ((p->driver_cm_x - xs) * (p->driver_cm_x - xs) +
                           (p->driver_cm_z - zs) * (p->driver_cm_z - zs));
     if (I_f <= 0)
         return sr_error_set(err, SR_E_RANGE, NULL, -1, -1,
@@ -249,13 +256,21 @@ void sr_vehicle_summarise(const sr_vehicle *v, sr_vehicle_summary *s)
     const sr_vparams *p = &v->p;
     const sr_derived *d = &v->d;
     memset(s, 0, sizeof *s);
-    s->mass_total = p->total_mass;
-    s->weight_total = p->total_mass * p->gravity;
-    s->a_system = p->a;
     double mf = d->body[SR_BODY_FRAME].m, md = d->body[SR_BODY_DRIVER].m;
+    double mu = p->ski_mass + p->leg_mass + p->rail_mass;
+    s->mass_total = mf + md + mu;
+    s->weight_total = s->mass_total * p->gravity;
+    /* with the actual driver (equal to layout.a for the layout driver) */
+    s->a_system = -(mf * d->frame_ref[0] + md * p->driver_cm_x + p->ski_mass * p->ski_cm_x +
+                    p->leg_mass * p->leg_cm_x + p->rail_mass * p->rail_cm_x) / s->mass_total;
     s->mass_sprung = mf + md;
     s->a_sprung = -(mf * d->frame_ref[0] + md * p->driver_cm_x) / s->mass_sprung;
-    s->inertia_sprung = p->sprung_inertia;
+    {
+        double xs = -s->a_sprung, zs = (mf * d->frame_ref[1] + md * p->driver_cm_z) / s->mass_sprung;
+        s->inertia_sprung = d->body[SR_BODY_FRAME].I + p->driver_inertia +
+                            mf * (pow(d->frame_ref[0] - xs, 2) + pow(d->frame_ref[1] - zs, 2)) +
+                            md * (pow(p->driver_cm_x - xs, 2) + pow(p->driver_cm_z - zs, 2));
+    }
     s->belt_length = d->belt_length_design;
     s->inertia_drive = d->I_drive;
     s->contact_points_ski = d->nski;

@@ -33,6 +33,8 @@ static const sr_preg reg[] = {
     S("env.air_density", air_density, "kg/m^3", 0, 10, "air density"),
     S("layout.total_mass", total_mass, "kg", 1, 1e4, "driver + vehicle mass"),
     S("layout.a", a, "m", 0.1, 3, "ski pivot to whole-system CM, horizontal (Table 5.1 a)"),
+    S("layout.driver_mass", layout_driver_mass, "kg", 0, 1e3,
+      "driver mass behind layout.total_mass, a and sprung_inertia (the seed's test driver)"),
     S("layout.sprung_inertia", sprung_inertia, "kg m^2", 1e-3, 1e4,
       "pitch inertia of frame + driver about their CM (Table 4.5 I)"),
     S("frame.cm_z", frame_cm_z, "m", -2, 2, "frame CM height (reference coordinates)"),

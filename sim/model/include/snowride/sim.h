@@ -316,7 +316,8 @@ typedef struct sr_sim_outputs {
     /* canonical channels (channels.h) */
     double Azl, Axl;          /* m/s^2, frame CM acceleration along frame Z / X (no gravity) */
     double phi_pc;            /* rad/s, frame pitch rate */
-    double Azs;               /* m/s^2, seat surface (frame point) acceleration along frame Z */
+    double Azs;               /* m/s^2, seat pad (§2.3) along frame Z: the buttock while the driver
+                                 sits, the frame seat point (seat.x, seat.z) while he is off it */
     double Azb;               /* m/s^2, driver buttock acceleration along frame Z */
     double Dcs, Dll, Dlr, Dp; /* m, centre / front left / front right spring compression,
                                  rear pivot arm head displacement */
