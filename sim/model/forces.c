@@ -47,6 +47,24 @@ double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzd
     return z;
 }
 
+/* ---- drive line (issue 17 item 4) ----
+ * The engine cannot turn the axle faster than its speed limit through the
+ * CVT's high ratio and the chaincase: a positive (drive) torque falls
+ * linearly to zero over the last governor_band of that axle speed and is
+ * zero beyond it (the rev limiter cuts the ignition). Braking is untouched.
+ * Without it the axle spun to 1411 rad/s with the track in the air. */
+static double drive_line_limit(const sr_vparams *p, double tau, double phibd)
+{
+    if (tau <= 0.0)
+        return tau;
+    double wmax = sr_axle_speed_max(p), w0 = (1.0 - p->governor_band) * wmax;
+    if (phibd <= w0)
+        return tau;
+    if (phibd >= wmax)
+        return 0.0;
+    return tau * (wmax - phibd) / (wmax - w0);
+}
+
 /* ---- driver input (§3.2.4, §4.3.4, §5.2) ---- */
 double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k)
 {
@@ -91,6 +109,7 @@ double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k)
         if (tau > d->tau_max)
             tau = d->tau_max;
     }
+    tau = drive_line_limit(&s->v.p, tau, k->qd[SR_Q_PHI_B]);
     /* The brake (§2.4.2: the driver "braked so as to stop as soon as
      * possible", throttle released) is a friction torque on the drive axle:
      * it opposes the axle's rotation relative to the frame and can hold it at
@@ -167,6 +186,32 @@ static double rear_unit_potential(const sr_vparams *p, double x)
 }
 
 /* Rubber stops on Dp at 0 and at its travel (Table 4.1: 48.8 mm). */
+/* Rubber stoppers on the rail (§2.2) with a domed face: the stiffness
+ * grows linearly from zero at touch to stop.k over stop.onset of
+ * penetration, then stays (force k p^2 / 2d, then k (p - d/2)). The modes
+ * linearised about a state that just touches a stop then change
+ * continuously (issue 17: a linear stop made the pitch mode jump by 37 %
+ * for a 6 mm CM shift). */
+static double pivot_stop_elastic(const sr_vparams *p, double pen)
+{
+    double k = p->pivot_stop_k, d = p->pivot_stop_onset;
+    if (pen <= 0)
+        return 0.0;
+    if (pen < d)
+        return 0.5 * k * pen * pen / d;
+    return k * (pen - 0.5 * d);
+}
+
+static double pivot_stop_energy(const sr_vparams *p, double pen)
+{
+    double k = p->pivot_stop_k, d = p->pivot_stop_onset;
+    if (pen <= 0)
+        return 0.0;
+    if (pen < d)
+        return k * pen * pen * pen / (6.0 * d);
+    return k * d * d / 6.0 + k * (0.5 * (pen * pen - d * d) - 0.5 * d * (pen - d));
+}
+
 static double pivot_stop_force(const sr_vparams *p, double Dp, double Dpd, bool damping)
 {
     double pen = 0.0;
@@ -176,7 +221,7 @@ static double pivot_stop_force(const sr_vparams *p, double Dp, double Dpd, bool 
         pen = Dp - p->pivot_travel;
     if (pen == 0.0)
         return 0.0;
-    double F = p->pivot_stop_k * pen;
+    double F = copysign(pivot_stop_elastic(p, fabs(pen)), pen);
     if (damping)
         F += sr_adams_step(fabs(pen), 0.0, 0.0, 1e-3, p->pivot_stop_c, NULL) * Dpd;
     /* a stop pushes only out of itself */
@@ -458,7 +503,7 @@ double sr_potential(const sr_sim *s, const sr_kstate *k)
     V += sr_shock_potential(&p->centre, mc * rg.df);
     V += rear_unit_potential(p, rg.dr);
     double pen = rg.Dp < 0 ? rg.Dp : (rg.Dp > p->pivot_travel ? rg.Dp - p->pivot_travel : 0.0);
-    V += 0.5 * p->pivot_stop_k * pen * pen;
+    V += pivot_stop_energy(p, fabs(pen));
     if (k->q[SR_Q_DS] > 0)
         V += p->seat_spring_scale * sr_curve_integral(&p->seat_spring, k->q[SR_Q_DS]);
     V += 0.5 * d->limb_k * k->q[SR_Q_DS] * k->q[SR_Q_DS];

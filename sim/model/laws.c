@@ -126,15 +126,56 @@ static double gas_energy(const sr_shock_p *sp, double x)
 /* One unit: x stroke (m, + compression), xd stroke speed. Static part:
  * preload + gas(0) + scale (rate x + gas(x) - gas(0)) on 0 <= x, plus the
  * bump stop beyond travel; below zero the top-out stop (preload and gas at
- * zero stroke held, falling with topout_k). Preloads do not scale (§5.2). */
+ * zero stroke held, falling with topout_k). Preloads do not scale (§5.2).
+ * The bump stop (sr_bump_force) is the rubber's last bump_length of the
+ * stroke, solid at travel. */
+/* A rubber bump stop compresses towards its solid height: the force of a
+ * stop of free length L grows as k pen / (1 - pen/L) (tangent k at contact,
+ * unbounded at pen = L), so the unit cannot pass its full stroke (issue 17:
+ * the centre unit travelled 128 mm on its 90 mm with a linear stop). Past
+ * 97 % of L it continues along its tangent there (1100 k) so that a trial
+ * step of the integrator beyond solid stays finite. */
+#define SR_BUMP_U 0.97
+double sr_bump_force(double k, double L, double pen)
+{
+    if (pen <= 0)
+        return 0.0;
+    if (L <= 0)
+        return k * pen;
+    double u = pen / L;
+    if (u < SR_BUMP_U)
+        return k * pen / (1.0 - u);
+    double kt = k / ((1.0 - SR_BUMP_U) * (1.0 - SR_BUMP_U));
+    return k * SR_BUMP_U * L / (1.0 - SR_BUMP_U) + kt * (pen - SR_BUMP_U * L);
+}
+
+double sr_bump_potential(double k, double L, double pen)
+{
+    if (pen <= 0)
+        return 0.0;
+    if (L <= 0)
+        return 0.5 * k * pen * pen;
+    double u = pen / L;
+    /* integral of k p / (1 - p/L) dp = k L^2 (-ln(1 - u) - u) */
+    if (u < SR_BUMP_U)
+        return k * L * L * (-log1p(-u) - u);
+    double V9 = k * L * L * (-log1p(-SR_BUMP_U) - SR_BUMP_U), dp = pen - SR_BUMP_U * L;
+    double kt = k / ((1.0 - SR_BUMP_U) * (1.0 - SR_BUMP_U));
+    return V9 + k * SR_BUMP_U * L / (1.0 - SR_BUMP_U) * dp + 0.5 * kt * dp * dp;
+}
+
+double sr_axle_speed_max(const sr_vparams *p)
+{
+    return p->engine_max_speed / (p->cvt_high_ratio * p->chaincase_ratio);
+}
+
 double sr_shock_force(const sr_shock_p *sp, double x, double xd, bool damping)
 {
     double g0 = sp->gas_pressure * sp->gas_area;
     double F;
     if (x >= 0) {
         F = sp->preload + g0 + sp->scale * (sp->rate * x + gas_force(sp, x) - g0);
-        if (x > sp->travel)
-            F += sp->bump_k * (x - sp->travel);
+        F += sr_bump_force(sp->bump_k, sp->bump_length, x - (sp->travel - sp->bump_length));
     } else {
         F = sp->preload + g0 + sp->topout_k * x;
     }
@@ -149,7 +190,6 @@ double sr_shock_potential(const sr_shock_p *sp, double x)
     if (x < 0)
         return (sp->preload + g0) * x + 0.5 * sp->topout_k * x * x;
     double V = (sp->preload + g0) * x + sp->scale * (0.5 * sp->rate * x * x + gas_energy(sp, x) - g0 * x);
-    if (x > sp->travel)
-        V += 0.5 * sp->bump_k * (x - sp->travel) * (x - sp->travel);
+    V += sr_bump_potential(sp->bump_k, sp->bump_length, x - (sp->travel - sp->bump_length));
     return V;
 }

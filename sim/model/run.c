@@ -26,6 +26,41 @@ static sr_status diverged(const double *y, double t, const char *why, sr_error *
                         t, why, st);
 }
 
+/* A run over a distance that cannot finish stops at once with the state
+ * (issue 17): the sled flipped (frame pitch beyond 90 degrees: it lies on
+ * its side or back and cannot ride on), or stalled (forward speed along the
+ * frame below SR_STALL_V for SR_STALL_T of simulated time: stuck against a
+ * wall, or sliding back down a slope). *slow is the time the speed was last
+ * above SR_STALL_V. */
+#define SR_STALL_V 0.2   /* m/s */
+#define SR_STALL_T 1.0   /* s */
+static sr_status ride_check(const sr_sim_config *cfg, double X0, double t, const double *y, double *slow,
+                            sr_error *err)
+{
+    char st[900];
+    double phi = y[SR_Q_PHI_C];
+    if (fabs(phi) > 0.5 * M_PI) {
+        state_text(y, st, sizeof st);
+        return sr_error_set(err, SR_E_NUMERIC, NULL, -1, -1,
+                            "sled flipped at t = %.3f s (frame pitch %.0f deg %s), X = %.2f m; state: %s", t,
+                            phi * 180.0 / M_PI, phi > 0 ? "nose-down" : "nose-up", y[SR_Q_X], st);
+    }
+    if (cfg->distance <= 0)
+        return SR_OK;
+    double vx = y[SR_SIM_V(SR_Q_X)] * cos(phi) - y[SR_SIM_V(SR_Q_Z)] * sin(phi);
+    if (vx > SR_STALL_V) {
+        *slow = t;
+        return SR_OK;
+    }
+    if (t - *slow < SR_STALL_T)
+        return SR_OK;
+    state_text(y, st, sizeof st);
+    return sr_error_set(err, SR_E_NUMERIC, NULL, -1, -1,
+                        "run stalled at t = %.3f s: forward speed %.2f m/s, below %.1f m/s for %.1f s, X = %.2f m "
+                        "(%.2f m of %.2f m); state: %s",
+                        t, vx, SR_STALL_V, SR_STALL_T, y[SR_Q_X], y[SR_Q_X] - X0, cfg->distance, st);
+}
+
 sr_status sr_sim_advance(sr_sim *s, double *t, double t1, double y[SR_SIM_NY], sr_error *err)
 {
     double hmax = s->cfg.hmax > 0 ? s->cfg.hmax : 1.0 / s->cfg.rate;
@@ -179,6 +214,7 @@ sr_status sr_sim_run(sr_sim *s, const double *y0, sr_run *out, sr_sim_stats *sta
     memcpy(yp, y, sizeof yp);
     memcpy(fp, f, sizeof fp);
     bool done = false;
+    double t_fast = 0.0;
     while (!st && !done) {
         /* every sample time inside (tp, t], the first one at t = 0 */
         while (!st && !done) {
@@ -257,6 +293,8 @@ sr_status sr_sim_run(sr_sim *s, const double *y0, sr_run *out, sr_sim_stats *sta
                 st = diverged(y, t, "non-finite state", err);
         if (!st && sr_sim_rhs(s, t, y, f))
             st = diverged(y, t, "non-finite forces or singular mass matrix", err);
+        if (!st)
+            st = ride_check(cfg, X0, t, y, &t_fast, err);
     }
     s->pen_max_run = fmax(s->pen_max_run, pen_run);
     if (!st) {

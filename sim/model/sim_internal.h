@@ -28,6 +28,8 @@ typedef struct sr_shock_p {
     double damper_scale;      /* D factor */
     double travel;            /* m of stroke to the bump stop */
     double bump_k, topout_k;  /* N/m */
+    double bump_length;       /* m, rubber bump stop length: engages at travel - bump_length,
+                                 solid at travel (the unit's full stroke) */
 } sr_shock_p;
 
 typedef struct sr_vparams {
@@ -53,7 +55,7 @@ typedef struct sr_vparams {
     double rear_rate, rear_preload, rear_scale;
     sr_curve rear_damper;
     double rear_damper_scale, rear_travel, rear_bump_k, rear_topout_k;
-    double pivot_ratio, pivot_offset, pivot_travel, pivot_stop_k, pivot_stop_c;
+    double pivot_ratio, pivot_offset, pivot_travel, pivot_stop_k, pivot_stop_c, pivot_stop_onset;
     /* seat */
     sr_curve seat_spring;
     double seat_spring_scale, seat_c, seat_damper_scale, seat_ramp;
@@ -67,6 +69,9 @@ typedef struct sr_vparams {
     /* traction and drag */
     double slip_min, slip_max, slip_v_eps;
     double traction_scale;    /* multiplies eq. 3.16 (snow condition), 1 = the seed's law */
+    /* drive line: engine speed limit through the CVT's high ratio and the
+     * chaincase (issue 17 item 4) */
+    double engine_max_speed, cvt_high_ratio, chaincase_ratio, governor_band;
     double rail_mu, rail_c, rail_exp, rail_split, ski_mu, fric_v_eps;
     double aero_cda, aero_x, aero_z;
     /* snow contact (§3.3) */
@@ -241,6 +246,13 @@ double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k);
 /* shock force (one unit) at stroke x and stroke speed xd; V: potential */
 double sr_shock_force(const sr_shock_p *sp, double x, double xd, bool damping);
 double sr_shock_potential(const sr_shock_p *sp, double x);
+/* Progressive rubber bump stop on penetration pen >= 0 of a stop of free
+ * length L (N, and its potential, J): k pen / (1 - pen/L), solid at L. */
+double sr_bump_force(double k, double L, double pen);
+double sr_bump_potential(double k, double L, double pen);
+/* Highest drive-axle speed the engine can turn (rad/s, relative to the
+ * frame): engine.max_speed / (cvt.high_ratio * chaincase.ratio). */
+double sr_axle_speed_max(const sr_vparams *p);
 
 /* rail suspension deflections: front/rear arm point rise and Dp, with
  * their partials in D_r and phi_r. */

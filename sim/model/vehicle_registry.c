@@ -26,7 +26,8 @@
     S(pre ".damper.scale", f.damper_scale, "", 0, INF, what " damper curve scaling (Table 5.1)"), \
     S(pre ".travel", f.travel, "m", 1e-3, 1, what " stroke to the bump stop"),                  \
     S(pre ".bump.k", f.bump_k, "N/m", 0, INF, what " bump stop stiffness"),                     \
-    S(pre ".topout.k", f.topout_k, "N/m", 0, INF, what " top-out (rebound) stop stiffness")
+    S(pre ".topout.k", f.topout_k, "N/m", 0, INF, what " top-out (rebound) stop stiffness"), \
+    S(pre ".bump.length", f.bump_length, "m", 0, 0.1, what " rubber bump stop length (solid at travel)")
 
 static const sr_preg reg[] = {
     S("env.gravity", gravity, "m/s^2", 0, 100, "gravitational acceleration"),
@@ -100,6 +101,8 @@ static const sr_preg reg[] = {
     S("pivot_arm.travel", pivot_travel, "m", 1e-3, 1, "Dp range between the stops (Table 4.1)"),
     S("pivot_arm.stop.k", pivot_stop_k, "N/m", 0, INF, "pivot arm rubber stop stiffness"),
     S("pivot_arm.stop.c", pivot_stop_c, "N s/m", 0, INF, "pivot arm stop damping"),
+    S("pivot_arm.stop.onset", pivot_stop_onset, "m", 0, 0.05,
+      "pivot arm stop: penetration over which its stiffness grows from 0 to stop.k"),
     S("track.length", track_length, "m", 0.1, 20, "belt length L (eq. 3.4)"),
     S("track.thickness", track_thickness, "m", 0, 0.2, "belt thickness th (eq. 3.4)"),
     S("track.lug_height", track_lug, "m", 0, 0.2, "lug height below the belt"),
@@ -127,6 +130,11 @@ static const sr_preg reg[] = {
     S("traction.v_eps", slip_v_eps, "m/s", 1e-6, 10, "speed regularising eq. 3.15 near rest"),
     S("traction.scale", traction_scale, "", 0, 10,
       "multiplies the longitudinal force of eq. 3.16 (snow condition; 1 = the seed's law)"),
+    S("drive.engine.max_speed", engine_max_speed, "rad/s", 1, 1e4, "engine speed limit (rev limiter)"),
+    S("drive.cvt.high_ratio", cvt_high_ratio, "", 0.1, 10, "CVT ratio in high (engine / driven clutch speed)"),
+    S("drive.chaincase.ratio", chaincase_ratio, "", 0.1, 10, "chaincase reduction (driven clutch / drive axle)"),
+    S("drive.governor_band", governor_band, "", 1e-3, 1,
+      "fraction of the axle speed limit over which the drive torque falls to zero"),
     S("drag.rail.mu", rail_mu, "", 0, 2, "rail Coulomb friction (eq. 3.3)"),
     S("drag.rail.c", rail_c, "", 0, 10, "rail velocity friction coefficient c (eq. 3.3)"),
     S("drag.rail.exponent", rail_exp, "", 0, 5, "rail friction velocity exponent D_exp (eq. 3.3)"),

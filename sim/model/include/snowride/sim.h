@@ -163,6 +163,27 @@ typedef struct sr_static_result {
 
 sr_status sr_vehicle_static(const sr_vehicle *v, sr_static_result *out, sr_error *err);
 
+/* Clearance to every stop of the vehicle in pose q (issue 17 item 2): the
+ * front, centre and rear units' bump stops (where their rubber starts) and
+ * top-outs, the rear pivot arm's rear and front stops, the ski pitch
+ * limiters, and the start of the seat's bottoming zone. clearance > 0: clear
+ * by that much (m or rad); < 0: engaged. Writes up to cap entries and
+ * returns how many there are (SR_CLEARANCE_MAX at most). */
+#define SR_CLEARANCE_MAX 16
+typedef struct sr_clearance {
+    const char *stop;         /* "pivot arm rear stop", ... (static text) */
+    const char *unit;         /* "m" or "rad" */
+    double value;             /* the coordinate the stop acts on (stroke, Dp, ski pitch, D_s) */
+    double clearance;         /* distance to the stop, same unit; < 0 engaged */
+} sr_clearance;
+size_t sr_vehicle_clearances(const sr_vehicle *v, const double q[SR_SIM_NQ], sr_clearance *out, size_t cap);
+/* Number of stops engaged in pose q; their names, comma-separated, in names
+ * (truncated to len; names may be NULL). */
+size_t sr_vehicle_stops_engaged(const sr_vehicle *v, const double q[SR_SIM_NQ], char *names, size_t len);
+/* Seat compression where the seat curve's last (bottoming) segment starts,
+ * m (Fig. 3.2: beyond the 1250-1875 N zone). */
+double sr_vehicle_seat_bottoming(const sr_vehicle *v);
+
 /* The seed's Tables 4.1 and 4.2 (model and measured columns), SI units. */
 typedef struct sr_seed_static {
     double load_model[4], load_measured[4];  /* N: FR, FL, centre, rear pivot */
