@@ -57,7 +57,7 @@ static const sr_program prog = {
     "  --speed V                  initial and target speed, m/s (default 15)\n"
     "  --distance D               distance run, m (default 33)\n"
     "  --rate R                   output rate of a run, Hz (default 500)\n"
-    "  --kp K                     P controller gain, N m/(m/s) (default 300; limits\n"
+    "  --kp K                     P controller gain, N m/(m/s) (default 500, as run's; limits\n"
     "                             -400..800 N m, as snowride-sim run)\n"
     "running:\n"
     "  -j, --jobs N               parallel runs (default: online CPUs)\n"

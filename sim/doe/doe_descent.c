@@ -9,6 +9,7 @@
  * 5.3.2: "the central point is taken as the sixth increment point of the
  * first sequence"). */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "snowride/doe.h"
@@ -126,6 +127,33 @@ static sr_status sequence_model(const sr_doe_factors *sf, sr_doe_eval_fn fn, voi
 sr_status sr_doe_descent_run(const sr_doe_factors *fs, sr_doe_eval_fn fn, void *ctx, int threads,
                              int sequences, int max_steps, sr_doe_descent *r, sr_error *err)
 {
+    return sr_doe_descent_run_feasible(fs, fn, ctx, NULL, NULL, threads, sequences, max_steps, r, err);
+}
+
+/* The first of the nb path points from m0 that may not be evaluated: a
+ * scale or a length would change sign, or the constraint refuses it
+ * (q->halt says why). nb when all may. */
+static int path_valid(const double *pn, int nb, int m0, size_t k, const double *centre,
+                      sr_doe_feasible_fn feasible, void *fctx, sr_doe_descent_seq *q)
+{
+    for (int m = 0; m < nb; m++) {
+        const double *x = pn + (size_t)m * k;
+        for (size_t j = 0; j < k; j++)
+            if (centre[j] > 0 && x[j] <= 0)
+                return m;
+        char why[160];
+        if (feasible && !feasible(fctx, x, why, sizeof why)) {
+            snprintf(q->halt, sizeof q->halt, "infeasible at step %d: %s", m0 + m, why);
+            return m;
+        }
+    }
+    return nb;
+}
+
+sr_status sr_doe_descent_run_feasible(const sr_doe_factors *fs, sr_doe_eval_fn fn, void *ctx,
+                                      sr_doe_feasible_fn feasible, void *fctx, int threads,
+                                      int sequences, int max_steps, sr_doe_descent *r, sr_error *err)
+{
     memset(r, 0, sizeof *r);
     if (sequences < 1 || sequences > SR_DOE_MAX_SEQUENCES || max_steps < 1)
         return sr_error_set(err, SR_E_INVALID, NULL, -1, -1,
@@ -162,15 +190,13 @@ sr_status sr_doe_descent_run(const sr_doe_factors *fs, sr_doe_eval_fn fn, void *
         q->best_step = 0;
         bool stop = false;
         for (int m0 = 0; !s && !stop && m0 <= max_steps; m0 += threads) {
-            int nb = m0 + threads - 1 > max_steps ? max_steps - m0 + 1 : threads, valid = nb;
+            int nb = m0 + threads - 1 > max_steps ? max_steps - m0 + 1 : threads;
             for (int m = 0; m < nb; m++)
-                for (size_t j = 0; j < k; j++) {
-                    double v = centre[j] + (double)(m0 + m) * q->dnat[j];
-                    /* a scale or a length keeps its sign: the path ends there */
-                    if (centre[j] > 0 && v <= 0 && m < valid)
-                        valid = m;
-                    pn[(size_t)m * k + j] = v;
-                }
+                for (size_t j = 0; j < k; j++)
+                    pn[(size_t)m * k + j] = centre[j] + (double)(m0 + m) * q->dnat[j];
+            /* a scale or a length keeps its sign, and an infeasible point
+             * is not a design: the path ends there */
+            int valid = path_valid(pn, nb, m0, k, centre, feasible, fctx, q);
             if (valid == 0)
                 break;
             if ((s = eval_points(&sf, pn, (size_t)valid, fn, ctx, threads, py, err)))

@@ -77,8 +77,8 @@ sr_status sr_doe_study_descent(const sr_doe_study_opts *o, sr_error *err)
     sr_doe_simctx ctx = {.base = v, .fs = &fs, .response = o->response, .protocol = &o->protocol,
                          .trail = &trail};
     if (!s)
-        s = sr_doe_descent_run(&fs, sr_doe_sim_eval, &ctx, o->threads, o->sequences,
-                               o->max_steps, &r, err);
+        s = sr_doe_descent_run_feasible(&fs, sr_doe_sim_eval, &ctx, sr_doe_sim_feasible, &ctx, o->threads,
+                                        o->sequences, o->max_steps, &r, err);
     for (int q = 0; !s && q < r.nseq; q++) {
         printf("sequence %d: key %s, best response %.6g at step %d:", q + 1,
                fs.f[r.seq[q].key].name, r.seq[q].best, r.seq[q].best_step);
@@ -86,6 +86,8 @@ sr_status sr_doe_study_descent(const sr_doe_study_opts *o, sr_error *err)
             printf(" %s=%.5g", fs.f[j].name,
                    r.seq[q].centre[j] + r.seq[q].best_step * r.seq[q].dnat[j]);
         printf("\n");
+        if (r.seq[q].halt[0])
+            printf("  path ended: %s\n", r.seq[q].halt);
     }
     char path[PATH_MAX];
     if (!s)

@@ -111,3 +111,73 @@ sr_status sr_doe_sim_eval(void *vctx, size_t index, const double *natural, doubl
     sr_vehicle_free(v);
     return s;
 }
+
+/* The point's vehicle at rest on flat snow: its equilibrium pose q. */
+static sr_status point_at_rest(const sr_doe_simctx *c, const double *natural, sr_vehicle **vout,
+                               double q[SR_SIM_NQ], sr_error *err)
+{
+    sr_vehicle *v = sr_vehicle_copy(c->base);
+    if (!v)
+        return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "vehicle copy");
+    sr_status s = SR_OK;
+    for (size_t j = 0; j < c->fs->k && !s; j++)
+        s = sr_vehicle_set(v, c->fs->f[j].path, natural[j], err);
+    sr_sim_config cfg;
+    sr_sim_config_init(&cfg);
+    sr_sim *sim = NULL;
+    double y[SR_SIM_NY];
+    if (!s)
+        s = sr_sim_new(v, &cfg, &sim, err);
+    if (!s)
+        s = sr_sim_equilibrium(sim, 0.0, 0.0, y, err);
+    sr_sim_free(sim);
+    if (s) {
+        sr_vehicle_free(v);
+        return s;
+    }
+    memcpy(q, y, SR_SIM_NQ * sizeof(double));
+    *vout = v;
+    return SR_OK;
+}
+
+size_t sr_doe_sim_stops(const sr_doe_simctx *c, const double *natural, char *names, size_t len)
+{
+    sr_vehicle *v = NULL;
+    double q[SR_SIM_NQ];
+    sr_error e;
+    if (point_at_rest(c, natural, &v, q, &e)) {
+        if (names && len)
+            snprintf(names, len, "no equilibrium: %s", e.what);
+        return (size_t)-1;
+    }
+    size_t n = sr_vehicle_stops_engaged(v, q, names, len);
+    sr_vehicle_free(v);
+    return n;
+}
+
+bool sr_doe_sim_feasible(void *ctx, const double *natural, char *why, size_t len)
+{
+    const sr_doe_simctx *c = ctx;
+    for (size_t j = 0; j < c->fs->k; j++) {
+        const char *p = c->fs->f[j].path;
+        size_t lp = strlen(p);
+        bool scale = lp > 6 && !strcmp(p + lp - 6, ".scale");
+        if (scale && (natural[j] < SR_DOE_SCALE_MIN || natural[j] > SR_DOE_SCALE_MAX)) {
+            snprintf(why, len, "%s = %.4g outside its physical limits %.2g..%.2g", c->fs->f[j].name,
+                     natural[j], SR_DOE_SCALE_MIN, SR_DOE_SCALE_MAX);
+            return false;
+        }
+    }
+    char names[160];
+    size_t n = sr_doe_sim_stops(c, natural, names, sizeof names);
+    if (n == (size_t)-1) {
+        snprintf(why, len, "%s", names);
+        return false;
+    }
+    if (n > 0) {
+        /* the seat bottoming zone is one of the stops (clearance.c) */
+        snprintf(why, len, "engaged at rest: %s", names);
+        return false;
+    }
+    return true;
+}

@@ -36,7 +36,7 @@ void sr_doe_protocol_default(sr_doe_protocol *p)
     /* Proportional speed controller: the seed gives no gain or limits; these
      * are `snowride-sim run --speed`'s defaults, so a job line and an
      * in-process run are the same run. */
-    p->kp = 300.0;
+    p->kp = 500.0;
     p->tau_min = -400.0;
     p->tau_max = 800.0;
     p->trail_length = 0.0;  /* auto: the distance + TRAIL_MARGIN (60 m for 33 m) */
@@ -285,6 +285,40 @@ static sr_status resolve_contour(const char *spec, const sr_doe_factors *fs, siz
     return SR_OK;
 }
 
+/* Which design points engage a stop at rest on flat snow (issue 17 item 2:
+ * a range that crosses a stop switches the vehicle's behaviour, and the
+ * response then says more about the stop than about the factor). An HTML
+ * paragraph for the report, and a warning. */
+static void stop_notes(const sr_vehicle *v, const sr_doe_factors *fs, const sr_doe_design *d,
+                       const sr_doe_protocol *p, const sr_profile *trail, sr_doe_response resp, char *out,
+                       size_t len)
+{
+    sr_doe_simctx c = {.base = v, .fs = fs, .response = resp, .protocol = p, .trail = trail};
+    size_t hits = 0, used = 0;
+    char list[1536] = "";
+    for (size_t i = 0; i < d->n; i++) {
+        double nat[SR_DOE_MAX_FACTORS];
+        for (size_t j = 0; j < fs->k; j++)
+            nat[j] = sr_doe_natural(&fs->f[j], d->x[i * d->k + j]);
+        char names[256];
+        size_t n = sr_doe_sim_stops(&c, nat, names, sizeof names);
+        if (n == 0)
+            continue;
+        hits++;
+        if (used + 64 < sizeof list)
+            used += (size_t)snprintf(list + used, sizeof list - used, "%srun %zu (%s)", hits > 1 ? "; " : "",
+                                     i + 1, names);
+    }
+    if (hits == 0) {
+        snprintf(out, len, "<p>Stops at rest: every design point is clear of every stop at rest on flat "
+                           "snow.</p>\n");
+        return;
+    }
+    sr_log_warn("%zu of %zu design points engage a stop at rest on flat snow: %s", hits, d->n, list);
+    snprintf(out, len, "<p>Stops at rest: %zu of %zu design points engage a stop at rest on flat snow "
+                       "(their responses include the stop's stiffness): %s.</p>\n", hits, d->n, list);
+}
+
 sr_status sr_doe_write_study(const char *dir, const sr_doe_study_opts *o,
                              const sr_doe_factors *fs, const sr_doe_design *d,
                              const sr_doe_outcome *out, const char *notes, sr_error *err)
@@ -366,14 +400,19 @@ sr_status sr_doe_study_run(const sr_doe_study_opts *o, sr_error *err)
     if (!s && nfailed == d.n)
         s = sr_error_set(err, SR_E_NUMERIC, NULL, -1, -1, "every one of the %zu runs failed "
                          "(the first: %s)", d.n, out[0].message);
+    char stops[2048] = "";
+    if (!s)
+        stop_notes(v, &fs, &d, &o->protocol, &trail, o->response, stops, sizeof stops);
     if (!s) {
-        char notes[1024];
+        char notes[3072];
         snprintf(notes, sizeof notes,
                  "<p>Protocol (seed section 5.2): %.4g m at %.4g m/s, P controller (kp %.4g N m "
                  "per m/s), equilibrium first, output at %.4g Hz, trail %s.</p>\n",
                  o->protocol.distance, o->protocol.speed, o->protocol.kp, o->protocol.rate,
                  o->protocol.profile_path ? o->protocol.profile_path
                                           : "synthesised from Table 2.5 (trail.csv)");
+        size_t used = strlen(notes);
+        snprintf(notes + used, sizeof notes - used, "%s", stops);
         s = sr_doe_write_study(sr_adir_path(dir), o, &fs, &d, out, notes, err);
     }
     if (!s)

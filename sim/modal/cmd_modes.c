@@ -242,6 +242,10 @@ static int full_modes(const sr_cli *cli, const char *vehicle, bool locked, bool 
         sr_error_print(&err);
         return sr_status_exit_code(s);
     }
+    char engaged[512];
+    if (sr_full_model_stops_engaged(fm, engaged, sizeof engaged))
+        sr_log_warn("stop engaged at the static equilibrium (%s): its stiffness is part of these modes",
+                    engaged);
     printf("full model linearised about static equilibrium: %s\n", sr_full_model_name(fm));
     printf("  free coordinates:");
     for (size_t i = 0; i < m.nfree; i++)

@@ -375,3 +375,8 @@ done:
     sr_sim_free(sim);
     return s;
 }
+
+size_t sr_full_model_stops_engaged(const sr_full_model *fm, char *names, size_t len)
+{
+    return sr_vehicle_stops_engaged(fm->vehicle, fm->y_eq, names, len);
+}

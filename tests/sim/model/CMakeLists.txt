@@ -11,3 +11,4 @@ snowride_cli_test(sim_static_check COMMAND ${CMAKE_BINARY_DIR}/bin/snowride-sim 
 snowride_unit_test(sim_seat_driver test_sim_seat_driver.c LIBS snowride-sim-model)
 snowride_unit_test(sim_driver_mass test_sim_driver_mass.c LIBS snowride-sim-model)
 snowride_unit_test(sim_driveline test_sim_driveline.c LIBS snowride-sim-model)
+snowride_unit_test(sim_clearance test_sim_clearance.c LIBS snowride-sim-model)

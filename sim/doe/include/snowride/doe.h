@@ -246,6 +246,8 @@ typedef struct sr_doe_descent_seq {
     double r2;
     int best_step;
     double best;
+    char halt[200];                 /* why the path ended before improving no more
+                                       ("infeasible at step 7: ..."), "" otherwise */
 } sr_doe_descent_seq;
 typedef struct sr_doe_descent {
     size_t nsteps;
@@ -256,6 +258,15 @@ typedef struct sr_doe_descent {
 } sr_doe_descent;
 sr_status sr_doe_descent_run(const sr_doe_factors *fs, sr_doe_eval_fn fn, void *ctx, int threads,
                              int sequences, int max_steps, sr_doe_descent *out, sr_error *err);
+/* Feasibility of a natural point (issue 17 item 3): true when it may be
+ * evaluated; otherwise false with the reason in why (len bytes). */
+typedef bool (*sr_doe_feasible_fn)(void *ctx, const double *natural, char *why, size_t len);
+/* sr_doe_descent_run with a constraint: a path step that is not feasible
+ * ends the sequence there (it is not evaluated; seq.halt says why).
+ * feasible NULL: no constraint. */
+sr_status sr_doe_descent_run_feasible(const sr_doe_factors *fs, sr_doe_eval_fn fn, void *ctx,
+                                      sr_doe_feasible_fn feasible, void *fctx, int threads,
+                                      int sequences, int max_steps, sr_doe_descent *out, sr_error *err);
 void sr_doe_descent_free(sr_doe_descent *d);
 /* The default p of a 2^(k-p): the smallest design with at least 2k runs,
  * which keeps resolution >= IV (2^(4-1), 2^(5-1), ..., 2^(9-4)). */

@@ -108,6 +108,19 @@ typedef struct sr_doe_simctx {
     const sr_doe_protocol *protocol;
     const sr_profile *trail;
 } sr_doe_simctx;
+/* Feasibility of a design point for the descent (issue 17 item 3), an
+ * sr_doe_feasible_fn on an sr_doe_simctx: every curve scale within
+ * SR_DOE_SCALE_MIN..MAX of nominal (the declared physical limits: a spring
+ * wound or a damper valved to at most 5 times, at least 1/5 of, its
+ * nominal), and at rest on flat snow no stop engaged and the seat's static
+ * compression short of its bottoming zone. */
+#define SR_DOE_SCALE_MIN 0.2
+#define SR_DOE_SCALE_MAX 5.0
+bool sr_doe_sim_feasible(void *ctx, const double *natural, char *why, size_t len);
+/* The stops engaged at rest on flat snow for a design point (names
+ * comma-separated in names): their count, or (size_t)-1 when the point has
+ * no equilibrium. */
+size_t sr_doe_sim_stops(const sr_doe_simctx *c, const double *natural, char *names, size_t len);
 /* Load the vehicle (NULL: default) and apply the --set overrides. */
 sr_status sr_doe_load_vehicle(const char *path, const char *const *sets, size_t nsets,
                               sr_vehicle **out, sr_error *err);

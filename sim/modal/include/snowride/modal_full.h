@@ -44,6 +44,10 @@ void sr_full_model_free(sr_full_model *fm);
 void sr_full_model_system(sr_full_model *fm, sr_modal_system *sys);
 /* The vehicle's name, for titles. */
 const char *sr_full_model_name(const sr_full_model *fm);
+/* The stops engaged at the model's static equilibrium (issue 17: a stop's
+ * stiffness then enters the linearisation): their count, and their names
+ * comma-separated in names (len bytes). */
+size_t sr_full_model_stops_engaged(const sr_full_model *fm, char *names, size_t len);
 
 typedef struct sr_full_mode {
     double complex lambda;        /* eigenvalue (1/s), Im >= 0 kept */
