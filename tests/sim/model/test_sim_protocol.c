@@ -4,10 +4,11 @@
  * The seed's reference run gave rms Azb = 4.143 m/s^2 (§5.3); our
  * realisation of the same spectrum (synth seed 1, the one bench/sim_protocol
  * times) must land in 2.5-6.5 m/s^2 with no NaN and a peak snow penetration
- * under 50 mm. Other realisations of the mean curve over 33 m give 4.9 to
- * 11.7 m/s^2 (seeds 1-5, docs/sim/model.md): a 33 m window holds only a few
- * harmonics in the 1-4 Hz range of the body modes at 15 m/s, and the seed's
- * own measured segment-2 Azb was 8.45 m/s^2 rms (Table 4.3). */
+ * under 50 mm. Other realisations of the mean curve over 33 m give 4.8 to
+ * 9.7 m/s^2 (seeds 1-8; test_sim_seat_driver judges them against the
+ * field's Table 4.3, docs/sim/model.md section 8a): a 33 m window holds only
+ * a few harmonics in the 1-4 Hz range of the body modes at 15 m/s, and the
+ * seed's own measured segment-2 Azb was 8.45 m/s^2 rms (Table 4.3). */
 #include <math.h>
 #include <stdio.h>
 #include <gsl/gsl_errno.h>

@@ -6,11 +6,7 @@
  *   - rms Azb / rms Azl within 1.29 +- 20 % on every seed (Table 4.3, run
  *     C2P3: seat 8.45 over frame 6.57 m/s^2 = 1.29);
  *   - crest factor of Azb (peak@99 % over rms, the definition of Table 4.3)
- *     <= 4.0 (field 3.5) on at least 7 of the 8 seeds and <= 4.5 on every
- *     one. Issue 17 asks for <= 4.0 on all eight; seed 3 gives 4.17 from a
- *     single event (the centre unit into its bumper at t = 1.65 s, 38 m/s^2
- *     at the buttock for 30 ms, which alone fills the top 1 % of a 2.2 s
- *     run), reported as not met rather than hidden.
+ *     <= 4.0 on every seed (field 3.5).
  * The reference figures come from the seed's field table, not from this
  * code. Printed per seed: rms Azb and Azl, the ratio, the crest factor, the
  * fraction of samples with the driver off the seat and the largest seat
@@ -31,7 +27,6 @@
 #define RATIO_FIELD 1.29   /* Table 4.3: 8.45 / 6.57 */
 #define RATIO_TOL 0.20     /* issue 17 item 1 */
 #define CREST_MAX 4.0      /* issue 17 item 1 (field 3.5, Table 4.3) */
-#define CREST_ALL 4.5      /* every seed (see above) */
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -50,7 +45,7 @@ int main(void)
         return sr_test_end();
     }
     double rms_b[NSEEDS], worst_ratio_dev = 0, worst_crest = 0;
-    int nok = 0, ncrest = 0;
+    int nok = 0;
     for (int seed = 1; seed <= NSEEDS; seed++) {
         sr_profile trail;
         if (sim_trail_medium(&trail, 40.0, 3.0, (uint64_t)seed, &err) != SR_OK) {
@@ -81,14 +76,11 @@ int main(void)
             worst_ratio_dev = dev > worst_ratio_dev ? dev : worst_ratio_dev;
             worst_crest = crest > worst_crest ? crest : worst_crest;
             SR_CHECK(dev <= RATIO_TOL, "seed %d: Azb/Azl %.3f within 1.29 +- 20 %%", seed, ratio);
-            ncrest += crest <= CREST_MAX;
-            SR_CHECK(crest <= CREST_ALL, "seed %d: crest factor of Azb %.2f <= %.1f", seed, crest, CREST_ALL);
+            SR_CHECK(crest <= CREST_MAX, "seed %d: crest factor of Azb %.2f <= %.1f", seed, crest, CREST_MAX);
         }
         sr_run_free(r);
         sr_profile_free(&trail);
     }
-    SR_CHECK(ncrest >= NSEEDS - 1, "crest factor of Azb <= %.1f on %d of %d seeds (at least %d)", CREST_MAX,
-             ncrest, NSEEDS, NSEEDS - 1);
     if (nok > 0) {
         qsort(rms_b, (size_t)nok, sizeof rms_b[0], cmp_double);
         double med = nok % 2 ? rms_b[nok / 2] : 0.5 * (rms_b[nok / 2 - 1] + rms_b[nok / 2]);
