@@ -87,33 +87,39 @@ def include_edges(src, files, idx):
 
 
 def call_edges(src, build):
-    """Module -> module edges from nm over every object file of the build."""
-    defined, needed = {}, {}
+    """File -> file edges from nm over every object file of the build (one nm
+    call per batch of objects, -A naming the object on every line)."""
+    objects = {}
     for root, _, files in os.walk(build):
+        if "CMakeFiles" not in root:
+            continue
         for f in files:
-            if not f.endswith(".c.o") or "CMakeFiles" not in root:
+            if not f.endswith(".c.o"):
                 continue
-            # CMakeFiles/<target>.dir/<relative source path>.o
+            # <build>/<dir>/CMakeFiles/<target>.dir/<relative source path>.o
             rel = root.split(".dir", 1)[-1].lstrip("/")
-            srcpath = None
             tgt_dir = os.path.relpath(root.split("/CMakeFiles/")[0], build)
             cand = os.path.normpath(os.path.join(tgt_dir, rel, f[:-2]))
-            if os.path.exists(os.path.join(src, cand)):
-                srcpath = cand
-            if not srcpath or not folder_of(srcpath):
+            if os.path.exists(os.path.join(src, cand)) and folder_of(cand):
+                objects[os.path.join(root, f)] = cand
+    defined, needed = {}, {}
+    paths = sorted(objects)
+    for k in range(0, len(paths), 200):
+        batch = paths[k:k + 200]
+        try:
+            out = subprocess.run(["nm", "-A"] + batch, capture_output=True, text=True).stdout
+        except OSError:
+            continue
+        for line in out.splitlines():
+            obj, _, rest = line.partition(": ") if ": " in line else line.partition(":")
+            mod = objects.get(obj)
+            if not mod:
                 continue
-            try:
-                out = subprocess.run(["nm", os.path.join(root, f)], capture_output=True,
-                                     text=True, check=True).stdout
-            except (OSError, subprocess.CalledProcessError):
-                continue
-            mod = module_of(srcpath)
-            for line in out.splitlines():
-                parts = line.split()
-                if len(parts) == 3 and parts[1] in "TDRB":
-                    defined.setdefault(parts[2], set()).add(mod)
-                elif len(parts) == 2 and parts[0] == "U":
-                    needed.setdefault(mod, set()).add(parts[1])
+            parts = rest.split()
+            if len(parts) == 3 and parts[1] in "TDRB":
+                defined.setdefault(parts[2], set()).add(mod)
+            elif len(parts) == 2 and parts[0] == "U":
+                needed.setdefault(mod, set()).add(parts[1])
     edges = set()
     for mod, syms in needed.items():
         for s in syms:
