@@ -35,7 +35,7 @@ if(SNOWRIDE_SANITIZE)
 endif()
 
 # Stages in dependency order; a stage folder is built when it has a CMakeLists.txt.
-set(SNOWRIDE_STAGES core ingest spectral reconstruct sim fixtures validate pipeline)
+set(SNOWRIDE_STAGES core ingest spectral reconstruct sim fixtures validate calibrate pipeline)
 foreach(stage IN LISTS SNOWRIDE_STAGES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})

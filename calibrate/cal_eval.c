@@ -1,0 +1,135 @@
+/* cal_eval.c — the simulations of a calibration, in-process and in
+ * parallel: K parameter vectors x nruns runs are independent tasks taken by
+ * opts.jobs threads from a shared counter; each task copies the vehicle,
+ * sets its parameters, owns its sr_sim (sim.h: distinct objects may be used
+ * from distinct threads) and writes only its run's block of its row of R,
+ * so the result does not depend on the number of threads. */
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cal_internal.h"
+
+sr_status cal_apply(const sr_cal_problem *c, sr_vehicle *v, const double *x, sr_error *err)
+{
+    for (size_t j = 0; j < c->np; j++) {
+        sr_status st = sr_vehicle_set(v, c->p[j].path, x[j], err);
+        if (st != SR_OK)
+            return st;
+    }
+    return SR_OK;
+}
+
+sr_status sr_cal_simulate(const sr_cal_problem *c, size_t k, const sr_vehicle *v, sr_run *out,
+                          sr_error *err)
+{
+    const sr_cal_run *r = &c->runs[k];
+    sr_sim_config cfg;
+    sr_sim_config_init(&cfg);
+    cfg.ground.profile = &r->profile;
+    cfg.drive.mode = SR_DRIVE_TORQUE_TABLE;
+    cfg.drive.table_t = r->tt;
+    cfg.drive.table_tau = r->tq;
+    cfg.drive.table_n = r->tn;
+    cfg.v0 = r->v0;
+    cfg.x_start = r->x_start;
+    cfg.duration = r->duration;
+    cfg.rate = 500.0; /* the field's frame-sensor rate (Table 2.3) */
+    cfg.rtol = c->opts.rtol > 0 ? c->opts.rtol : cfg.rtol;
+    sr_sim *s = NULL;
+    sr_status st = sr_sim_new(v, &cfg, &s, err);
+    if (st == SR_OK)
+        st = sr_sim_run(s, NULL, out, NULL, err);
+    sr_sim_free(s);
+    return st;
+}
+
+typedef struct pool {
+    sr_cal_problem *c;
+    size_t K, ntasks, next;
+    const double *X;
+    double *R;
+    pthread_mutex_t lock;
+    sr_status st;          /* first hard error (memory), else SR_OK */
+    sr_error err;
+} pool;
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* One task: vector q, run k. A failed simulation is a penalty block: the
+ * trust region then rejects the step (cost up) and shrinks. */
+static void task(pool *P, size_t q, size_t k)
+{
+    sr_cal_problem *c = P->c;
+    const sr_cal_run *run = &c->runs[k];
+    double *row = P->R + q * c->nres;
+    sr_error err;
+    sr_error_clear(&err);
+    double t0 = now();
+    sr_vehicle *v = sr_vehicle_copy(c->base);
+    sr_run *sim = sr_run_new(run->id);
+    sr_status st = v && sim ? cal_apply(c, v, P->X + q * c->np, &err)
+                            : sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "simulation");
+    bool ok = st == SR_OK && sr_cal_simulate(c, k, v, sim, &err) == SR_OK;
+    for (size_t i = run->r0; i < run->r0 + run->nr; i++)
+        row[i] = ok ? cal_weighted(&c->res[i], sr_cal_feature(&c->res[i], sim)) : SR_CAL_PENALTY;
+    sr_run_free(sim);
+    sr_vehicle_free(v);
+    double dt = now() - t0;
+    pthread_mutex_lock(&P->lock);
+    c->nsims++;
+    c->nsim_failed += ok ? 0 : 1;
+    c->sim_seconds += dt;
+    if (st == SR_E_NOMEM && P->st == SR_OK) {
+        P->st = st;
+        P->err = err;
+    }
+    pthread_mutex_unlock(&P->lock);
+}
+
+static void *worker(void *arg)
+{
+    pool *P = arg;
+    for (;;) {
+        pthread_mutex_lock(&P->lock);
+        size_t t = P->next++;
+        pthread_mutex_unlock(&P->lock);
+        if (t >= P->ntasks)
+            return NULL;
+        task(P, t / P->c->nruns, t % P->c->nruns);
+    }
+}
+
+sr_status sr_cal_eval(sr_cal_problem *c, size_t K, const double *X, double *R, sr_error *err)
+{
+    pool P = {.c = c, .K = K, .ntasks = K * c->nruns, .X = X, .R = R, .st = SR_OK};
+    sr_error_clear(&P.err);
+    pthread_mutex_init(&P.lock, NULL);
+    int jobs = c->opts.jobs > 0 ? c->opts.jobs : 1;
+    if ((size_t)jobs > P.ntasks)
+        jobs = (int)P.ntasks;
+    pthread_t th[64];
+    if (jobs > 64)
+        jobs = 64;
+    int started = 0;
+    for (int i = 1; i < jobs; i++)
+        if (pthread_create(&th[started], NULL, worker, &P) == 0)
+            started++;
+    worker(&P); /* the calling thread works too */
+    for (int i = 0; i < started; i++)
+        pthread_join(th[i], NULL);
+    pthread_mutex_destroy(&P.lock);
+    if (P.st != SR_OK) {
+        *err = P.err;
+        return P.st;
+    }
+    return SR_OK;
+}

@@ -1,0 +1,239 @@
+/* cal_resid.c — the residuals of a calibration, chosen for what each
+ * parameter moves (issue 14 item 2; docs/calibrate.md lists them with the
+ * seed's sections), each with the noise of its measurement.
+ *
+ *   static  Dcs Dll Dlr Dp mean on the initial rest      springs + preloads
+ *           (§4.2 Tables 4.1-4.2: the static deflections)
+ *   mean    the same over the coasting window             (§4.3.2 Table 4.4 "Mean")
+ *   spread  their standard deviations over it (ln)        rate vs preload
+ *   speed   Vxl(t), means over speed_dt from the launch        rail friction, traction
+ *           (§4.3.1: "initial slope" of Vxl, eq. 3.3 drag, eq. 3.16 traction)
+ *   axle    phi_pb(t) likewise                            traction (slip, eq. 3.15)
+ *   rms     0.3-20 Hz rms of Azl phi_pc Azs dDcs/dt (ln)  dampers (Table 4.3 RMS)
+ *   band    their energies in 0.5-2, 2-6, 6-20 Hz (ln)    dampers (§4.3.1 Fig. 4.2 PSDs)
+ *
+ * Noise: a window mean's is the channel's scatter on the rest (sensor noise)
+ * and its quantisation (a 12-bit logger over the channel's range, Table
+ * 2.3) over the number of samples; a speed sample's the rest scatter plus
+ * SPEED_NOISE (the motion rebuild's speed error, which the rest cannot show:
+ * the zero-velocity update pins it to zero there); an axle-speed sample's
+ * plus one rpm (the timing light's resolution); a statistic over a window
+ * of T seconds of a band B Hz wide varies by 1/sqrt(B T) in ln (energy) or
+ * half that (rms, std): the chi-square sampling law of a spectral estimate
+ * (Bendat & Piersol, Random Data, §8.5). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cal_internal.h"
+
+#define SPEED_NOISE 0.05        /* m/s */
+#define AXLE_RPM 0.10472        /* rad/s: 1 rpm */
+#define AXLE_BLIND 1.5708       /* rad/s: the timing light is blind below 15 rpm */
+#define LOGGER_BITS 12
+#define DEFL_BAND 5.0           /* Hz: bandwidth of the suspension travel */
+#define RMS_BAND 19.7           /* Hz: 0.3-20 Hz */
+#define MIN_REST 0.5            /* s */
+
+static const char *const DEFL[] = {"Dcs", "Dll", "Dlr", "Dp"};
+static const char *const DYN[] = {"Azl", "phi_pc", "Azs", "Dcs"};
+static const double BANDS[][2] = {{0.5, 2.0}, {2.0, 6.0}, {6.0, 20.0}};
+
+const char *sr_cal_group_name(sr_cal_group g)
+{
+    static const char *const names[] = {"static", "mean", "spread", "speed",
+                                        "axle",   "rms",  "band"};
+    return (unsigned)g < SR_CAL_G_COUNT ? names[g] : "?";
+}
+
+typedef struct builder {
+    sr_cal_problem *c;
+    size_t cap;
+} builder;
+
+static sr_cal_resid *add(builder *b, size_t run, sr_cal_group g, sr_cal_kind k,
+                         const char *ch, double t_lo, double t_hi)
+{
+    sr_cal_problem *c = b->c;
+    if (c->nres == b->cap) {
+        size_t cap = b->cap ? 2 * b->cap : 256;
+        sr_cal_resid *r = realloc(c->res, cap * sizeof *r);
+        if (!r)
+            return NULL;
+        c->res = r;
+        b->cap = cap;
+    }
+    sr_cal_resid *r = &c->res[c->nres++];
+    memset(r, 0, sizeof *r);
+    r->run = run;
+    r->group = g;
+    r->kind = k;
+    snprintf(r->channel, sizeof r->channel, "%s", ch);
+    r->t_lo = t_lo;
+    r->t_hi = t_hi;
+    return r;
+}
+
+/* Scatter on the rest and quantisation step of a field channel. */
+static void channel_noise(const sr_cal_run *run, const char *name, double *scatter,
+                          double *step)
+{
+    sr_cal_resid q = {0};
+    snprintf(q.channel, sizeof q.channel, "%s", name);
+    q.kind = SR_CAL_K_STD;
+    q.t_lo = run->t_rest_lo;
+    q.t_hi = run->t_rest_hi;
+    *scatter = run->t_rest_hi - run->t_rest_lo >= MIN_REST ? sr_cal_feature(&q, run->field) : 0;
+    if (!isfinite(*scatter))
+        *scatter = 0;
+    *step = 0;
+    const sr_channel *ch = sr_run_find(run->field, name);
+    const cJSON *range = ch && ch->qa ? cJSON_GetObjectItemCaseSensitive(ch->qa, "range") : NULL;
+    if (cJSON_IsArray(range) && cJSON_GetArraySize(range) == 2)
+        *step = fabs(cJSON_GetArrayItem(range, 1)->valuedouble -
+                     cJSON_GetArrayItem(range, 0)->valuedouble) / (double)(1 << LOGGER_BITS);
+}
+
+static double samples_in(const sr_cal_run *run, const char *name, double t_lo, double t_hi)
+{
+    const sr_channel *ch = sr_run_find(run->field, name);
+    return ch ? fmax(1.0, (t_hi - t_lo) * ch->rate) : 1.0;
+}
+
+static sr_status missing(const sr_cal_run *run, const char *ch, sr_cal_group g, sr_error *err)
+{
+    return sr_error_set(err, SR_E_INVALID, run->path, -1, -1,
+                        "run %s has no usable %s channel, needed by the '%s' residuals "
+                        "(--no-residuals %s does without them)",
+                        run->id, ch, sr_cal_group_name(g), sr_cal_group_name(g));
+}
+
+static sr_status deflections(builder *b, size_t k, sr_error *err)
+{
+    sr_cal_problem *c = b->c;
+    const sr_cal_run *run = &c->runs[k];
+    bool rest = run->t_rest_hi - run->t_rest_lo >= MIN_REST;
+    double T = run->t_hi - run->t_lo;
+    for (size_t i = 0; i < 4; i++) {
+        double sc, step;
+        channel_noise(run, DEFL[i], &sc, &step);
+        double noise2 = sc * sc + step * step / 12.0;
+        for (int g = SR_CAL_G_STATIC; g <= SR_CAL_G_SPREAD; g++) {
+            if (c->opts.no_groups[g] || (g == SR_CAL_G_STATIC && !rest))
+                continue;
+            double lo = g == SR_CAL_G_STATIC ? run->t_rest_lo : run->t_lo;
+            double hi = g == SR_CAL_G_STATIC ? run->t_rest_hi : run->t_hi;
+            sr_cal_resid *r = add(b, k, (sr_cal_group)g,
+                                  g == SR_CAL_G_SPREAD ? SR_CAL_K_STD : SR_CAL_K_MEAN,
+                                  DEFL[i], lo, hi);
+            if (!r)
+                return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "residuals");
+            r->field = sr_cal_feature(r, run->field);
+            if (!isfinite(r->field))
+                return missing(run, DEFL[i], (sr_cal_group)g, err);
+            if (g == SR_CAL_G_SPREAD && !(r->field > 0)) {
+                c->nres--; /* a travel resting on its stop: no spread to compare */
+                continue;
+            }
+            r->sigma = g == SR_CAL_G_SPREAD
+                           ? 0.5 / sqrt(DEFL_BAND * T)
+                           : sqrt(noise2 / samples_in(run, DEFL[i], lo, hi)) + 1e-7;
+            snprintf(r->label, sizeof r->label, "%s %s %s", run->id, DEFL[i],
+                     sr_cal_group_name((sr_cal_group)g));
+        }
+    }
+    return SR_OK;
+}
+
+static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
+{
+    sr_cal_problem *c = b->c;
+    const sr_cal_run *run = &c->runs[k];
+    const char *name = g == SR_CAL_G_SPEED ? "Vxl" : "phi_pb";
+    if (!sr_run_find(run->field, name))
+        return missing(run, name, g, err);
+    double sc, step;
+    channel_noise(run, name, &sc, &step);
+    double floor = g == SR_CAL_G_SPEED ? SPEED_NOISE : AXLE_RPM;
+    double sigma = sqrt(sc * sc + step * step / 12.0 + floor * floor);
+    size_t used = 0;
+    for (double t = run->t_launch + c->opts.speed_dt; t <= run->t_hi + 1e-9;
+         t += c->opts.speed_dt) {
+        /* a mean over dt about t: the speed at t without the axle's spin-ups
+         * over single bumps, which the rebuilt profile cannot time exactly */
+        double h = 0.5 * c->opts.speed_dt;
+        sr_cal_resid *r = add(b, k, g, SR_CAL_K_MEAN, name, t - h, t + h);
+        if (!r)
+            return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "residuals");
+        r->field = sr_cal_feature(r, run->field);
+        if (!isfinite(r->field) || (g == SR_CAL_G_AXLE && fabs(r->field) < AXLE_BLIND)) {
+            c->nres--; /* a gap or the blind timing light: no sample */
+            continue;
+        }
+        r->sigma = sigma;
+        snprintf(r->label, sizeof r->label, "%s %s(%.2f s)", run->id, name, t);
+        used++;
+    }
+    return used ? SR_OK : missing(run, name, g, err);
+}
+
+static sr_status dynamics(builder *b, size_t k, sr_cal_group g, sr_error *err)
+{
+    sr_cal_problem *c = b->c;
+    const sr_cal_run *run = &c->runs[k];
+    double T = run->t_hi - run->t_lo;
+    size_t nb = g == SR_CAL_G_RMS ? 1 : sizeof BANDS / sizeof *BANDS;
+    for (size_t i = 0; i < 4; i++) {
+        for (size_t j = 0; j < nb; j++) {
+            sr_cal_resid *r = add(b, k, g, g == SR_CAL_G_RMS ? SR_CAL_K_RMS : SR_CAL_K_BAND,
+                                  DYN[i], run->t_lo, run->t_hi);
+            if (!r)
+                return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "residuals");
+            r->deriv = !strcmp(DYN[i], "Dcs");
+            r->f_lo = g == SR_CAL_G_RMS ? 0.3 : BANDS[j][0];
+            r->f_hi = g == SR_CAL_G_RMS ? 20.0 : BANDS[j][1];
+            r->field = sr_cal_feature(r, run->field);
+            if (!(r->field > 0))
+                return missing(run, DYN[i], g, err);
+            r->sigma = g == SR_CAL_G_RMS ? 0.5 / sqrt(RMS_BAND * T)
+                                         : 1.0 / sqrt((r->f_hi - r->f_lo) * T);
+            if (g == SR_CAL_G_RMS)
+                snprintf(r->label, sizeof r->label, "%s %s%s rms", run->id, DYN[i],
+                         r->deriv ? "'" : "");
+            else
+                snprintf(r->label, sizeof r->label, "%s %s%s %g-%g Hz", run->id, DYN[i],
+                         r->deriv ? "'" : "", r->f_lo, r->f_hi);
+        }
+    }
+    return SR_OK;
+}
+
+sr_status cal_build_residuals(sr_cal_problem *c, sr_error *err)
+{
+    builder b = {c, 0};
+    sr_status st = SR_OK;
+    for (size_t k = 0; k < c->nruns && st == SR_OK; k++) {
+        c->runs[k].r0 = c->nres;
+        st = deflections(&b, k, err);
+        for (int g = SR_CAL_G_SPEED; g < SR_CAL_G_COUNT && st == SR_OK; g++)
+            if (!c->opts.no_groups[g])
+                st = g <= SR_CAL_G_AXLE ? speeds(&b, k, (sr_cal_group)g, err)
+                                        : dynamics(&b, k, (sr_cal_group)g, err);
+        c->runs[k].nr = c->nres - c->runs[k].r0;
+    }
+    if (st == SR_OK && c->nres <= c->np)
+        st = sr_error_set(err, SR_E_INVALID, c->dir, -1, -1,
+                          "%zu residuals for %zu parameters: choose more runs or residuals",
+                          c->nres, c->np);
+    return st;
+}
+
+double cal_weighted(const sr_cal_resid *r, double sim)
+{
+    bool ln = r->kind == SR_CAL_K_STD || r->kind == SR_CAL_K_RMS || r->kind == SR_CAL_K_BAND;
+    if (!isfinite(sim) || (ln && !(sim > 0)))
+        return SR_CAL_PENALTY;
+    double d = ln ? log(sim / r->field) : sim - r->field;
+    return d / r->sigma;
+}
