@@ -30,10 +30,14 @@ sr_status sr_cal_simulate(const sr_cal_problem *c, size_t k, const sr_vehicle *v
     sr_sim_config cfg;
     sr_sim_config_init(&cfg);
     cfg.ground.profile = &r->profile;
-    cfg.drive.mode = SR_DRIVE_TORQUE_TABLE;
-    cfg.drive.table_t = r->tt;
-    cfg.drive.table_tau = r->tq;
-    cfg.drive.table_n = r->tn;
+    if (c->opts.drive == SR_CAL_DRIVE_TRACK) {
+        sr_drive_track_init(&cfg.drive, r->xt, r->xx, r->xv, r->xn);
+    } else {
+        cfg.drive.mode = SR_DRIVE_TORQUE_TABLE;
+        cfg.drive.table_t = r->tt;
+        cfg.drive.table_tau = r->tq;
+        cfg.drive.table_n = r->tn;
+    }
     cfg.v0 = r->v0;
     cfg.x_start = r->x_start;
     cfg.duration = r->duration;

@@ -96,12 +96,12 @@ static double launch_time(const sr_run *run)
 
 static sr_status need_channels(const sr_cal_run *r, sr_error *err)
 {
-    static const char *const base[] = {"tau_b", "Vxl", "Axl"};
-    for (size_t i = 0; i < 3; i++)
+    static const char *const base[] = {"tau_b", "Vxl", "Axl", "Xg"};
+    for (size_t i = 0; i < 4; i++)
         if (!sr_run_find(r->field, base[i]))
             return sr_error_set(err, SR_E_INVALID, r->path, -1, -1,
                                 "run %s has no %s channel (the torque replay and its windows "
-                                "need tau_b, Vxl and Axl)", r->id, base[i]);
+                                "need tau_b, Vxl, Axl and Xg)", r->id, base[i]);
     return SR_OK;
 }
 
@@ -220,6 +220,8 @@ static sr_status load_run(sr_cal_problem *c, const cJSON *index, const cJSON *jr
         st = windows(r, &c->opts, err);
     if (st == SR_OK)
         st = replay_table(r, err);
+    if (st == SR_OK && c->opts.drive == SR_CAL_DRIVE_TRACK)
+        st = sr_sim_track_from_run(r->field, r->path, &r->xt, &r->xx, &r->xv, &r->xn, err);
     if (st == SR_OK) {
         const sr_channel *vx = sr_run_find(r->field, "Vxl");
         r->v0 = isfinite(vx->data[0]) ? vx->data[0] : 0.0;
@@ -324,6 +326,9 @@ void sr_cal_free(sr_cal_problem *c)
         sr_profile_free(&c->runs[k].profile);
         free(c->runs[k].tt);
         free(c->runs[k].tq);
+        free(c->runs[k].xt);
+        free(c->runs[k].xx);
+        free(c->runs[k].xv);
     }
     sr_vehicle_free(c->base);
     free(c->res);

@@ -14,7 +14,9 @@
  *
  * Noise: a window mean's is the channel's scatter on the rest (sensor noise)
  * and its quantisation (a 12-bit logger over the channel's range, Table
- * 2.3) over the number of samples; a speed sample's the rest scatter plus
+ * 2.3) over the number of samples, plus, for means over a moving run, the
+ * sampling variance of a mean of a random signal (process_var); a Vxl mean's
+ * also
  * SPEED_NOISE (the motion rebuild's speed error, which the rest cannot show:
  * the zero-velocity update pins it to zero there); an axle-speed sample's
  * plus one rpm (the timing light's resolution); a statistic over a window
@@ -101,6 +103,19 @@ static double samples_in(const sr_cal_run *run, const char *name, double t_lo, d
     return ch ? fmax(1.0, (t_hi - t_lo) * ch->rate) : 1.0;
 }
 
+/* Sampling variance of a window mean of a band-limited random signal: its
+ * variance over 2 B T independent values (Bendat & Piersol §8.2.1), B =
+ * DEFL_BAND. The ground under the simulation is the rebuilt profile, another
+ * realisation of the trail's roughness at the scale of the vehicle's
+ * response, so a window mean can differ by this much with the right vehicle. */
+static double process_var(const sr_cal_resid *mean, const sr_run *field, double T)
+{
+    sr_cal_resid q = *mean;
+    q.kind = SR_CAL_K_STD;
+    double sd = sr_cal_feature(&q, field);
+    return isfinite(sd) ? sd * sd / (2.0 * DEFL_BAND * T) : 0.0;
+}
+
 static sr_status missing(const sr_cal_run *run, const char *ch, sr_cal_group g, sr_error *err)
 {
     return sr_error_set(err, SR_E_INVALID, run->path, -1, -1,
@@ -136,9 +151,13 @@ static sr_status deflections(builder *b, size_t k, sr_error *err)
                 c->nres--; /* a travel resting on its stop: no spread to compare */
                 continue;
             }
-            r->sigma = g == SR_CAL_G_SPREAD
-                           ? 0.5 / sqrt(DEFL_BAND * T)
-                           : sqrt(noise2 / samples_in(run, DEFL[i], lo, hi)) + 1e-7;
+            double n = samples_in(run, DEFL[i], lo, hi);
+            if (g == SR_CAL_G_SPREAD)
+                r->sigma = 0.5 / sqrt(DEFL_BAND * T);
+            else if (g == SR_CAL_G_STATIC)
+                r->sigma = sqrt(noise2 / n) + 1e-7;
+            else
+                r->sigma = sqrt(noise2 / n + process_var(r, run->field, T)) + 1e-7;
             snprintf(r->label, sizeof r->label, "%s %s %s", run->id, DEFL[i],
                      sr_cal_group_name((sr_cal_group)g));
         }
@@ -150,13 +169,14 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
 {
     sr_cal_problem *c = b->c;
     const sr_cal_run *run = &c->runs[k];
-    const char *name = g == SR_CAL_G_SPEED ? "Vxl" : "phi_pb";
+    bool track = c->opts.drive == SR_CAL_DRIVE_TRACK;
+    const char *name = g == SR_CAL_G_AXLE ? "phi_pb" : track ? "tau_b" : "Vxl";
     if (!sr_run_find(run->field, name))
         return missing(run, name, g, err);
     double sc, step;
     channel_noise(run, name, &sc, &step);
-    double floor = g == SR_CAL_G_SPEED ? SPEED_NOISE : AXLE_RPM;
-    double sigma = sqrt(sc * sc + step * step / 12.0 + floor * floor);
+    double floor = g == SR_CAL_G_AXLE ? AXLE_RPM : track ? 0.0 : SPEED_NOISE;
+    double sensor2 = sc * sc + step * step / 12.0;
     size_t used = 0;
     for (double t = run->t_launch + c->opts.speed_dt; t <= run->t_hi + 1e-9;
          t += c->opts.speed_dt) {
@@ -171,7 +191,9 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
             c->nres--; /* a gap or the blind timing light: no sample */
             continue;
         }
-        r->sigma = sigma;
+        double n = samples_in(run, name, r->t_lo, r->t_hi);
+        r->sigma = sqrt(sensor2 / n + floor * floor +
+                        process_var(r, run->field, c->opts.speed_dt)) + 1e-9;
         snprintf(r->label, sizeof r->label, "%s %s(%.2f s)", run->id, name, t);
         used++;
     }

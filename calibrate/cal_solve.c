@@ -142,7 +142,11 @@ static sr_status one_start(fitctx *F, int s, start_result *out, sr_error *err)
     size_t n = c->nres, np = c->np;
     gsl_multifit_nlinear_fdf fdf = {f_cb, df_cb, NULL, n, np, F, 0, 0, 0};
     gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
-    par.trs = gsl_multifit_nlinear_trs_lmaccel;
+    /* plain LM by default: with a finite-difference second directional
+     * derivative on simulated residuals the geodesic acceleration rejected
+     * most steps (docs/calibrate.md "Solver" gives the measurement) */
+    par.trs = c->opts.accel ? gsl_multifit_nlinear_trs_lmaccel : gsl_multifit_nlinear_trs_lm;
+    par.h_fvv = 0.2;
     par.scale = gsl_multifit_nlinear_scale_more;
     gsl_multifit_nlinear_workspace *w =
         gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, n, np);

@@ -19,7 +19,8 @@ static const sr_program PROG = {
     "OUT is a pipeline output (OUT/pipeline.json, runs/, profiles/). Every chosen field run\n"
     "is simulated again in-process, driven like its field run (its drive torque replayed\n"
     "on its segment's rebuilt profile), and the parameters are fitted by weighted least\n"
-    "squares (GSL trust region, Levenberg-Marquardt with geodesic acceleration, bounds by\n"
+    "squares (GSL trust region, Levenberg-Marquardt, optionally with geodesic acceleration;\n"
+    "bounds by\n"
     "a logistic transformation, forward-difference Jacobian simulated in -j threads).\n"
     "CAL (a folder, written atomically) receives vehicle.json (the calibrated vehicle:\n"
     "each identified parameter with the day, runs and interval as its source),\n"
@@ -33,6 +34,9 @@ static const sr_program PROG = {
     "                       front/centre/rear/seat damper scale, drag.rail.mu,\n"
     "                       traction.scale)\n"
     "  --runs A,B,...       field runs to use (default: every vehicle run)\n"
+    "  --drive MODE         track (default: follow each field run's distance-time history;\n"
+    "                       the torque it needs is compared with tau_b) or torque (replay\n"
+    "                       tau_b; Vxl is compared)\n"
     "  --no-residuals G,..  leave out residual groups: static, mean, spread, speed, axle,\n"
     "                       rms, band (docs/calibrate.md)\n"
     "  --window S           coasting window cut to at most S seconds (default: whole)\n"
@@ -40,6 +44,8 @@ static const sr_program PROG = {
     "  -j N                 simulation threads (default 2)\n"
     "  --starts N           multi-start: N starting points (default 1: the vehicle's values)\n"
     "  --max-iter N         trust-region iterations per start (default 25)\n"
+    "  --accel              Levenberg-Marquardt with geodesic acceleration (default: plain\n"
+    "                       LM, which converged better on simulated residuals)\n"
     "  --fd-step H          finite-difference step in the transformed variable (0.02)\n"
     "  --rtol R             integrator tolerance of the calibration runs (default 1e-4)\n"
     "\n"
@@ -57,7 +63,7 @@ typedef struct cal_cli_opts {
 } cal_cli_opts;
 
 enum { O_VEH = SR_OPT_FIRST_FREE, O_PARAM, O_RUNS, O_NORES, O_WIN, O_SDT, O_STARTS, O_ITER,
-       O_FD, O_RTOL };
+       O_FD, O_RTOL, O_DRIVE, O_ACCEL };
 
 static int parse_groups(const sr_cli *cli, char *s, sr_cal_opts *o)
 {
@@ -90,6 +96,15 @@ static int parse_option(const sr_cli *cli, int c, cal_cli_opts *o)
         o->cal.runs = o->runs;
         return o->cal.nruns ? 0 : sr_cli_usage_error(cli, "--runs: empty list");
     case O_NORES: return parse_groups(cli, optarg, &o->cal);
+    case O_ACCEL: o->cal.accel = true; return 0;
+    case O_DRIVE:
+        if (!strcmp(optarg, "track"))
+            o->cal.drive = SR_CAL_DRIVE_TRACK;
+        else if (!strcmp(optarg, "torque"))
+            o->cal.drive = SR_CAL_DRIVE_TORQUE;
+        else
+            return sr_cli_usage_error(cli, "--drive: 'track' or 'torque', got '%s'", optarg);
+        return 0;
     case O_WIN: return sr_cli_parse_double(cli, "--window", optarg, &o->cal.max_window) ? 0 : 2;
     case O_SDT: return sr_cli_parse_double(cli, "--speed-dt", optarg, &o->cal.speed_dt) ? 0 : 2;
     case O_FD: return sr_cli_parse_double(cli, "--fd-step", optarg, &o->cal.fd_step) ? 0 : 2;
@@ -123,7 +138,8 @@ static int cal_parse(int argc, char **argv, cal_cli_opts *o, sr_cli *cli, int *s
                             {"runs", 1, 0, O_RUNS}, {"no-residuals", 1, 0, O_NORES},
                             {"window", 1, 0, O_WIN}, {"speed-dt", 1, 0, O_SDT},
                             {"starts", 1, 0, O_STARTS}, {"max-iter", 1, 0, O_ITER},
-                            {"fd-step", 1, 0, O_FD}, {"rtol", 1, 0, O_RTOL}, {0, 0, 0, 0}};
+                            {"fd-step", 1, 0, O_FD}, {"rtol", 1, 0, O_RTOL},
+                            {"drive", 1, 0, O_DRIVE}, {"accel", 0, 0, O_ACCEL}, {0, 0, 0, 0}};
     int c, rc;
     while ((c = sr_cli_next_option(cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts, stop)) !=
            SR_CLI_END) {

@@ -6,14 +6,15 @@
  * friction, the springs, §4.3.1-4.3.2) but never fits the model. This
  * library closes that loop: every field run of a pipeline output is
  * simulated again in-process, driven like its field run (the pipeline's
- * torque replay on the rebuilt profile), and a set of vehicle parameters is
+ * track driver, or the torque replay, on the rebuilt profile), and a set of vehicle parameters is
  * fitted by weighted nonlinear least squares (GSL multifit_nlinear, trust
- * region Levenberg-Marquardt with geodesic acceleration) to residuals chosen
+ * region Levenberg-Marquardt, optionally with geodesic acceleration) to residuals chosen
  * for what each parameter moves (cal_resid.c):
  *
  *   static / steady mean deflections Dcs Dll Dlr Dp   springs and preloads
  *   deflection spread (std) over the coasting window  spring rates vs preloads
- *   Vxl(t), phi_pb(t) under the replayed torque        rail friction, traction
+ *   tau_b(t) to follow the field's X(t), phi_pb(t)    rail friction, traction
+ *   (or Vxl(t), phi_pb(t) under the replayed torque)
  *   rms and band energies of Azl phi_pc Azs dDcs/dt    dampers
  *
  * each divided by its measurement noise (the channel's scatter on the rest,
@@ -77,7 +78,7 @@ typedef enum sr_cal_group {
     SR_CAL_G_STATIC = 0,   /* deflection means on the initial rest */
     SR_CAL_G_MEAN,         /* deflection means over the coasting window */
     SR_CAL_G_SPREAD,       /* deflection standard deviations over it */
-    SR_CAL_G_SPEED,        /* Vxl(t): means over speed_dt */
+    SR_CAL_G_SPEED,        /* tau_b(t) (track) or Vxl(t) (torque replay): means over speed_dt */
     SR_CAL_G_AXLE,         /* phi_pb(t): likewise */
     SR_CAL_G_RMS,          /* rms over the coasting window */
     SR_CAL_G_BAND,         /* band energies over it */
@@ -122,6 +123,8 @@ typedef struct sr_cal_run {
     char profile_path[2200];
     double *tt, *tq;       /* torque replay table */
     size_t tn;
+    double *xt, *xx, *xv;  /* track reference: the field's Xg(t) and speed */
+    size_t xn;
     double v0;             /* m/s, initial speed */
     double t_rest_lo, t_rest_hi;   /* initial rest, s (hi <= lo: none) */
     double t_lo, t_hi;     /* coasting window, s */
@@ -130,7 +133,15 @@ typedef struct sr_cal_run {
     size_t r0, nr;         /* its residuals: res[r0 .. r0+nr) */
 } sr_cal_run;
 
+typedef enum sr_cal_drive {
+    SR_CAL_DRIVE_TRACK = 0,    /* follow the field's distance-time history (sim.h track
+                                  driver): like with like; the drive torque it needs is
+                                  the friction / traction residual */
+    SR_CAL_DRIVE_TORQUE        /* replay the field's tau_b; Vxl(t) is that residual */
+} sr_cal_drive;
+
 typedef struct sr_cal_opts {
+    sr_cal_drive drive;        /* default track */
     const char *const *runs;   /* run ids to use; NULL/0: every vehicle run */
     size_t nruns;
     double max_window;         /* s: coasting window cut to at most this (0: whole) */
@@ -138,6 +149,7 @@ typedef struct sr_cal_opts {
     int jobs;                  /* threads (default 2) */
     int max_iter;              /* trust-region iterations per start (default 25) */
     int starts;                /* multi-start: 1 = from the vehicle's values */
+    bool accel;                /* geodesic acceleration (lmaccel) instead of plain LM */
     double fd_step;            /* forward-difference step in the transformed variable (0.02) */
     double rtol;               /* integrator rtol of the calibration runs (1e-4) */
     bool no_groups[SR_CAL_G_COUNT]; /* residual groups switched off */
