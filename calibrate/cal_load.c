@@ -16,7 +16,7 @@
 void sr_cal_opts_default(sr_cal_opts *o)
 {
     memset(o, 0, sizeof *o);
-    o->speed_dt = 0.5;
+    o->speed_dt = 1.0;
     o->jobs = 2;
     o->max_iter = 25;
     o->starts = 1;
@@ -75,23 +75,21 @@ static const cJSON *segment_of(const cJSON *index, const char *name)
     return NULL;
 }
 
-/* The field run leaves its rest where Vxl first exceeds MOVE_V, traced back
- * to where it was last below REST_V. */
-#define MOVE_V 0.2
-#define REST_V 0.02
+/* The field run leaves its rest where its CM has moved MOVE_X (Xg, the
+ * motion rebuild), less the MOVE_T that takes from rest at a launch's
+ * 2-4 m/s^2: the rebuilt Vxl alone wanders on the rest by more than a
+ * threshold would allow. */
+#define MOVE_X 0.02
+#define MOVE_T 0.1
 static double launch_time(const sr_run *run)
 {
-    const sr_channel *vx = sr_run_find(run, "Vxl");
-    if (!vx || vx->n < 2)
+    const sr_channel *xg = sr_run_find(run, "Xg");
+    if (!xg || xg->n < 2 || !isfinite(xg->data[0]))
         return NAN;
-    int64_t i = 0;
-    while (i < vx->n && !(fabs(vx->data[i]) > MOVE_V))
-        i++;
-    if (i == vx->n)
-        return NAN;
-    while (i > 0 && fabs(vx->data[i]) > REST_V)
-        i--;
-    return sr_channel_time(vx, i);
+    for (int64_t i = 1; i < xg->n; i++)
+        if (fabs(xg->data[i] - xg->data[0]) > MOVE_X)
+            return fmax(0.0, sr_channel_time(xg, i) - MOVE_T);
+    return NAN;
 }
 
 static sr_status need_channels(const sr_cal_run *r, sr_error *err)
@@ -125,8 +123,7 @@ static sr_status windows(sr_cal_run *r, const sr_cal_opts *o, sr_error *err)
     r->t_launch = launch_time(r->field);
     if (!isfinite(r->t_launch))
         return sr_error_set(err, SR_E_INVALID, r->path, -1, -1,
-                            "run %s: Vxl never exceeds %.1f m/s: no launch to replay", r->id,
-                            MOVE_V);
+                            "run %s: Xg never moves %.2f m: no launch", r->id, MOVE_X);
     /* the initial rest, less margins for the logger's start and the launch */
     r->t_rest_lo = 0.2;
     r->t_rest_hi = r->t_launch - 0.3;
@@ -229,6 +226,17 @@ static sr_status load_run(sr_cal_problem *c, const cJSON *index, const cJSON *jr
     return st;
 }
 
+static void free_run(sr_cal_run *r)
+{
+    sr_run_free(r->field);
+    sr_profile_free(&r->profile);
+    free(r->tt);
+    free(r->tq);
+    free(r->xt);
+    free(r->xx);
+    free(r->xv);
+}
+
 static bool wanted(const sr_cal_opts *o, const char *id)
 {
     if (!o->nruns)
@@ -270,7 +278,19 @@ static sr_status load_runs(sr_cal_problem *c, const cJSON *index, const char *wh
         if (c->nruns == SR_CAL_MAX_RUNS)
             return sr_error_set(err, SR_E_INVALID, where, -1, -1, "more than %d runs",
                                 SR_CAL_MAX_RUNS);
-        st = load_run(c, index, jr, day, &c->runs[c->nruns++], err);
+        sr_cal_run *r = &c->runs[c->nruns++];
+        st = load_run(c, index, jr, day, r, err);
+        if (st == SR_E_RANGE && !c->opts.nruns) {
+            /* no coasting window (the jump's 22 m): left out unless named */
+            size_t len = strlen(c->skipped);
+            snprintf(c->skipped + len, sizeof c->skipped - len, "%s%s (%s)", len ? "; " : "",
+                     r->id, err->what);
+            free_run(r);
+            memset(r, 0, sizeof *r);
+            c->nruns--;
+            st = SR_OK;
+            sr_error_clear(err);
+        }
     }
     if (st == SR_OK && c->nruns == 0)
         st = sr_error_set(err, SR_E_INVALID, where, -1, -1, "no vehicle run to calibrate on");
@@ -321,15 +341,8 @@ void sr_cal_free(sr_cal_problem *c)
 {
     if (!c)
         return;
-    for (size_t k = 0; k < c->nruns; k++) {
-        sr_run_free(c->runs[k].field);
-        sr_profile_free(&c->runs[k].profile);
-        free(c->runs[k].tt);
-        free(c->runs[k].tq);
-        free(c->runs[k].xt);
-        free(c->runs[k].xx);
-        free(c->runs[k].xv);
-    }
+    for (size_t k = 0; k < c->nruns; k++)
+        free_run(&c->runs[k]);
     sr_vehicle_free(c->base);
     free(c->res);
     free(c->r_start);

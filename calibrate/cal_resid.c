@@ -13,8 +13,9 @@
  *   band    their energies in 0.5-2, 2-6, 6-20 Hz (ln)    dampers (§4.3.1 Fig. 4.2 PSDs)
  *
  * Noise: a window mean's is the channel's scatter on the rest (sensor noise)
- * and its quantisation (a 12-bit logger over the channel's range, Table
- * 2.3) over the number of samples, plus, for means over a moving run, the
+ * over the number of samples and its quantisation (a 12-bit logger over the
+ * channel's range, Table 2.3; step^2/12, not averaged away: a still signal
+ * quantises to the same step in every sample), plus, for means over a moving run, the
  * sampling variance of a mean of a random signal (process_var); a Vxl mean's
  * also
  * SPEED_NOISE (the motion rebuild's speed error, which the rest cannot show:
@@ -37,6 +38,7 @@
 #define DEFL_BAND 5.0           /* Hz: bandwidth of the suspension travel */
 #define RMS_BAND 19.7           /* Hz: 0.3-20 Hz */
 #define MIN_REST 0.5            /* s */
+#define TRACK_SETTLE 1.0        /* s */
 
 static const char *const DEFL[] = {"Dcs", "Dll", "Dlr", "Dp"};
 static const char *const DYN[] = {"Azl", "phi_pc", "Azs", "Dcs"};
@@ -133,7 +135,7 @@ static sr_status deflections(builder *b, size_t k, sr_error *err)
     for (size_t i = 0; i < 4; i++) {
         double sc, step;
         channel_noise(run, DEFL[i], &sc, &step);
-        double noise2 = sc * sc + step * step / 12.0;
+        double noise2 = sc * sc, quant2 = step * step / 12.0;
         for (int g = SR_CAL_G_STATIC; g <= SR_CAL_G_SPREAD; g++) {
             if (c->opts.no_groups[g] || (g == SR_CAL_G_STATIC && !rest))
                 continue;
@@ -155,9 +157,9 @@ static sr_status deflections(builder *b, size_t k, sr_error *err)
             if (g == SR_CAL_G_SPREAD)
                 r->sigma = 0.5 / sqrt(DEFL_BAND * T);
             else if (g == SR_CAL_G_STATIC)
-                r->sigma = sqrt(noise2 / n) + 1e-7;
+                r->sigma = sqrt(noise2 / n + quant2) + 1e-7;
             else
-                r->sigma = sqrt(noise2 / n + process_var(r, run->field, T)) + 1e-7;
+                r->sigma = sqrt(noise2 / n + quant2 + process_var(r, run->field, T)) + 1e-7;
             snprintf(r->label, sizeof r->label, "%s %s %s", run->id, DEFL[i],
                      sr_cal_group_name((sr_cal_group)g));
         }
@@ -176,10 +178,12 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
     double sc, step;
     channel_noise(run, name, &sc, &step);
     double floor = g == SR_CAL_G_AXLE ? AXLE_RPM : track ? 0.0 : SPEED_NOISE;
-    double sensor2 = sc * sc + step * step / 12.0;
+    double quant2 = step * step / 12.0;
     size_t used = 0;
-    for (double t = run->t_launch + c->opts.speed_dt; t <= run->t_hi + 1e-9;
-         t += c->opts.speed_dt) {
+    /* from TRACK_SETTLE after the launch: the track driver's PD loop (about
+     * 1.2 Hz, sim.h) takes that long to take up the reference from rest */
+    double t0 = run->t_launch + (track ? TRACK_SETTLE : c->opts.speed_dt);
+    for (double t = t0; t + 0.5 * c->opts.speed_dt <= run->t_hi + 1e-9; t += c->opts.speed_dt) {
         /* a mean over dt about t: the speed at t without the axle's spin-ups
          * over single bumps, which the rebuilt profile cannot time exactly */
         double h = 0.5 * c->opts.speed_dt;
@@ -192,7 +196,7 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
             continue;
         }
         double n = samples_in(run, name, r->t_lo, r->t_hi);
-        r->sigma = sqrt(sensor2 / n + floor * floor +
+        r->sigma = sqrt(sc * sc / n + quant2 + floor * floor +
                         process_var(r, run->field, c->opts.speed_dt)) + 1e-9;
         snprintf(r->label, sizeof r->label, "%s %s(%.2f s)", run->id, name, t);
         used++;

@@ -40,7 +40,7 @@ static const sr_program PROG = {
     "  --no-residuals G,..  leave out residual groups: static, mean, spread, speed, axle,\n"
     "                       rms, band (docs/calibrate.md)\n"
     "  --window S           coasting window cut to at most S seconds (default: whole)\n"
-    "  --speed-dt S         spacing of the Vxl / phi_pb samples, s (default 0.5)\n"
+    "  --speed-dt S         length of the tau_b (Vxl) and phi_pb window means, s (default 1)\n"
     "  -j N                 simulation threads (default 2)\n"
     "  --starts N           multi-start: N starting points (default 1: the vehicle's values)\n"
     "  --max-iter N         trust-region iterations per start (default 25)\n"
@@ -248,8 +248,8 @@ static int cal_run(const cal_cli_opts *o)
         st = sr_cal_load(o->out_dir, v, o->vehicle, p, np, &o->cal, &c, &err);
     if (st == SR_OK) {
         if (!o->quiet)
-            fprintf(stderr, "snowride-calibrate: %zu parameters, %zu runs, %zu residuals\n",
-                    c->np, c->nruns, c->nres);
+            fprintf(stderr, "snowride-calibrate: %zu parameters, %zu runs, %zu residuals%s%s\n",
+                    c->np, c->nruns, c->nres, c->skipped[0] ? "; left out: " : "", c->skipped);
         st = sr_cal_solve(c, &err);
     }
     if (st == SR_OK)

@@ -145,7 +145,7 @@ typedef struct sr_cal_opts {
     const char *const *runs;   /* run ids to use; NULL/0: every vehicle run */
     size_t nruns;
     double max_window;         /* s: coasting window cut to at most this (0: whole) */
-    double speed_dt;           /* s between Vxl / phi_pb samples (default 0.5) */
+    double speed_dt;           /* s: length of the tau_b / Vxl / phi_pb means (default 1) */
     int jobs;                  /* threads (default 2) */
     int max_iter;              /* trust-region iterations per start (default 25) */
     int starts;                /* multi-start: 1 = from the vehicle's values */
@@ -175,6 +175,7 @@ typedef struct sr_cal_problem {
     sr_cal_run runs[SR_CAL_MAX_RUNS];
     size_t nres;
     sr_cal_resid *res;
+    char skipped[1024];        /* runs left out (no coasting window), with why */
     /* results */
     double chi2_start, chi2_end;
     double *r_start, *r_end;   /* weighted residuals before / after (nres) */
