@@ -1,0 +1,172 @@
+/* test_calibrate_units.c — the calibrate library's pieces against closed forms
+ * written here anew:
+ *   - band energy of a sine: A^2/2 inside the band, the Butterworth
+ *     attenuation |H|^2 = 1/(1+(f/fc)^4) outside it (2nd-order sections);
+ *     rms of a sum of sines; a window mean and standard deviation;
+ *   - the logistic bounds transformation and its derivative (central
+ *     difference of the map itself);
+ *   - --param parsing: bounds, defaults, every error;
+ *   - the statistics on a linear problem whose covariance is known in
+ *     closed form (sigma^2 (J^T J)^-1 for two columns), and a problem with
+ *     a zero column and one with two identical columns (not identifiable). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "snowride/calibrate.h"
+#include "testlib.h"
+
+#define TEST_ASSERT(c) SR_CHECK((c), "%s", #c)
+#define TEST_ASSERT_NEAR(a, b, tol) sr_check_close(#a, (a), (b), (tol), "closed form")
+
+static sr_run *sine_run(double fs, double T, const double *f, const double *a, size_t n)
+{
+    sr_run *r = sr_run_new("t");
+    size_t ns = (size_t)(fs * T);
+    double *x = malloc(ns * sizeof *x);
+    for (size_t i = 0; i < ns; i++) {
+        x[i] = 0.01;
+        for (size_t k = 0; k < n; k++)
+            x[i] += a[k] * sin(2 * M_PI * f[k] * (double)i / fs + 0.3 * (double)k);
+    }
+    sr_run_adopt_channel(r, "Azl", "acceleration", "m/s^2", fs, 0, x, (int64_t)ns, NULL, NULL);
+    return r;
+}
+
+static void test_band(void)
+{
+    double f[] = {3.0}, a[] = {2.0};
+    sr_run *r = sine_run(500, 20, f, a, 1);
+    sr_cal_resid q = {0};
+    snprintf(q.channel, sizeof q.channel, "Azl");
+    q.kind = SR_CAL_K_BAND;
+    q.t_lo = 5;
+    q.t_hi = 15;
+    q.f_lo = 2;
+    q.f_hi = 6;
+    double e = sr_cal_feature(&q, r);
+    /* inside: A^2/2 times both sections' gains at 3 Hz */
+    double g = 1.0 / (1 + pow(2.0 / 3.0, 4)) * 1.0 / (1 + pow(3.0 / 6.0, 4));
+    TEST_ASSERT_NEAR(e, 2.0 * g, 0.02 * 2.0 * g);
+    q.f_lo = 6;
+    q.f_hi = 20;
+    e = sr_cal_feature(&q, r);
+    g = 1.0 / (1 + pow(6.0 / 3.0, 4));
+    TEST_ASSERT_NEAR(e, 2.0 * g, 0.05 * 2.0 * g + 1e-3);
+    sr_run_free(r);
+
+    double f2[] = {1.0, 8.0}, a2[] = {1.0, 0.5};
+    r = sine_run(500, 20, f2, a2, 2);
+    q.kind = SR_CAL_K_RMS; /* 0.3-20 Hz */
+    double want = 0;
+    for (int k = 0; k < 2; k++)
+        want += a2[k] * a2[k] / 2 / (1 + pow(0.3 / f2[k], 4)) / (1 + pow(f2[k] / 20.0, 4));
+    TEST_ASSERT_NEAR(sr_cal_feature(&q, r), sqrt(want), 0.01 * sqrt(want));
+    q.kind = SR_CAL_K_MEAN;
+    TEST_ASSERT_NEAR(sr_cal_feature(&q, r), 0.01, 2e-3);
+    q.kind = SR_CAL_K_STD;
+    TEST_ASSERT_NEAR(sr_cal_feature(&q, r), sqrt(0.5 + 0.125), 0.01);
+    /* a window outside the record */
+    q.t_lo = 30;
+    q.t_hi = 40;
+    TEST_ASSERT(isnan(sr_cal_feature(&q, r)));
+    sr_run_free(r);
+}
+
+static void test_transform(void)
+{
+    sr_cal_param p = {.lo = 0.3, .hi = 4.0};
+    for (double x = 0.31; x < 4.0; x += 0.37) {
+        double u = sr_cal_to_u(&p, x);
+        TEST_ASSERT_NEAR(sr_cal_to_x(&p, u), x, 1e-12);
+        double h = 1e-6, d = (sr_cal_to_x(&p, u + h) - sr_cal_to_x(&p, u - h)) / (2 * h);
+        TEST_ASSERT_NEAR(sr_cal_dxdu(&p, u), d, 1e-6);
+        TEST_ASSERT(sr_cal_to_x(&p, u + 50) <= p.hi && sr_cal_to_x(&p, u - 50) >= p.lo);
+    }
+}
+
+static void test_parse(void)
+{
+    sr_vehicle *v = NULL;
+    sr_error e;
+    TEST_ASSERT(sr_vehicle_load_default(&v, &e) == SR_OK);
+    sr_cal_param p;
+    TEST_ASSERT(sr_cal_param_parse("centre.spring.scale=0.5:3", v, &p, &e) == SR_OK);
+    TEST_ASSERT(p.lo == 0.5 && p.hi == 3 && p.start == 1.0);
+    TEST_ASSERT(sr_cal_param_parse("drag.rail.mu", v, &p, &e) == SR_OK);
+    TEST_ASSERT(p.lo < 0.02 && p.hi > 0.06);
+    TEST_ASSERT(sr_cal_param_parse("driver.mass", v, &p, &e) == SR_OK); /* 1/3..3 x */
+    TEST_ASSERT_NEAR(p.lo, 83.9 / 3, 1e-9);
+    TEST_ASSERT(sr_cal_param_parse("front.sprung.scale", v, &p, &e) == SR_E_NOTFOUND);
+    TEST_ASSERT(strstr(e.what, "front.sprung.scale") != NULL);
+    TEST_ASSERT(sr_cal_param_parse("centre.spring.scale=3:0.5", v, &p, &e) == SR_E_INVALID);
+    TEST_ASSERT(sr_cal_param_parse("centre.spring.scale=1:1", v, &p, &e) == SR_E_INVALID);
+    TEST_ASSERT(sr_cal_param_parse("centre.spring.scale=1", v, &p, &e) == SR_E_INVALID);
+    TEST_ASSERT(sr_cal_param_parse("centre.spring.scale=a:b", v, &p, &e) == SR_E_INVALID);
+    TEST_ASSERT(sr_cal_param_parse("drag.rail.mu=0:5", v, &p, &e) == SR_E_INVALID); /* max 2 */
+    TEST_ASSERT(sr_cal_param_parse("front.damper.curve", v, &p, &e) == SR_E_INVALID);
+    sr_cal_param set[SR_CAL_MAX_PARAMS];
+    TEST_ASSERT(sr_cal_default_params(v, set, SR_CAL_MAX_PARAMS) == 11);
+    sr_vehicle_free(v);
+}
+
+/* y = a t + b with noise sigma: weighted residuals r_i = (a t_i + b - y_i)/sigma;
+ * J = [t_i/sigma, 1/sigma]; cov = s^2 (J^T J)^-1, closed form for 2 x 2. */
+static void test_statistics(void)
+{
+    sr_cal_problem *c = calloc(1, sizeof *c);
+    c->np = 2;
+    c->nres = 20;
+    const double sigma = 0.5;
+    double J[40], St = 0, Stt = 0, chi2 = 0;
+    for (size_t i = 0; i < 20; i++) {
+        double t = (double)i * 0.5;
+        J[2 * i] = t / sigma;
+        J[2 * i + 1] = 1 / sigma;
+        St += t;
+        Stt += t * t;
+        double r = (i % 2 ? 1.0 : -1.0) * 0.9; /* residuals of the fit, chi2 = 20 * 0.81 */
+        chi2 += r * r;
+    }
+    for (int j = 0; j < 2; j++) {
+        snprintf(c->p[j].path, sizeof c->p[j].path, "p%d", j);
+        c->p[j].lo = -100;
+        c->p[j].hi = 100;
+        c->p[j].value = 1.0;
+    }
+    sr_cal_statistics(c, J, chi2);
+    double n = 20, det = (n * Stt - St * St) / pow(sigma, 4), s2 = chi2 / (n - 2);
+    double var_a = s2 * (n / (sigma * sigma)) / det, var_b = s2 * (Stt / (sigma * sigma)) / det;
+    TEST_ASSERT_NEAR(c->p[0].sd, sqrt(var_a), 1e-9 * sqrt(var_a));
+    TEST_ASSERT_NEAR(c->p[1].sd, sqrt(var_b), 1e-9 * sqrt(var_b));
+    double rho = -(St / (sigma * sigma)) / sqrt(n / (sigma * sigma) * Stt / (sigma * sigma));
+    TEST_ASSERT_NEAR(c->corr[1], rho, 1e-9);
+    /* Student t(18) 97.5 % = 2.100922 (tables) */
+    TEST_ASSERT_NEAR(c->p[0].ci_hi - c->p[0].value, 2.100922 * c->p[0].sd, 1e-5 * c->p[0].sd);
+    TEST_ASSERT(c->p[0].identifiable && c->p[1].identifiable);
+    /* a zero column */
+    for (size_t i = 0; i < 20; i++)
+        J[2 * i + 1] = 0;
+    sr_cal_statistics(c, J, chi2);
+    TEST_ASSERT(c->p[0].identifiable && !c->p[1].identifiable);
+    TEST_ASSERT(strstr(c->p[1].note, "zero") != NULL);
+    /* two identical columns: near-singular, both named */
+    for (size_t i = 0; i < 20; i++)
+        J[2 * i + 1] = J[2 * i];
+    sr_cal_statistics(c, J, chi2);
+    TEST_ASSERT(!c->p[0].identifiable && !c->p[1].identifiable);
+    TEST_ASSERT(strstr(c->p[0].note, "p1") != NULL);
+    free(c->corr);
+    free(c);
+}
+
+int main(void)
+{
+    sr_test_begin("calibrate_units");
+    test_band();
+    test_transform();
+    test_parse();
+    test_statistics();
+    return sr_test_end();
+}
