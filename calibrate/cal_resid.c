@@ -39,6 +39,13 @@
 #define RMS_BAND 19.7           /* Hz: 0.3-20 Hz */
 #define MIN_REST 0.5            /* s */
 #define TRACK_SETTLE 1.0        /* s */
+/* m: a parked vehicle stands on the rebuilt profile, whose error against
+ * the ground is 1.4-4.4 mm rms (docs/reconstruct.md); through the stance
+ * that moves the static deflections by 0.1-0.45 mm (measured: the truth
+ * vehicle of the embedded day on its rebuilt profiles against its own
+ * rests). The rest means get this floor so the static group does not
+ * outweigh everything the profile cannot show. */
+#define STATIC_GROUND 3e-4
 
 static const char *const DEFL[] = {"Dcs", "Dll", "Dlr", "Dp"};
 static const char *const DYN[] = {"Azl", "phi_pc", "Azs", "Dcs"};
@@ -157,7 +164,7 @@ static sr_status deflections(builder *b, size_t k, sr_error *err)
             if (g == SR_CAL_G_SPREAD)
                 r->sigma = 0.5 / sqrt(DEFL_BAND * T);
             else if (g == SR_CAL_G_STATIC)
-                r->sigma = sqrt(noise2 / n + quant2) + 1e-7;
+                r->sigma = sqrt(noise2 / n + quant2 + STATIC_GROUND * STATIC_GROUND);
             else
                 r->sigma = sqrt(noise2 / n + quant2 + process_var(r, run->field, T)) + 1e-7;
             snprintf(r->label, sizeof r->label, "%s %s %s", run->id, DEFL[i],

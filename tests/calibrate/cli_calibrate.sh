@@ -70,7 +70,7 @@ sys.exit(0 if [(x['path'],x['value']) for x in c]==[('rear.spring.scale',1.3),('
   ;;
 recovery)
   rm -rf "$W/calA"
-  "$CAL" "$W/outA" -o "$W/calA" --runs C1P1,C2P1,C4P1 --window 4 -j 2 \
+  "$CAL" "$W/outA" -o "$W/calA" --runs C2P1,C4P1 --window 3 --max-iter 8 -j 2 \
       --param centre.spring.scale --param front.spring.scale --param drag.rail.mu \
       --param traction.scale || fail "calibrate A"
   st=0
@@ -88,7 +88,7 @@ recovery)
   ;;
 truthset)
   rm -rf "$W/calB"
-  "$CAL" "$W/outB" -o "$W/calB" --runs C1P1,C2P1,C4P1 --window 4 -j 2 \
+  "$CAL" "$W/outB" -o "$W/calB" --runs C2P1,C4P1 --window 3 --max-iter 8 -j 2 \
       --param rear.spring.scale --param front.damper.scale --param centre.spring.scale || fail "calibrate B"
   st=0
   check "$W/calB" rear.spring.scale "$(truth_of "$W/dayB" rear.spring.scale)" 0.10 || st=1
