@@ -192,7 +192,9 @@ static sr_status one_start(fitctx *F, int s, start_result *out, sr_error *err)
             st = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "Jacobian");
         for (size_t j = 0; j < np && st == SR_OK; j++) {
             out->u[j] = gsl_vector_get(w->x, j);
-            double d = sr_cal_dxdu(&c->p[j], out->u[j]);
+            /* the secant of the difference actually taken, dx per unit of u */
+            double h = c->opts.fd_step > 0 ? c->opts.fd_step : 0.02;
+            double d = (sr_cal_to_x(&c->p[j], out->u[j] + h) - sr_cal_to_x(&c->p[j], out->u[j])) / h;
             for (size_t i = 0; i < n; i++)
                 out->J[i * np + j] = gsl_matrix_get(w->J, i, j) / d;
         }

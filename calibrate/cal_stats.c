@@ -9,7 +9,11 @@
  *   - a near-singular Jacobian: the columns, scaled to unit length, have a
  *     singular value below NEAR_SINGULAR of the largest, and the parameter
  *     takes part in that direction (|V_jk| > PART);
- *   - an interval wider than the bounds.
+ *   - an interval wider than the bounds;
+ *   - an estimate on a bound (within AT_BOUND of the width): the data would
+ *     take it beyond, and the transformation's flat end makes any interval
+ *     computed there meaningless (a tiny dx/du turns noise into a steep
+ *     column).
  *
  * The SVD of the column-scaled Jacobian (GSL one-sided Jacobi) gives the
  * covariance as D^-1 V S^-2 V^T D^-1; a singular value of exactly zero
@@ -26,6 +30,7 @@
 
 #define NEAR_SINGULAR 1e-4
 #define PART 0.3
+#define AT_BOUND 1e-3
 
 static void flag(sr_cal_param *p, const char *why)
 {
@@ -104,7 +109,10 @@ void sr_cal_statistics(sr_cal_problem *c, const double *J, double chi2)
         p->sd = sqrt(cov[j][j]);
         p->ci_lo = p->value - t * p->sd;
         p->ci_hi = p->value + t * p->sd;
-        if (!(p->ci_hi - p->ci_lo <= p->hi - p->lo))
+        double w = p->hi - p->lo;
+        if (p->value - p->lo < AT_BOUND * w || p->hi - p->value < AT_BOUND * w)
+            flag(p, "estimate on a bound: the data would take it beyond the bounds");
+        if (!(p->ci_hi - p->ci_lo <= w))
             flag(p, "95 % interval wider than the bounds");
         for (size_t k = 0; k < np; k++)
             c->corr[j * np + k] = cov[j][k] / sqrt(cov[j][j] * cov[k][k]);
