@@ -21,6 +21,7 @@ static const struct {
     {"spectral", "Welch PSD, roughness envelope and power-law fit, synthesis, peaks, FRF, ISO 2631-1"},
     {"sim", "the 9-DOF snowmobile ride model: static, run, modes, impulse, sine, doe"},
     {"validate", "simulated vs measured metrics, ISO/TS 18571 ratings, the HTML report"},
+    {"calibrate", "fit vehicle parameters to a day's field runs: estimates, intervals, vehicle file"},
     {"pipeline", "a whole test day, stage by stage: ingest -> ... -> validate report"},
 };
 #define NSTAGES (sizeof stages / sizeof stages[0])
