@@ -77,6 +77,12 @@ static sr_status fill(const char *path, double lo, double hi, const sr_vehicle *
                       sr_cal_param *out, const char *text, sr_error *err)
 {
     const sr_param_info *pi = find_info(path);
+    /* a curve point ("<curve>.y.<i>") is not in the registry but settable */
+    static const sr_param_info point = {"", "", "curve point", -INFINITY, INFINITY, false};
+    double probe;
+    sr_error perr;
+    if (!pi && sr_vehicle_get(v, path, &probe, &perr) == SR_OK)
+        pi = &point;
     if (!pi)
         return sr_error_set(err, SR_E_NOTFOUND, NULL, -1, -1,
                             "--param %s: unknown vehicle parameter '%s'", text, path);

@@ -36,6 +36,32 @@ sr_status sr_cal_vehicle(const sr_cal_problem *c, sr_vehicle **out, sr_error *er
     return SR_OK;
 }
 
+/* The number a parameter path names in the vehicle JSON: a scalar leaf's
+ * "value" (set through *obj, *key) or a curve point "<curve>.x|y.<i>"
+ * (through *arr, *index). */
+static bool find_leaf(cJSON *root, const char *path, cJSON **leaf, cJSON **arr, int *index)
+{
+    *leaf = sr_json_path(root, path);
+    *arr = NULL;
+    if (cJSON_IsObject(*leaf) && cJSON_IsNumber(cJSON_GetObjectItemCaseSensitive(*leaf, "value")))
+        return true;
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", path);
+    char *dot = strrchr(buf, '.');
+    if (!dot)
+        return false;
+    *index = atoi(dot + 1);
+    *dot = 0;
+    char *axis = strrchr(buf, '.');
+    if (!axis || (strcmp(axis + 1, "x") && strcmp(axis + 1, "y")))
+        return false;
+    *axis = 0;
+    *leaf = sr_json_path(root, buf);
+    *arr = cJSON_GetObjectItemCaseSensitive(*leaf, axis[1] == 'x' ? "x" : "y");
+    return cJSON_IsObject(*leaf) && cJSON_IsArray(*arr) && *index >= 0 &&
+           *index < cJSON_GetArraySize(*arr);
+}
+
 sr_status sr_cal_write_vehicle(const sr_cal_problem *c, const char *path, bool force,
                                sr_error *err)
 {
@@ -50,13 +76,17 @@ sr_status sr_cal_write_vehicle(const sr_cal_problem *c, const char *path, bool f
         const sr_cal_param *p = &c->p[j];
         if (!p->identifiable)
             continue;
-        cJSON *leaf = sr_json_path(root, p->path);
-        if (!cJSON_IsObject(leaf) || !cJSON_IsNumber(cJSON_GetObjectItemCaseSensitive(leaf, "value"))) {
+        cJSON *leaf, *arr;
+        int index = 0;
+        if (!find_leaf(root, p->path, &leaf, &arr, &index)) {
             st = sr_error_set(err, SR_E_INVALID, src, -1, -1,
-                              "no scalar leaf '%s' to write the calibrated value into", p->path);
+                              "no leaf '%s' to write the calibrated value into", p->path);
             break;
         }
-        cJSON_ReplaceItemInObjectCaseSensitive(leaf, "value", cJSON_CreateNumber(p->value));
+        if (arr)
+            cJSON_ReplaceItemInArray(arr, index, cJSON_CreateNumber(p->value));
+        else
+            cJSON_ReplaceItemInObjectCaseSensitive(leaf, "value", cJSON_CreateNumber(p->value));
         snprintf(why, sizeof why,
                  "calibrated (snowride-calibrate): day '%s', runs %s; 95 %% interval "
                  "[%.6g, %.6g]; was %.6g (%s)",

@@ -9,3 +9,5 @@ foreach(t recovery truthset unident badinput)
   set_tests_properties(cli.calibrate_${t} PROPERTIES FIXTURES_REQUIRED calibrate_days)
 endforeach()
 snowride_unit_test(calibrate_units test_calibrate_units.c LIBS snowride-calibrate)
+snowride_fuzz_target(cal_param fuzz_param.c CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/param
+                     LIBS snowride-calibrate)

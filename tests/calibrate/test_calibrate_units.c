@@ -106,6 +106,9 @@ static void test_parse(void)
     TEST_ASSERT(sr_cal_param_parse("centre.spring.scale=a:b", v, &p, &e) == SR_E_INVALID);
     TEST_ASSERT(sr_cal_param_parse("drag.rail.mu=0:5", v, &p, &e) == SR_E_INVALID); /* max 2 */
     TEST_ASSERT(sr_cal_param_parse("front.damper.curve", v, &p, &e) == SR_E_INVALID);
+    /* a curve point is a scalar parameter */
+    TEST_ASSERT(sr_cal_param_parse("front.damper.curve.y.3=0:5000", v, &p, &e) == SR_OK);
+    TEST_ASSERT(sr_cal_param_parse("front.damper.curve.y.999", v, &p, &e) == SR_E_NOTFOUND);
     sr_cal_param set[SR_CAL_MAX_PARAMS];
     TEST_ASSERT(sr_cal_default_params(v, set, SR_CAL_MAX_PARAMS) == 11);
     sr_vehicle_free(v);
