@@ -11,3 +11,11 @@ endforeach()
 snowride_unit_test(calibrate_units test_calibrate_units.c LIBS snowride-calibrate)
 snowride_fuzz_target(cal_param fuzz_param.c CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/param
                      LIBS snowride-calibrate)
+# Table 4.3 ratios of the calibrated vehicle against the truth's own (after recovery)
+add_executable(test_calibrate_ratios test_calibrate_ratios.c)
+target_link_libraries(test_calibrate_ratios PRIVATE snowride-testlib snowride-calibrate)
+set_target_properties(test_calibrate_ratios PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+snowride_cli_test(calibrate_ratios COMMAND $<TARGET_FILE:test_calibrate_ratios>
+                  ${CMAKE_BINARY_DIR}/tests/calibrate_work TIMEOUT 300)
+set_tests_properties(cli.calibrate_ratios PROPERTIES FIXTURES_REQUIRED calibrate_days
+                     DEPENDS cli.calibrate_recovery)

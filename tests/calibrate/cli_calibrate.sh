@@ -15,7 +15,7 @@
 #              from another day: exit 1, a message naming the problem, nothing written
 set -u
 BIN="${SNOWRIDE_BIN_DIR:?}"
-W="${CAL_TEST_DIR:-$PWD/tests/calibrate_work}"
+W="${CAL_TEST_DIR:-$PWD/tests/calibrate_work}"   # ctest runs in the build folder
 CAL="$BIN/snowride-calibrate"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
