@@ -131,8 +131,10 @@ static sr_status windows(sr_cal_run *r, const sr_cal_opts *o, sr_error *err)
     sr_coast_opts_default(&co);
     sr_coast cw;
     sr_status st = sr_coast_find(r->field, r->path, &co, &cw, err);
-    if (st != SR_OK)
+    if (st != SR_OK) {
+        r->t_lo = r->t_hi = NAN; /* marks "no coasting window" for load_runs */
         return st;
+    }
     r->t_lo = cw.t_start;
     r->t_hi = cw.t_end;
     if (o->max_window > 0 && r->t_hi > r->t_lo + o->max_window)
@@ -280,7 +282,7 @@ static sr_status load_runs(sr_cal_problem *c, const cJSON *index, const char *wh
                                 SR_CAL_MAX_RUNS);
         sr_cal_run *r = &c->runs[c->nruns++];
         st = load_run(c, index, jr, day, r, err);
-        if (st == SR_E_RANGE && !c->opts.nruns) {
+        if (st == SR_E_RANGE && isnan(r->t_lo) && !c->opts.nruns) {
             /* no coasting window (the jump's 22 m): left out unless named */
             size_t len = strlen(c->skipped);
             snprintf(c->skipped + len, sizeof c->skipped - len, "%s%s (%s)", len ? "; " : "",
