@@ -76,6 +76,9 @@ cJSON *sr_drift_report_json(const sr_drift_report *r)
     sr_json_add_number(o, "rms_residual_before_m", r->rms_before);
     sr_json_add_number(o, "rms_residual_m", r->rms_after);
     sr_json_add_number(o, "max_abs_residual_m", r->max_after);
+    cJSON *wa = cJSON_AddArrayToObject(o, "warnings");
+    for (size_t i = 0; wa && i < r->nwarn; i++)
+        cJSON_AddItemToArray(wa, cJSON_CreateString(r->warn[i]));
     cJSON *pts = cJSON_AddArrayToObject(o, "survey_points");
     for (size_t i = 0; pts && i < r->n; i++) {
         cJSON *p = cJSON_CreateObject();
@@ -151,6 +154,26 @@ static size_t interior(const sr_survey *sv, double L, size_t *first)
             m++;
         }
     return m;
+}
+
+double sr_drift_bridge_raise(const double *x, const double *z, const double *slope, size_t n,
+                             double xk, double zk, double rear, double front)
+{
+    double u = zk;
+    size_t lo = 0, hi = n; /* first sample with x >= xk - front */
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (x[mid] < xk - front)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    for (size_t j = lo; j < n && x[j] <= xk + rear; j++) {
+        double l = z[j] + slope[j] * (xk - x[j]);
+        if (l < u)
+            u = l;
+    }
+    return zk - u;
 }
 
 sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x, size_t nflag,
@@ -252,21 +275,9 @@ sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x,
         for (size_t i = 0; i < m; i++) {
             double xk = rep->x[i];
             if (o->ski_slope) { /* lowest ski line over x_k */
-                double u = rep->z_before[i];
-                size_t lo = 0, hi = n; /* first sample with x >= xk - b */
-                while (lo < hi) {
-                    size_t mid = (lo + hi) / 2;
-                    if (x[mid] < xk - o->bridge_front)
-                        lo = mid + 1;
-                    else
-                        hi = mid;
-                }
-                for (size_t j = lo; j < n && x[j] <= xk + o->bridge_rear; j++) {
-                    double l = z[j] + o->ski_slope[j] * (xk - x[j]);
-                    if (l < u)
-                        u = l;
-                }
-                rep->bridge[i] = rep->z_before[i] - u;
+                rep->bridge[i] = sr_drift_bridge_raise(x, z, o->ski_slope, n, xk,
+                                                       rep->z_before[i], o->bridge_rear,
+                                                       o->bridge_front);
             } else {
                 double k = curvature(x, z, n, xk - o->bridge_rear, xk + o->bridge_front);
                 rep->bridge[i] = k > 0 ? 0.5 * k * o->bridge_rear * o->bridge_front : 0.0;
@@ -277,9 +288,16 @@ sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x,
     rep->rms_before = rms_diff(rep->z_survey, rep->z_before, m, NULL);
 
     if (mode == SR_DRIFT_ENDPOINTS) {
-        double slope = ((zsL - zs0) - (z[n - 1] - z[0])) / L;
+        /* the two ends raised for the ski's bridging as in survey mode */
+        double b0 = 0.0, bL = 0.0;
+        if (rep->bridge && m > 0) {
+            b0 = sr_interp1(rep->x, rep->bridge, m, 0.0);
+            bL = sr_interp1(rep->x, rep->bridge, m, L);
+        }
+        double slope = ((zsL + bL - zs0 - b0) - (z[n - 1] - z[0])) / L;
         for (size_t i = 0; i < n; i++)
-            z[i] += slope * x[i];
+            z[i] += b0 + slope * x[i];
+        rep->z_offset += b0;
         rep->z_slope = slope;
         rep->fit = SR_SURVEY_FIT_LINEAR;
     } else {

@@ -16,9 +16,20 @@
 #define REST_ACC_TOL 0.15   /* m/s^2 */
 #define REST_RATE_TOL 0.004 /* rad/s */
 #define REST_WIN_S 0.5      /* s, averaging window and reference window */
-/* s kept away from the detected motion: a pilot's smooth start reaches the
- * thresholds only some 0.5 s after the vehicle starts to creep */
+/* s kept away from the detected motion: a smooth start reaches the
+ * thresholds some 0.5 s after the body starts to move (the centred average
+ * sees it a quarter second early, not enough). At the start the first time
+ * flag gives the rest whole (find_rests); the final rest loses this margin
+ * unless its length is given (rest_end_s). */
 #define REST_MARGIN_S 0.5
+/* block length of the rest-mean variance estimate (the 40 Hz anti-alias
+ * filter correlates the noise over some 10 ms; 0.1 s blocks are nearly
+ * independent) */
+#define REST_BLOCK_S 0.1
+/* floor of a rest mean's standard deviation, rad/s: a constant ADC code at
+ * rest (noise below one 12-bit step) shows no scatter but is uncertain by a
+ * fraction of the step (1.3e-3 rad/s over +-150 deg/s) */
+#define REST_MEAN_FLOOR 2e-5
 
 void sr_strapdown_opts_default(sr_strapdown_opts *o)
 {
@@ -31,6 +42,10 @@ void sr_strapdown_opts_default(sr_strapdown_opts *o)
     o->theta1_correct = false;
     o->motion_start = NAN;
     o->motion_end = NAN;
+    o->rest_start_s = NAN;
+    o->rest_end_s = NAN;
+    o->incl_sigma = 0.05 * M_PI / 180.0;
+    o->gyro_bias = NAN;
 }
 
 /* Samples from one end (dir +1: the start) until motion. ma: the three
@@ -106,6 +121,169 @@ static double mean_of(const double *x, size_t i0, size_t i1)
     return i1 > i0 ? m / (double)(i1 - i0) : 0.0;
 }
 
+/* Rest lengths in samples: detected (strapdown.h), capped by the time
+ * flags, or as given; shorter than rest_min: none. */
+static void find_rests(const double *ax, const double *az, const double *omega, size_t n,
+                       double fs, const sr_strapdown_opts *o, size_t *r0p, size_t *r1p)
+{
+    size_t r0 = 0, r1 = 0;
+    sr_strapdown_detect_rest(ax, az, omega, n, fs, &r0, &r1);
+    if (r0 < n && isfinite(o->motion_start) && o->motion_start >= 0) {
+        /* at rest on the first limit until the first flag (seed §2.4.2): the
+         * detector's verdict, up to the flag, and the whole of it when the
+         * detector saw no motion before */
+        size_t cap = (size_t)floor(o->motion_start * fs);
+        size_t det = r0 + (size_t)(REST_MARGIN_S * fs);
+        r0 = det >= cap ? cap : r0;
+    }
+    if (isfinite(o->motion_end) && o->motion_end >= 0) {
+        size_t first = (size_t)ceil(o->motion_end * fs);
+        size_t cap = first < n ? n - first : 0;
+        if (r1 > cap)
+            r1 = cap;
+    }
+    if (isfinite(o->rest_start_s) && o->rest_start_s >= 0)
+        r0 = (size_t)floor(o->rest_start_s * fs);
+    if (isfinite(o->rest_end_s) && o->rest_end_s >= 0)
+        r1 = (size_t)floor(o->rest_end_s * fs);
+    size_t rmin = (size_t)ceil(o->rest_min * fs);
+    if (r0 >= n) { /* no motion at all: alignment over everything */
+        r0 = n;
+        r1 = 0;
+    }
+    if (r0 < rmin)
+        r0 = 0;
+    if (r1 < rmin || r0 + r1 >= n)
+        r1 = 0;
+    *r0p = r0;
+    *r1p = r1;
+}
+
+/* Sum of squared deviations of REST_BLOCK_S block means from m over
+ * [i0, i1), and the number of blocks. */
+static void block_scatter(const double *x, size_t i0, size_t i1, size_t blk, double m,
+                          double *ss, size_t *nb)
+{
+    for (size_t b = i0; b + blk <= i1; b += blk) {
+        double d = mean_of(x, b, b + blk) - m;
+        *ss += d * d;
+        (*nb)++;
+    }
+}
+
+/* The constant gyro bias from all the evidence (issue 15): the mean rate
+ * over both rests (weighted by their length; its variance from the scatter of
+ * 0.1 s block means) and the protractor closure, (integral of the rate - (theta1
+ * - theta0)) / T with variance 2 sigma_incl^2 / T^2, combined by inverse
+ * variance (a constant bias: the rests are some 80 s apart and the
+ * 12-bit rate's rest means scatter by ~1e-4 rad/s, so a ramp between them
+ * bends X by several per cent). theta1_correct: the closure alone (the
+ * seed's linear gyro-bias correction). */
+static void gyro_bias(const double *omega, size_t n, double fs, size_t r0, size_t r1,
+                      const sr_strapdown_opts *o, sr_strapdown *out)
+{
+    double dt = 1.0 / fs, T = (double)(n - 1) * dt;
+    double br = NAN, vr = INFINITY, bc = NAN, vc = INFINITY;
+    if (o->align && r0 + r1 > 0) {
+        br = (mean_of(omega, 0, r0) * (double)r0 + mean_of(omega, n - r1, n) * (double)r1) /
+             (double)(r0 + r1);
+        size_t blk = (size_t)lround(REST_BLOCK_S * fs), nb = 0;
+        double ss = 0;
+        if (blk < 1)
+            blk = 1;
+        block_scatter(omega, 0, r0, blk, br, &ss, &nb);
+        block_scatter(omega, n - r1, n, blk, br, &ss, &nb);
+        double v = nb > 1 ? ss / (double)(nb - 1) / (double)nb : 0.0;
+        vr = fmax(v, REST_MEAN_FLOOR * REST_MEAN_FLOOR);
+    }
+    if (isfinite(o->theta1) && T > 0) {
+        double integ = 0;
+        for (size_t i = 1; i < n; i++)
+            integ += 0.5 * (omega[i] + omega[i - 1]) * dt;
+        bc = (integ - (o->theta1 - o->theta0)) / T;
+        double si = o->incl_sigma > 0 ? o->incl_sigma : 1e-6;
+        vc = 2.0 * si * si / (T * T);
+    }
+    out->gyro_bias_rests = br;
+    out->gyro_bias_closure = bc;
+    double b = 0.0, v = INFINITY;
+    if (o->theta1_correct && isfinite(bc))
+        b = bc, v = vc;
+    else if (isfinite(br) && isfinite(bc))
+        v = 1.0 / (1.0 / vr + 1.0 / vc), b = v * (br / vr + bc / vc);
+    else if (isfinite(br))
+        b = br, v = vr;
+    else if (isfinite(bc))
+        b = bc, v = vc;
+    if (isfinite(o->gyro_bias))
+        b = o->gyro_bias;
+    out->gyro_bias = b;
+    out->gyro_bias_sigma = sqrt(v);
+}
+
+/* Accelerometer biases: at rest the accelerometers read gravity at the
+ * measured inclination (f_x = -g sin theta, f_z = g cos theta); the initial
+ * rest, else the final one at theta1. */
+static void accel_bias(const double *ax, const double *az, size_t n, size_t r0, size_t r1,
+                       const sr_imu_geometry *geom, const sr_strapdown_opts *o, double *bx,
+                       double *bz)
+{
+    double g = geom->gravity;
+    *bx = *bz = 0.0;
+    if (!o->align)
+        return;
+    if (r0 > 0) {
+        *bx = mean_of(ax, 0, r0) - geom->ax_offset + g * sin(o->theta0);
+        *bz = mean_of(az, 0, r0) - geom->az_offset - g * cos(o->theta0);
+    } else if (r1 > 0 && isfinite(o->theta1)) {
+        *bx = mean_of(ax, n - r1, n) - geom->ax_offset + g * sin(o->theta1);
+        *bz = mean_of(az, n - r1, n) - geom->az_offset - g * cos(o->theta1);
+    }
+}
+
+/* Linear-in-time zero-velocity update of v over the motion [ia, ib): zero
+ * on the initial rest, the final rest's mean removed at ib and after. */
+static double zupt(double *v, size_t n, size_t ia, size_t ib)
+{
+    double v0 = v[ia], e = mean_of(v, ib, n) - v0;
+    for (size_t i = 0; i < n; i++) {
+        double f = i <= ia ? 0.0 : i >= ib ? 1.0 : (double)(i - ia) / (double)(ib - ia);
+        v[i] -= v0 + e * f;
+    }
+    for (size_t i = 0; i < ia; i++)
+        v[i] = 0.0;
+    for (size_t i = ib; i < n; i++)
+        v[i] = 0.0;
+    return e + v0;
+}
+
+/* Inertial acceleration of Q, the point midway between the two sensors
+ * (body c = (r_ax + r_az) / 2), steps 2-4: each reading carried to Q with
+ * the rigid-body terms of its half of the separation d = r_az - r_ax,
+ * (R r)'' . e_x = alpha r_z - omega^2 r_x and (R r)'' . e_z = -alpha r_x -
+ * omega^2 r_z (e_x' = -omega e_z, e_z' = omega e_x); the lever arm c itself
+ * is removed at position level afterwards (exact, no smoothed angular
+ * acceleration), so the smoothing acts on |d| / 2 alone (1 cm on the
+ * default ski instead of the 7 cm arm). */
+static void accel_q(const double *ax, const double *az, size_t n, const double *th,
+                    const double *w, const double *alpha, const sr_imu_geometry *geom, double bx,
+                    double bz, double *AX, double *AZ)
+{
+    const double g = geom->gravity;
+    const double hu = 0.5 * (geom->lever_az[0] - geom->lever_ax[0]);
+    const double hw = 0.5 * (geom->lever_az[1] - geom->lever_ax[1]);
+    for (size_t i = 0; i < n; i++) {
+        double s = sin(th[i]), c = cos(th[i]), w2 = w[i] * w[i];
+        double asx = ax[i] - geom->ax_offset - bx + g * s;  /* a . e_x at the Ax sensor */
+        double asz = az[i] - geom->az_offset - bz - g * c;  /* a . e_z at the Az sensor */
+        /* r_ax - c = -(hu, hw), r_az - c = (hu, hw) */
+        double aqx = asx - (alpha[i] * -hw - w2 * -hu);
+        double aqz = asz - (-alpha[i] * hu - w2 * hw);
+        AX[i] = aqx * c + aqz * s;
+        AZ[i] = -aqx * s + aqz * c;
+    }
+}
+
 sr_status sr_strapdown_run(const double *ax, const double *az, const double *omega, size_t n,
                            double fs, const sr_imu_geometry *geom, const sr_strapdown_opts *o,
                            const char *const chan_names[3], sr_strapdown *out, sr_error *err)
@@ -124,7 +302,7 @@ sr_status sr_strapdown_run(const double *ax, const double *az, const double *ome
                                 "channel %s: sample %zu (t = %.4f s) is not finite",
                                 chan_names ? chan_names[c] : dflt[c], bad, (double)bad / fs);
     }
-    const double dt = 1.0 / fs, g = geom->gravity;
+    const double dt = 1.0 / fs;
     double *th = malloc(n * sizeof *th), *w = malloc(n * sizeof *w);
     double *alpha = malloc(n * sizeof *alpha), *tmp = malloc(n * sizeof *tmp);
     double *AX = malloc(n * sizeof *AX), *AZ = malloc(n * sizeof *AZ);
@@ -136,119 +314,51 @@ sr_status sr_strapdown_run(const double *ax, const double *az, const double *ome
         return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory (%zu samples)", n);
     }
 
-    /* 0. rests */
-    size_t r0 = 0, r1 = 0;
-    sr_strapdown_detect_rest(ax, az, omega, n, fs, &r0, &r1);
-    if (isfinite(o->motion_start) && o->motion_start >= 0) {
-        size_t cap = (size_t)floor(o->motion_start * fs);
-        if (r0 > cap)
-            r0 = cap;
-    }
-    if (isfinite(o->motion_end) && o->motion_end >= 0) {
-        size_t first = (size_t)ceil(o->motion_end * fs);
-        size_t cap = first < n ? n - first : 0;
-        if (r1 > cap)
-            r1 = cap;
-    }
-    size_t rmin = (size_t)ceil(o->rest_min * fs);
-    if (r0 >= n) { /* no motion at all: alignment over everything */
-        r0 = n;
-        r1 = 0;
-    }
-    if (r0 < rmin)
-        r0 = 0;
-    if (r1 < rmin || r0 + r1 >= n)
-        r1 = 0;
+    /* 0. rests, biases */
+    size_t r0, r1;
+    find_rests(ax, az, omega, n, fs, o, &r0, &r1);
     out->rest_start = r0;
     out->rest_end = r1;
     size_t ia = r0, ib = n - r1; /* motion interval [ia, ib) */
+    gyro_bias(omega, n, fs, r0, r1, o, out);
+    accel_bias(ax, az, n, r0, r1, geom, o, &out->ax_bias, &out->az_bias);
+    for (size_t i = 0; i < n; i++)
+        w[i] = omega[i] - out->gyro_bias;
 
-    /* Static alignment: at rest the rate is its bias and the accelerometers
-     * read gravity at theta0 (f_x = -g sin theta0, f_z = g cos theta0). */
-    double bw0 = 0, bw1 = 0, bx = 0, bz = 0;
-    if (o->align && r0 > 0) {
-        bw0 = bw1 = mean_of(omega, 0, r0);
-        bx = mean_of(ax, 0, r0) - geom->ax_offset + g * sin(o->theta0);
-        bz = mean_of(az, 0, r0) - geom->az_offset - g * cos(o->theta0);
-    }
-    if (o->align && r1 > 0) {
-        bw1 = mean_of(omega, n - r1, n);
-        if (r0 == 0) { /* no initial rest: the final one stands for both */
-            bw0 = bw1;
-            if (isfinite(o->theta1)) {
-                bx = mean_of(ax, n - r1, n) - geom->ax_offset + g * sin(o->theta1);
-                bz = mean_of(az, n - r1, n) - geom->az_offset - g * cos(o->theta1);
-            }
-        }
-    }
-    for (size_t i = 0; i < n; i++) {
-        double f = i <= ia ? 0.0 : i >= ib ? 1.0 : (double)(i - ia) / (double)(ib - ia);
-        w[i] = omega[i] - (bw0 + (bw1 - bw0) * f);
-    }
-
-    /* 1. inclination (step 3); the final inclination as check or correction */
+    /* 1. inclination (step 3); the closure left over */
     sr_cumtrapz(w, n, dt, o->theta0, th);
-    out->theta1_mismatch = NAN;
-    double extra = 0.0;
-    if (isfinite(o->theta1)) {
-        out->theta1_mismatch = th[n - 1] - o->theta1;
-        if (r1 == 0 || o->theta1_correct) {
-            bool motion = ib > ia + 1;
-            double span = (double)(motion ? ib - ia - 1 : n - 1) * dt;
-            extra = out->theta1_mismatch / span;
-            for (size_t i = motion ? ia : 0; i < (motion ? ib : n); i++)
-                w[i] -= extra;
-            sr_cumtrapz(w, n, dt, o->theta0, th);
-        }
-    }
-    out->gyro_bias = 0.5 * (bw0 + bw1) + extra;
-    out->ax_bias = bx;
-    out->az_bias = bz;
+    out->theta1_mismatch = isfinite(o->theta1) ? th[n - 1] - o->theta1 : NAN;
 
-    /* 2. angular acceleration: smoothed rate, central differences */
+    /* 2. angular acceleration: smoothed rate, central differences (used
+     * only on the Ax-Az sensor separation, accel_q) */
     size_t win = (size_t)lround(o->alpha_window * fs);
     if (win < 1)
         win = 1;
     sr_moving_average(w, n, win, tmp);
     sr_gradient(tmp, n, dt, alpha);
+    accel_q(ax, az, n, th, w, alpha, geom, out->ax_bias, out->az_bias, AX, AZ);
 
-    /* 2-3. reference-point acceleration, gravity removed, inertial frame */
-    const double ux = geom->lever_ax[0], wx = geom->lever_ax[1];
-    const double uz = geom->lever_az[0], wz = geom->lever_az[1];
-    for (size_t i = 0; i < n; i++) {
-        double s = sin(th[i]), c = cos(th[i]);
-        double fx = ax[i] - geom->ax_offset - bx;
-        double fz = az[i] - geom->az_offset - bz;
-        double asx = fx + g * s;          /* a . e_x at the Ax sensor */
-        double asz = fz - g * c;          /* a . e_z at the Az sensor */
-        /* a_S = a_P + alpha (w e_x - u e_z) - omega^2 (u e_x + w e_z) */
-        double w2 = w[i] * w[i];
-        double apx = asx - alpha[i] * wx + w2 * ux;
-        double apz = asz + alpha[i] * uz + w2 * wz;
-        AX[i] = apx * c + apz * s;
-        AZ[i] = -apx * s + apz * c;
-    }
-
-    /* 4. velocity from rest, zero-velocity update, position */
+    /* 4. velocity of Q from rest, zero-velocity update, position */
     sr_cumtrapz(AX, n, dt, 0.0, VX);
     sr_cumtrapz(AZ, n, dt, 0.0, VZ);
     if (o->zupt && r1 > 0 && ib > ia + 1) {
-        double ex = mean_of(VX, ib, n) - VX[ia], ez = mean_of(VZ, ib, n) - VZ[ia];
-        double vx0 = VX[ia], vz0 = VZ[ia];
-        out->zupt_vx = ex + vx0;
-        out->zupt_vz = ez + vz0;
-        for (size_t i = 0; i < n; i++) {
-            double f = i <= ia ? 0.0 : i >= ib ? 1.0 : (double)(i - ia) / (double)(ib - ia);
-            VX[i] -= vx0 + ex * f;
-            VZ[i] -= vz0 + ez * f;
-        }
-        for (size_t i = 0; i < ia; i++)
-            VX[i] = VZ[i] = 0.0;
-        for (size_t i = ib; i < n; i++)
-            VX[i] = VZ[i] = 0.0;
+        out->zupt_vx = zupt(VX, n, ia, ib);
+        out->zupt_vz = zupt(VZ, n, ia, ib);
     }
     sr_cumtrapz(VX, n, dt, 0.0, X);
     sr_cumtrapz(VZ, n, dt, 0.0, Z);
+    /* the reference point P = Q - R(theta) c, from (0, 0) at the start;
+     * its velocity V_Q - omega (w e_x - u e_z) */
+    const double u = 0.5 * (geom->lever_ax[0] + geom->lever_az[0]);
+    const double wl = 0.5 * (geom->lever_ax[1] + geom->lever_az[1]);
+    const double qx0 = u * cos(th[0]) + wl * sin(th[0]), qz0 = -u * sin(th[0]) + wl * cos(th[0]);
+    for (size_t i = 0; i < n; i++) {
+        double s = sin(th[i]), c = cos(th[i]);
+        X[i] -= u * c + wl * s - qx0;
+        Z[i] -= -u * s + wl * c - qz0;
+        VX[i] -= w[i] * (wl * c - u * s);
+        VZ[i] -= w[i] * (-wl * s - u * c);
+    }
 
     free(alpha), free(tmp), free(AX), free(AZ);
     out->n = n;

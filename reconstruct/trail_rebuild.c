@@ -11,6 +11,12 @@
 #include "snowride/log.h"
 #include "snowride/numerics.h"
 
+/* refinements of the gyro bias by the survey's slopes (converges in 2-3) */
+#define SLOPE_ITER 4
+/* m, model error of one survey point against the angle-integrated height
+ * (bridging estimate, snow compliance, the gyro's scale error) */
+#define SLOPE_MODEL_SIGMA 0.002
+
 double sr_trail_aa_delay(int order, double fc)
 {
     double s = 0.0;
@@ -34,6 +40,8 @@ void sr_trail_opts_default(sr_trail_opts *o)
     o->ch_rate = "phi_ski";
     o->aa_delay = sr_trail_aa_delay(6, 40.0); /* seed §2.4.1 */
     o->bridging = true;
+    o->survey_slopes = false;
+    o->z_from_angle = false;
 }
 
 void sr_trail_sibling_path(const char *profile_path, const char *suffix, char *buf, size_t size)
@@ -86,6 +94,232 @@ static sr_status get_limits(const sr_run *run, const char *run_path, const sr_tr
     return SR_OK;
 }
 
+/* the rebuilt track between the limits: x from the first limit (strictly
+ * increasing), z, the ski's slope -tan(theta), time from the recording's
+ * start (s) */
+typedef struct track {
+    size_t k;
+    double *x, *z, *sl, *t;
+} track;
+
+static void track_free(track *t)
+{
+    free(t->x), free(t->z), free(t->sl), free(t->t);
+    memset(t, 0, sizeof *t);
+}
+
+static sr_status run_strapdown(const sr_channel *ch[3], const char *run_path,
+                               const sr_imu_geometry *geom, const sr_strapdown_opts *sd,
+                               sr_strapdown *s, sr_error *err)
+{
+    const char *names[3] = {ch[0]->name, ch[1]->name, ch[2]->name};
+    sr_status st = sr_strapdown_run(ch[0]->data, ch[1]->data, ch[2]->data, (size_t)ch[0]->n,
+                                    ch[0]->rate, geom, sd, names, s, err);
+    if (st && err && !err->file[0])
+        snprintf(err->file, sizeof err->file, "%s", run_path);
+    return st;
+}
+
+/* Running surface under the pivot G = P - h e_z(theta) over [i0, i1]; a stop
+ * or a reversal inside the limits is an error (the profile would not be a
+ * function of X). */
+static sr_status extract_track(const sr_strapdown *s, size_t i0, size_t i1,
+                               const sr_imu_geometry *geom, const sr_channel *ch,
+                               bool z_from_angle, const char *run_path, track *tk, sr_error *err)
+{
+    size_t m = i1 - i0 + 1, n = s->n;
+    memset(tk, 0, sizeof *tk);
+    tk->x = malloc(m * sizeof *tk->x), tk->z = malloc(m * sizeof *tk->z);
+    tk->sl = malloc(m * sizeof *tk->sl), tk->t = malloc(m * sizeof *tk->t);
+    if (!tk->x || !tk->z || !tk->sl || !tk->t) {
+        track_free(tk);
+        return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
+    }
+    const double h = geom->ref_height;
+    double gx0 = s->X[i0] - h * sin(s->theta[i0]), gz0 = s->Z[i0] - h * cos(s->theta[i0]);
+    double xmax = -INFINITY;
+    bool moving = false;
+    sr_status st = SR_OK;
+    size_t k = 0;
+    for (size_t i = i0; i <= i1 && !st; i++) {
+        double gx = s->X[i] - h * sin(s->theta[i]) - gx0;
+        double gz = s->Z[i] - h * cos(s->theta[i]) - gz0;
+        double v = s->VX[i];
+        if (v > 2 * SR_TRAIL_STOP_SPEED)
+            moving = true;
+        else if (moving && v < SR_TRAIL_STOP_SPEED) {
+            /* stopping, or passing through zero into a reversal? */
+            size_t j = i;
+            while (j < n && fabs(s->VX[j]) <= 2 * SR_TRAIL_STOP_SPEED)
+                j++;
+            if (j < n && s->VX[j] < 0)
+                st = sr_error_set(err, SR_E_RANGE, run_path, -1, -1,
+                                  "the vehicle reverses inside the segment limits (backwards "
+                                  "from t = %.3f s): non-monotonic X",
+                                  sr_channel_time(ch, (int64_t)i));
+            else
+                st = sr_error_set(err, SR_E_RANGE, run_path, -1, -1,
+                                  "the vehicle stops inside the segment limits (speed %.3f m/s "
+                                  "at t = %.3f s); the profile would not be a function of X",
+                                  v, sr_channel_time(ch, (int64_t)i));
+        }
+        if (!st && gx < xmax - SR_TRAIL_REVERSE_TOL)
+            st = sr_error_set(err, SR_E_RANGE, run_path, -1, -1,
+                              "the vehicle reverses inside the segment limits (X goes back by "
+                              "%.3f m at t = %.3f s): non-monotonic X",
+                              xmax - gx, sr_channel_time(ch, (int64_t)i));
+        if (gx > xmax) {
+            /* the ski as an inclinometer: the running surface's slope is
+             * the ski's angle, dz/dx = -tan(theta), integrated along the
+             * rebuilt X (trapezoid); free of the accelerometers' errors,
+             * which at the 12-bit datasheet levels drift the doubly
+             * integrated Z by metres */
+            if (z_from_angle)
+                gz = k ? tk->z[k - 1] + 0.5 * (tk->sl[k - 1] - tan(s->theta[i])) *
+                                            (gx - tk->x[k - 1])
+                       : 0.0;
+            xmax = gx;
+            tk->x[k] = gx;
+            tk->z[k] = gz;
+            tk->sl[k] = -tan(s->theta[i]);
+            tk->t[k] = (double)i / s->fs;
+            k++;
+        }
+    }
+    tk->k = k;
+    if (st)
+        track_free(tk);
+    return st;
+}
+
+/* Solve the 3x3 system M c = r (Gaussian elimination with partial
+ * pivoting); false when singular. */
+static bool solve3(double M[3][3], double r[3], double c[3])
+{
+    for (int p = 0; p < 3; p++) {
+        int q = p;
+        for (int i = p + 1; i < 3; i++)
+            if (fabs(M[i][p]) > fabs(M[q][p]))
+                q = i;
+        if (!(fabs(M[q][p]) > 0))
+            return false;
+        for (int j = 0; j < 3; j++) {
+            double t = M[p][j];
+            M[p][j] = M[q][j], M[q][j] = t;
+        }
+        double t = r[p];
+        r[p] = r[q], r[q] = t;
+        for (int i = p + 1; i < 3; i++) {
+            double f = M[i][p] / M[p][p];
+            for (int j = p; j < 3; j++)
+                M[i][j] -= f * M[p][j];
+            r[i] -= f * r[p];
+        }
+    }
+    for (int p = 2; p >= 0; p--) {
+        double v = r[p];
+        for (int j = p + 1; j < 3; j++)
+            v -= M[p][j] * c[j];
+        c[p] = v / M[p][p];
+    }
+    return true;
+}
+
+/* The survey's slopes as evidence on the gyro bias (issue 15). The ski's
+ * angle integrated over X, z_theta(x) = int -tan(theta) dx (X scaled to the
+ * segment length), must climb between survey points as the survey does
+ * (each point raised for the ski's bridging). A bias error beta and an
+ * inclination offset a change theta by a + beta t, so z_theta by
+ * -a int sec^2 dx - beta int t sec^2 dx; the weighted least squares of the
+ * offset c, a and beta over the survey points, with priors a ~ N(0,
+ * (3 sigma_incl)^2) and beta ~ N(0, sigma_b^2) (the rests and the closure),
+ * gives beta. The points used are those the drift mode uses (the two ends in
+ * endpoints mode). Point variance: the survey's sigma^2 times the readings
+ * accumulated from the first point (a water level adds one reading per
+ * interval) plus SLOPE_MODEL_SIGMA^2. */
+static bool slope_bias(const track *tk, const sr_survey *sv, const sr_trail_opts *o,
+                       const sr_imu_geometry *geom, double sigma_b, double sigma_incl,
+                       double *beta)
+{
+    size_t k = tk->k;
+    double L = sr_survey_length(sv), xe = tk->x[k - 1];
+    if (!(L > 0) || !(xe > 0) || sv->n < 2)
+        return false;
+    double *xs = malloc(k * sizeof *xs), *zt = malloc(k * sizeof *zt);
+    double *A = malloc(k * sizeof *A), *B = malloc(k * sizeof *B);
+    bool ok = xs && zt && A && B;
+    for (size_t i = 0; ok && i < k; i++) {
+        xs[i] = tk->x[i] * L / xe;
+        if (i == 0) {
+            zt[0] = A[0] = B[0] = 0.0;
+            continue;
+        }
+        double dx = xs[i] - xs[i - 1];
+        double s0 = 1 + tk->sl[i - 1] * tk->sl[i - 1], s1 = 1 + tk->sl[i] * tk->sl[i];
+        zt[i] = zt[i - 1] + 0.5 * (tk->sl[i - 1] + tk->sl[i]) * dx;
+        A[i] = A[i - 1] + 0.5 * (s0 + s1) * dx;
+        B[i] = B[i - 1] + 0.5 * (tk->t[i - 1] * s0 + tk->t[i] * s1) * dx;
+    }
+    double M[3][3] = {{0}}, r[3] = {0}, c[3] = {0};
+    double sa = 3.0 * (sigma_incl > 0 ? sigma_incl : 1e-3);
+    M[1][1] = 1.0 / (sa * sa);
+    M[2][2] = isfinite(sigma_b) && sigma_b > 0 ? 1.0 / (sigma_b * sigma_b) : 0.0;
+    double sig = isfinite(sv->sigma) ? sv->sigma : sr_survey_default_sigma(sv);
+    bool rear = o->bridging && geom->ski_length > 0;
+    size_t used = 0, first = SIZE_MAX;
+    for (size_t j = 0; ok && j < sv->n; j++) {
+        double xj = sv->x[j];
+        if (xj < -SR_DRIFT_COVER_TOL || xj > L + SR_DRIFT_COVER_TOL)
+            continue;
+        if (o->drift == SR_DRIFT_ENDPOINTS && xj > SR_DRIFT_COVER_TOL &&
+            xj < L - SR_DRIFT_COVER_TOL)
+            continue;
+        if (first == SIZE_MAX)
+            first = j;
+        double zj = sr_interp1(xs, zt, k, xj);
+        double y = sv->z[j];
+        if (rear)
+            y += sr_drift_bridge_raise(xs, zt, tk->sl, k, xj, zj, geom->pivot_from_tail,
+                                       geom->ski_length - geom->pivot_from_tail);
+        double res = y - zj;
+        double h[3] = {1.0, -sr_interp1(xs, A, k, xj), -sr_interp1(xs, B, k, xj)};
+        double acc = !strcmp(sv->method, "water-level") ? (double)(j - first) + 1.0 : 1.0;
+        double w = 1.0 / (sig * sig * acc + SLOPE_MODEL_SIGMA * SLOPE_MODEL_SIGMA);
+        for (int p = 0; p < 3; p++) {
+            r[p] += w * h[p] * res;
+            for (int q = 0; q < 3; q++)
+                M[p][q] += w * h[p] * h[q];
+        }
+        used++;
+    }
+    ok = ok && used >= 2 && solve3(M, r, c) && isfinite(c[2]);
+    free(xs), free(zt), free(A), free(B);
+    if (ok)
+        *beta = c[2];
+    return ok;
+}
+
+/* Warnings (stderr and drift.json): the X scale or the closure beyond what
+ * a sound recording shows (issue 15: 3 %, 0.1 deg). */
+static void add_warnings(sr_drift_report *rep, double mismatch, const char *run_path)
+{
+    if (fabs(rep->x_scale - 1.0) > SR_TRAIL_WARN_XSCALE && rep->nwarn < SR_DRIFT_MAX_WARN) {
+        snprintf(rep->warn[rep->nwarn], sizeof rep->warn[0],
+                 "x_scale %.4f is more than %.0f %% from 1: the distance travelled disagrees "
+                 "with the segment length (wrong limits, length or sensor calibration?)",
+                 rep->x_scale, 100 * SR_TRAIL_WARN_XSCALE);
+        sr_log_warn("%s: %s", run_path, rep->warn[rep->nwarn++]);
+    }
+    if (isfinite(mismatch) && fabs(mismatch) > SR_TRAIL_WARN_CLOSURE * M_PI / 180.0 &&
+        rep->nwarn < SR_DRIFT_MAX_WARN) {
+        snprintf(rep->warn[rep->nwarn], sizeof rep->warn[0],
+                 "closure mismatch %.3f deg exceeds %.1f deg: the rests, the gyro and the "
+                 "protractor readings disagree",
+                 mismatch * 180.0 / M_PI, SR_TRAIL_WARN_CLOSURE);
+        sr_log_warn("%s: %s", run_path, rep->warn[rep->nwarn++]);
+    }
+}
+
 sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu_geometry *geom,
                            const sr_survey *sv, const char *survey_path, const sr_trail_opts *o,
                            sr_profile *out, sr_drift_report *rep, sr_error *err)
@@ -120,83 +354,49 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
     if (!(o->spacing > 0))
         return sr_error_set(err, SR_E_INVALID, NULL, -1, -1, "spacing must be > 0");
 
-    /* steps 2-6 */
+    /* steps 2-6, the gyro bias refined by the survey's slopes */
     size_t n = (size_t)ch[0]->n;
-    double fs = ch[0]->rate;
-    const char *names[3] = {ch[0]->name, ch[1]->name, ch[2]->name};
-    sr_strapdown s;
-    st = sr_strapdown_run(ch[0]->data, ch[1]->data, ch[2]->data, n, fs, geom, &sd, names, &s, err);
-    if (st) {
-        if (err && !err->file[0])
-            snprintf(err->file, sizeof err->file, "%s", run_path);
-        return st;
-    }
-    if (s.rest_start == 0)
-        sr_log_warn("%s: no rest found at the start of the recording; no static alignment",
-                    run_path);
-    if (s.rest_end == 0)
-        sr_log_warn("%s: no rest found at the end of the recording; no zero-velocity update",
-                    run_path);
-    if (isfinite(s.theta1_mismatch))
-        sr_log_info("%s: integrated final inclination differs from the measured one by %.3f deg",
-                    run_path, s.theta1_mismatch * 180.0 / M_PI);
-
-    /* the limits as seen through the anti-alias filter */
-    double d = o->aa_delay;
+    double fs = ch[0]->rate, d = o->aa_delay;
     size_t i0 = (size_t)lround((t0 + d - ch[0]->t0) * fs);
     size_t i1 = (size_t)lround((t1 + d - ch[0]->t0) * fs);
     if (i1 >= n)
         i1 = n - 1;
     if (i0 >= i1)
         i0 = i1 > 0 ? i1 - 1 : 0;
-    size_t m = i1 - i0 + 1;
-    double *x = malloc(m * sizeof *x), *z = malloc(m * sizeof *z);
-    double *sl = malloc(m * sizeof *sl);
-    if (!x || !z || !sl) {
-        free(x), free(z), free(sl), sr_strapdown_free(&s);
-        return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
-    }
-    /* running surface under the pivot; keep strictly increasing x */
-    const double h = geom->ref_height;
-    double gx0 = s.X[i0] - h * sin(s.theta[i0]), gz0 = s.Z[i0] - h * cos(s.theta[i0]);
-    double xmax = -INFINITY;
-    bool moving = false;
-    size_t k = 0;
-    for (size_t i = i0; i <= i1 && !st; i++) {
-        double gx = s.X[i] - h * sin(s.theta[i]) - gx0, gz = s.Z[i] - h * cos(s.theta[i]) - gz0;
-        double v = s.VX[i];
-        if (v > 2 * SR_TRAIL_STOP_SPEED)
-            moving = true;
-        else if (moving && v < SR_TRAIL_STOP_SPEED) {
-            /* stopping, or passing through zero into a reversal? */
-            size_t j = i;
-            while (j < n && fabs(s.VX[j]) <= 2 * SR_TRAIL_STOP_SPEED)
-                j++;
-            if (j < n && s.VX[j] < 0)
-                st = sr_error_set(err, SR_E_RANGE, run_path, -1, -1,
-                                  "the vehicle reverses inside the segment limits (backwards "
-                                  "from t = %.3f s): non-monotonic X",
-                                  sr_channel_time(ch[0], (int64_t)i));
-            else
-                st = sr_error_set(err, SR_E_RANGE, run_path, -1, -1,
-                                  "the vehicle stops inside the segment limits (speed %.3f m/s "
-                                  "at t = %.3f s); the profile would not be a function of X",
-                                  v, sr_channel_time(ch[0], (int64_t)i));
+    sr_strapdown s;
+    track tk = {0};
+    size_t it = 0;
+    double beta_sum = 0.0;
+    for (;; it++) {
+        if ((st = run_strapdown(ch, run_path, geom, &sd, &s, err)))
+            return st;
+        if ((st = extract_track(&s, i0, i1, geom, ch[0], o->z_from_angle, run_path, &tk, err))) {
+            sr_strapdown_free(&s);
+            return st;
         }
-        if (!st && gx < xmax - SR_TRAIL_REVERSE_TOL)
-            st = sr_error_set(err, SR_E_RANGE, run_path, -1, -1,
-                              "the vehicle reverses inside the segment limits (X goes back by "
-                              "%.3f m at t = %.3f s): non-monotonic X",
-                              xmax - gx, sr_channel_time(ch[0], (int64_t)i));
-        if (gx > xmax) {
-            xmax = gx;
-            x[k] = gx;
-            z[k] = gz;
-            sl[k] = -tan(s.theta[i]);
-            k++;
-        }
+        double beta;
+        if (it >= SLOPE_ITER || !o->survey_slopes ||
+            !slope_bias(&tk, sv, o, geom, s.gyro_bias_sigma, sd.incl_sigma, &beta) ||
+            fabs(beta) < 1e-9)
+            break;
+        beta_sum += beta;
+        sd.gyro_bias = s.gyro_bias - beta;
+        track_free(&tk);
+        sr_strapdown_free(&s);
     }
+    size_t k = tk.k;
+    double *x = tk.x, *z = tk.z, *sl = tk.sl;
+    free(tk.t);
+    tk.t = NULL;
+    if (s.rest_start == 0)
+        sr_log_warn("%s: no rest found at the start of the recording; no static alignment",
+                    run_path);
+    if (s.rest_end == 0)
+        sr_log_warn("%s: no rest found at the end of the recording; no zero-velocity update",
+                    run_path);
     /* rebuilt x at the flags between the limits (station flags) */
+    const double h = geom->ref_height;
+    double gx0 = s.X[i0] - h * sin(s.theta[i0]);
     size_t nfl = 0;
     double *flx = malloc((run->nevents ? run->nevents : 1) * sizeof *flx);
     for (size_t e = 0; flx && e < run->nevents; e++) {
@@ -208,14 +408,18 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
             continue;
         flx[nfl++] = s.X[ie] - h * sin(s.theta[ie]) - gx0;
     }
-    double s_theta_bias = s.gyro_bias;
-    char diag[4][96];
+    double s_theta_bias = s.gyro_bias, mismatch = s.theta1_mismatch;
+    char diag[5][96];
     snprintf(diag[0], sizeof diag[0], "%.6g,%.6g", s.ax_bias, s.az_bias);
     snprintf(diag[1], sizeof diag[1], "%.4f", s.theta1_mismatch * 180.0 / M_PI);
     snprintf(diag[2], sizeof diag[2], "%.2f,%.2f", (double)s.rest_start / fs,
              (double)s.rest_end / fs);
     snprintf(diag[3], sizeof diag[3], "%.6g,%.6g", s.zupt_vx, s.zupt_vz);
+    snprintf(diag[4], sizeof diag[4], "%.6g,%.6g,%.6g", s.gyro_bias_rests, s.gyro_bias_closure,
+             -beta_sum);
     sr_strapdown_free(&s);
+    if (!flx)
+        st = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
     if (!st && k < 2)
         st = sr_error_set(err, SR_E_RANGE, run_path, -1, -1,
                           "the ski does not move between the segment limits %g and %g s", t0, t1);
@@ -229,6 +433,8 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
         }
         st = sr_drift_correct(x, z, k, flx, nfl, sv, survey_path, &dop, rep, err);
     }
+    if (!st)
+        add_warnings(rep, mismatch, run_path);
     free(flx);
     free(sl);
     if (st) {
@@ -271,6 +477,7 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
     sr_profile_set_meta(out, "theta1_mismatch_deg", diag[1]);
     sr_profile_set_meta(out, "rests_s", diag[2]);
     sr_profile_set_meta(out, "zupt_removed_mps", diag[3]);
+    sr_profile_set_meta(out, "gyro_bias_rests_closure_survey", diag[4]);
     snprintf(buf, sizeof buf, "%zu", rep->x_stations);
     sr_profile_set_meta(out, "x_stations", buf);
     sr_profile_set_meta(out, "survey", survey_path ? survey_path : "");
@@ -319,7 +526,8 @@ sr_status sr_trail_rebuild_files(const char *run_dir, const char *geometry_path,
         /* the strapdown's own corrections, as in the profile's header */
         static const char *const keys[] = {"limits_s", "gyro_bias_rad_s", "accel_bias_mps2",
                                            "theta1_mismatch_deg", "rests_s",
-                                           "zupt_removed_mps"};
+                                           "zupt_removed_mps",
+                                           "gyro_bias_rests_closure_survey"};
         cJSON *rb = cJSON_AddObjectToObject(dj, "rebuild");
         for (size_t k = 0; rb && k < sizeof keys / sizeof keys[0]; k++) {
             const char *v = sr_profile_get_meta(&prof, keys[k]);

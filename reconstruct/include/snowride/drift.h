@@ -4,7 +4,8 @@
  *  endpoints: the seed's correction. X is scaled about the first limit so
  *             the last point lands on the segment length L; Z receives the
  *             linear ramp (in X) that puts the first and last points on the
- *             survey's elevations there. Right when only the two ends are
+ *             survey's elevations there (raised for the ski's bridging as
+ *             below, issue 15). Right when only the two ends are
  *             surveyed (segment 4 of the seed), or to reproduce the seed.
  *  survey:    X as above — or, when the time flag was pressed as the pivot
  *             passed each interior survey station (one flag per station),
@@ -62,6 +63,9 @@ typedef struct sr_drift_report {
     double *bridge;           /* owned, n: the bridging raise applied (m) */
     double rms_before, rms_after;  /* rms of z_survey - z, m */
     double max_after;              /* max |z_survey - z| after, m */
+#define SR_DRIFT_MAX_WARN 4
+    size_t nwarn;                  /* warnings (trail_rebuild.h thresholds) */
+    char warn[SR_DRIFT_MAX_WARN][192];
 } sr_drift_report;
 
 void sr_drift_report_free(sr_drift_report *r);
@@ -84,6 +88,13 @@ typedef struct sr_drift_opts {
                                  surface at each rebuilt sample (-tan theta); with it
                                  the bridging is estimated from the ski lines */
 } sr_drift_opts;
+
+/* The bridging raise at x_k (the rebuilt height there zk): zk minus the
+ * lowest line of the running surface, z[j] + slope[j] (x_k - x[j]), over the
+ * samples j whose footprint (rear behind, front ahead of the pivot) covers
+ * x_k; x strictly increasing. >= 0. */
+double sr_drift_bridge_raise(const double *x, const double *z, const double *slope, size_t n,
+                             double xk, double zk, double rear, double front);
 
 sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x, size_t nflag,
                            const sr_survey *sv, const char *survey_path, const sr_drift_opts *o,

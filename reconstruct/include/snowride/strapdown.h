@@ -8,29 +8,30 @@
  * (sr_imu_geometry.ax_offset/az_offset).
  *
  * Steps:
- *  0. rest detection: the recording starts and ends at rest (seed §2.4.2:
- *     the ski is aligned at rest on the first limit; the vehicle is stopped
- *     past the second). The initial rest gives the gyro bias (mean rate) and
- *     the accelerometer biases (mean reading minus the gravity expected at
- *     the measured initial inclination) — a static alignment the seed did not
- *     do; recommendation 1 of §6.3. Without an initial rest the final rest
- *     (at the measured final inclination) stands in for it.
- *  1. theta = theta0 + integral of the rate (step 3), the gyro bias varying
- *     linearly in time from its value on the initial rest to its value on
- *     the final rest. The measured final inclination theta1 is a check (the
- *     mismatch is reported); it becomes the seed's "linear gyro-bias
- *     correction" (the mismatch removed as a constant bias over the motion)
- *     when there is no final rest or theta1_correct is set — the protractor's
- *     reading error (~0.05 deg) then tilts the whole rebuild, which is why a
- *     rest-based bias is preferred.
- *  2. angular acceleration = derivative of the moving-average-smoothed rate;
- *     reference-point acceleration from each sensor's lever arm, tangential
- *     alpha x r and centripetal -omega^2 r terms (step 2).
- *  3. gravity removed with theta (step 4), rotated to the inertial frame.
- *  4. velocity and position by the trapezoid rule twice (second order,
- *     step 5-6), from rest. When a final rest exists, the velocity at it is
+ *  0. rests: the recording starts and ends at rest (seed §2.4.2: the ski is
+ *     aligned at rest on the first limit; the vehicle is stopped past the
+ *     second), found from the data (all three channels stationary), the
+ *     initial one up to the first time flag, or given (rest_start_s,
+ *     rest_end_s); used whole. The accelerometer biases: the initial rest's
+ *     mean reading minus the gravity expected at the measured initial
+ *     inclination — a static alignment the seed did not do (recommendation
+ *     1 of §6.3); without an initial rest the final one at theta1.
+ *  1. theta = theta0 + integral of (rate - b) (step 3) with one constant gyro
+ *     bias b from all the evidence (issue 15): the mean rate over both rests
+ *     and the protractor closure theta1 - theta0, weighted by their
+ *     variances (gyro_bias_sigma); trail_rebuild.h refines it with the
+ *     survey's slopes. theta1_correct: the closure alone (the seed's "linear
+ *     gyro-bias correction"). theta1_mismatch is the closure left over.
+ *  2. both readings carried to Q midway between the sensors with the
+ *     rigid-body terms of half their separation (angular acceleration from
+ *     the alpha_window-smoothed rate), gravity removed with theta (step 4),
+ *     rotated to the inertial frame.
+ *  3. velocity and position of Q by the trapezoid rule twice (second order,
+ *     steps 5-6), from rest. When a final rest exists, the velocity at it is
  *     driven to zero by a linear-in-time correction over the motion (a
- *     zero-velocity update: the vehicle is known to be stopped). */
+ *     zero-velocity update: the vehicle is known to be stopped).
+ *  4. the reference point P = Q - R(theta) c (c: Q's lever arm): at position
+ *     level (exact: no smoothing floor). */
 #ifndef SNOWRIDE_STRAPDOWN_H
 #define SNOWRIDE_STRAPDOWN_H
 
@@ -54,6 +55,11 @@ typedef struct sr_strapdown_opts {
                              here at the latest (the first time flag); NAN */
     double motion_end;    /* s: the final rest starts here at the earliest
                              (the second time flag); NAN */
+    double rest_start_s;  /* s, the initial rest's length as given; NAN: found */
+    double rest_end_s;    /* s, the final rest's length as given; NAN: found */
+    double incl_sigma;    /* rad, protractor reading error (0.05 deg, assumed):
+                             weighs the closure against the rests */
+    double gyro_bias;     /* rad/s, given bias (NAN: estimated) */
 } sr_strapdown_opts;
 
 void sr_strapdown_opts_default(sr_strapdown_opts *o);
@@ -67,10 +73,15 @@ typedef struct sr_strapdown {
     double *VX, *VZ;      /* m/s, reference point, inertial */
     size_t rest_start;    /* samples of the initial rest (0: none found) */
     size_t rest_end;      /* samples of the final rest (0: none found) */
-    double gyro_bias;     /* rad/s removed (alignment + final inclination) */
+    double gyro_bias;     /* rad/s removed (constant) */
+    double gyro_bias_sigma;   /* rad/s, its standard error from the rests and
+                                 the closure (INFINITY: neither) */
+    double gyro_bias_rests;   /* rad/s, from the rests alone (NAN: none) */
+    double gyro_bias_closure; /* rad/s, from the closure alone (NAN: no theta1) */
     double ax_bias, az_bias;  /* m/s^2 removed (alignment) */
     double theta1_mismatch;   /* rad, integrated minus measured final
-                                 inclination before correction (NAN none) */
+                                 inclination with the bias removed (the
+                                 closure left over; NAN: no theta1) */
     double zupt_vx, zupt_vz;  /* m/s, velocity at the final rest removed */
 } sr_strapdown;
 

@@ -39,7 +39,19 @@ typedef struct sr_trail_opts {
     bool bridging;          /* raise survey points by the ski's bridging over
                                dips (drift.h; default true when the geometry
                                gives the ski's length) */
+    bool survey_slopes;     /* refine the gyro bias with the survey's slopes
+                               (trail_rebuild.c slope_bias; default false:
+                               on the issue-15 bench it lowered the worst
+                               case but raised the median, docs) */
+    bool z_from_angle;      /* Z of the running surface from the ski's angle,
+                               dz/dx = -tan(theta) along the rebuilt X
+                               (default true); false: the doubly integrated
+                               accelerations (the seed's step 6) */
 } sr_trail_opts;
+
+/* Warning thresholds (issue 15): |x_scale - 1| and the closure left over */
+#define SR_TRAIL_WARN_XSCALE 0.03
+#define SR_TRAIL_WARN_CLOSURE 0.1 /* deg */
 
 /* Low-frequency group delay of an analogue Butterworth low-pass of the given
  * order and cut-off: tau = sum_k sin((2k-1) pi / (2 order)) / (2 pi fc)
