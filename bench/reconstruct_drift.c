@@ -106,8 +106,12 @@ static int one(const char *what, const sr_profile *ground, uint64_t seed)
         sr_trail_opts o;
         sr_trail_opts_default(&o);
         o.drift = (sr_drift_mode)m;
-        if (getenv("SR_BENCH_NOSLOPE"))
-            o.survey_slopes = false;
+        if (getenv("SR_BENCH_SLOPE"))
+            o.survey_slopes = true;
+        if (getenv("SR_BENCH_NOLENGTH"))
+            o.length_closure = false;
+        if (getenv("SR_BENCH_ZANGLE"))
+            o.z_from_angle = true;
         if (sr_trail_rebuild(run, "bench", &ski, &sv, "survey", &o, &prof, NULL, &err)) {
             fprintf(stderr, "rebuild: %s\n", err.what);
             return -1;
@@ -115,7 +119,7 @@ static int one(const char *what, const sr_profile *ground, uint64_t seed)
         if (getenv("SR_BENCH_VERBOSE"))
             fprintf(stderr, "  mode %d rests %s bias %s (%s) x_scale %s mismatch %s zupt %s\n", m,
                     sr_profile_get_meta(&prof, "rests_s"), sr_profile_get_meta(&prof, "gyro_bias_rad_s"),
-                    sr_profile_get_meta(&prof, "gyro_bias_rests_closure_survey"),
+                    sr_profile_get_meta(&prof, "gyro_bias_rests_closure_length_survey"),
                     sr_profile_get_meta(&prof, "x_scale"), sr_profile_get_meta(&prof, "theta1_mismatch_deg"),
                     sr_profile_get_meta(&prof, "zupt_removed_mps"));
         e[m] = rms_vs(&prof, &truth, 0.0);

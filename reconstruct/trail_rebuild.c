@@ -41,6 +41,7 @@ void sr_trail_opts_default(sr_trail_opts *o)
     o->aa_delay = sr_trail_aa_delay(6, 40.0); /* seed §2.4.1 */
     o->bridging = true;
     o->survey_slopes = false;
+    o->length_closure = true;
     o->z_from_angle = false;
 }
 
@@ -190,6 +191,61 @@ static sr_status extract_track(const sr_strapdown *s, size_t i0, size_t i1,
     if (st)
         track_free(tk);
     return st;
+}
+
+/* Distance between the limits the strapdown gives (running surface under
+ * the pivot), m. */
+static double track_length(const sr_strapdown *s, size_t i0, size_t i1, double h)
+{
+    return s->X[i1] - h * sin(s->theta[i1]) - (s->X[i0] - h * sin(s->theta[i0]));
+}
+
+/* The segment length as evidence on the gyro bias (issue 15: the rests and
+ * the protractor leave ~1.5e-5 rad/s, and a bias error b leaks gravity into
+ * Ax, g b t, which the zero-velocity update leaves as an X error of about
+ * -g b T^3 / 12: 6 m over an 80 s run, the 10 % X scale the issue saw). The
+ * rebuilt distance between the limits must be the surveyed length L within
+ * sigma_L = SR_TRAIL_LENGTH_REL L + SR_TRAIL_LENGTH_ABS (the accelerometer's
+ * scale error and 12-bit steps); with the prior b0 +- sigma_b from the rests
+ * and the closure, the bias minimising ((D(b) - L) / sigma_L)^2 + ((b - b0) /
+ * sigma_b)^2, by Gauss-Newton with the slope dD/db taken once by a finite
+ * difference (D is nearly linear in b). */
+static sr_status length_bias(const sr_channel *ch[3], const char *run_path,
+                             const sr_imu_geometry *geom, sr_strapdown_opts *sd, size_t i0,
+                             size_t i1, double L, double *shift, sr_error *err)
+{
+    sr_strapdown s;
+    *shift = 0.0;
+    sr_status st = run_strapdown(ch, run_path, geom, sd, &s, err);
+    if (st)
+        return st;
+    double h = geom->ref_height, b0 = s.gyro_bias, sb = s.gyro_bias_sigma;
+    double D = track_length(&s, i0, i1, h);
+    sr_strapdown_free(&s);
+    if (!isfinite(sb) || !(sb > 0) || !(L > 0))
+        return SR_OK;
+    const double db = 1e-5;
+    sd->gyro_bias = b0 + db;
+    if ((st = run_strapdown(ch, run_path, geom, sd, &s, err)))
+        return st;
+    double k = (track_length(&s, i0, i1, h) - D) / db;
+    sr_strapdown_free(&s);
+    double sL = SR_TRAIL_LENGTH_REL * L + SR_TRAIL_LENGTH_ABS;
+    double wL = 1.0 / (sL * sL), wb = 1.0 / (sb * sb), b = b0;
+    for (int it = 0; it < 3 && isfinite(k) && k != 0.0; it++) {
+        double step = (k * (L - D) * wL - (b - b0) * wb) / (k * k * wL + wb);
+        b += step;
+        sd->gyro_bias = b;
+        if ((st = run_strapdown(ch, run_path, geom, sd, &s, err)))
+            return st;
+        D = track_length(&s, i0, i1, h);
+        sr_strapdown_free(&s);
+        if (fabs(step) < 1e-9)
+            break;
+    }
+    sd->gyro_bias = b;
+    *shift = b - b0;
+    return SR_OK;
 }
 
 /* Solve the 3x3 system M c = r (Gaussian elimination with partial
@@ -366,7 +422,11 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
     sr_strapdown s;
     track tk = {0};
     size_t it = 0;
-    double beta_sum = 0.0;
+    double beta_sum = 0.0, len_shift = 0.0;
+    if (o->length_closure &&
+        (st = length_bias(ch, run_path, geom, &sd, i0, i1, sr_survey_length(sv), &len_shift,
+                          err)))
+        return st;
     for (;; it++) {
         if ((st = run_strapdown(ch, run_path, geom, &sd, &s, err)))
             return st;
@@ -415,8 +475,8 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
     snprintf(diag[2], sizeof diag[2], "%.2f,%.2f", (double)s.rest_start / fs,
              (double)s.rest_end / fs);
     snprintf(diag[3], sizeof diag[3], "%.6g,%.6g", s.zupt_vx, s.zupt_vz);
-    snprintf(diag[4], sizeof diag[4], "%.6g,%.6g,%.6g", s.gyro_bias_rests, s.gyro_bias_closure,
-             -beta_sum);
+    snprintf(diag[4], sizeof diag[4], "%.6g,%.6g,%.6g,%.6g", s.gyro_bias_rests,
+             s.gyro_bias_closure, len_shift, -beta_sum);
     sr_strapdown_free(&s);
     if (!flx)
         st = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
@@ -477,7 +537,7 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
     sr_profile_set_meta(out, "theta1_mismatch_deg", diag[1]);
     sr_profile_set_meta(out, "rests_s", diag[2]);
     sr_profile_set_meta(out, "zupt_removed_mps", diag[3]);
-    sr_profile_set_meta(out, "gyro_bias_rests_closure_survey", diag[4]);
+    sr_profile_set_meta(out, "gyro_bias_rests_closure_length_survey", diag[4]);
     snprintf(buf, sizeof buf, "%zu", rep->x_stations);
     sr_profile_set_meta(out, "x_stations", buf);
     sr_profile_set_meta(out, "survey", survey_path ? survey_path : "");
@@ -527,7 +587,7 @@ sr_status sr_trail_rebuild_files(const char *run_dir, const char *geometry_path,
         static const char *const keys[] = {"limits_s", "gyro_bias_rad_s", "accel_bias_mps2",
                                            "theta1_mismatch_deg", "rests_s",
                                            "zupt_removed_mps",
-                                           "gyro_bias_rests_closure_survey"};
+                                           "gyro_bias_rests_closure_length_survey"};
         cJSON *rb = cJSON_AddObjectToObject(dj, "rebuild");
         for (size_t k = 0; rb && k < sizeof keys / sizeof keys[0]; k++) {
             const char *v = sr_profile_get_meta(&prof, keys[k]);

@@ -43,6 +43,8 @@ typedef struct sr_trail_opts {
                                (trail_rebuild.c slope_bias; default false:
                                on the issue-15 bench it lowered the worst
                                case but raised the median, docs) */
+    bool length_closure;    /* the segment length as evidence on the gyro bias
+                               (trail_rebuild.c length_bias; default true) */
     bool z_from_angle;      /* Z of the running surface from the ski's angle,
                                dz/dx = -tan(theta) along the rebuilt X
                                (default true); false: the doubly integrated
@@ -52,6 +54,11 @@ typedef struct sr_trail_opts {
 /* Warning thresholds (issue 15): |x_scale - 1| and the closure left over */
 #define SR_TRAIL_WARN_XSCALE 0.03
 #define SR_TRAIL_WARN_CLOSURE 0.1 /* deg */
+/* Uncertainty of the rebuilt distance between the limits when the gyro bias
+ * is right: the accelerometer's scale error (1 %, Table 2.2 datasheet level)
+ * and its 12-bit steps */
+#define SR_TRAIL_LENGTH_REL 0.01
+#define SR_TRAIL_LENGTH_ABS 0.2 /* m */
 
 /* Low-frequency group delay of an analogue Butterworth low-pass of the given
  * order and cut-off: tau = sum_k sin((2k-1) pi / (2 order)) / (2 pi fc)
