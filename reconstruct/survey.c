@@ -83,6 +83,51 @@ static bool parse_num(const char *t, double *v)
     return end != t && *trim(end) == '\0' && errno == 0 && isfinite(*v);
 }
 
+/* Levenshtein distance of two short keys, case-insensitive (capped at 9). */
+static int key_distance(const char *a, const char *b)
+{
+    size_t na = strlen(a), nb = strlen(b);
+    if (na > 40 || nb > 40)
+        return 9;
+    int d[41][41];
+    for (size_t i = 0; i <= na; i++)
+        d[i][0] = (int)i;
+    for (size_t j = 0; j <= nb; j++)
+        d[0][j] = (int)j;
+    for (size_t i = 1; i <= na; i++)
+        for (size_t j = 1; j <= nb; j++) {
+            int c = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
+            int v = d[i - 1][j - 1] + c;
+            if (d[i - 1][j] + 1 < v)
+                v = d[i - 1][j] + 1;
+            if (d[i][j - 1] + 1 < v)
+                v = d[i][j - 1] + 1;
+            d[i][j] = v;
+        }
+    return d[na][nb] > 9 ? 9 : d[na][nb];
+}
+
+static const char *const known_keys[] = {"method", "segment", "segment_length_m", "sigma_m",
+                                         "inclination_start_deg", "inclination_end_deg"};
+
+/* A header key that is no known key but looks like a misspelt one (issue
+ * 15): one word, and either within two edits of a known key or a known
+ * key's stem (sigma for sigma_m, inclination_start for ..._deg). Free
+ * comment lines ("# levelled by: A. Smith") are not keys. */
+static const char *misspelt_key(const char *key)
+{
+    for (const char *c = key; *c; c++)
+        if (!(isalnum((unsigned char)*c) || *c == '_' || *c == '-'))
+            return NULL;
+    for (size_t i = 0; i < sizeof known_keys / sizeof known_keys[0]; i++) {
+        size_t n = strlen(key);
+        if (key_distance(key, known_keys[i]) <= 2 ||
+            (n >= 4 && !strncmp(known_keys[i], key, n) && known_keys[i][n] == '_'))
+            return known_keys[i];
+    }
+    return NULL;
+}
+
 static sr_status header_line(sr_survey *s, char *p, const char *path, int64_t line, sr_error *err)
 {
     char *colon = strchr(p, ':');
@@ -91,24 +136,42 @@ static sr_status header_line(sr_survey *s, char *p, const char *path, int64_t li
     *colon = '\0';
     char *key = trim(p), *val = trim(colon + 1);
     double v;
-    struct { const char *k; double *dst; double scale; } nums[] = {
-        {"segment_length_m", &s->length, 1.0},
-        {"sigma_m", &s->sigma, 1.0},
-        {"inclination_start_deg", &s->incl_start, DEG},
-        {"inclination_end_deg", &s->incl_end, DEG},
+    /* ranges: a segment is metres to a kilometre or so; a point error is
+     * positive and below a metre; an inclination within +-90 deg */
+    struct { const char *k; double *dst; double scale, lo, hi; } nums[] = {
+        {"segment_length_m", &s->length, 1.0, 1e-3, 1e5},
+        {"sigma_m", &s->sigma, 1.0, 1e-9, 1.0},
+        {"inclination_start_deg", &s->incl_start, DEG, -90, 90},
+        {"inclination_end_deg", &s->incl_end, DEG, -90, 90},
     };
     for (size_t i = 0; i < sizeof nums / sizeof nums[0]; i++)
         if (!strcmp(key, nums[i].k)) {
             if (!parse_num(val, &v))
                 return sr_error_set(err, SR_E_FORMAT, path, -1, line,
                                     "header \"%s\": \"%s\" is not a number", key, val);
+            if (!(v >= nums[i].lo && v <= nums[i].hi))
+                return sr_error_set(err, SR_E_RANGE, path, -1, line,
+                                    "header \"%s\": %g is outside [%g, %g]", key, v, nums[i].lo,
+                                    nums[i].hi);
             *nums[i].dst = v * nums[i].scale;
             return SR_OK;
         }
-    if (!strcmp(key, "method"))
+    if (!strcmp(key, "method")) {
+        if (strcmp(val, "water-level") && strcmp(val, "string-line"))
+            return sr_error_set(err, SR_E_FORMAT, path, -1, line,
+                                "header \"method\": \"%s\"; expected water-level or string-line",
+                                val);
         snprintf(s->method, sizeof s->method, "%s", val);
-    else if (!strcmp(key, "segment"))
+    } else if (!strcmp(key, "segment")) {
         snprintf(s->segment, sizeof s->segment, "%s", val);
+    } else {
+        const char *near = misspelt_key(key);
+        if (near)
+            return sr_error_set(err, SR_E_FORMAT, path, -1, line,
+                                "header key \"%s\" is not known; did you mean \"%s\"? (free "
+                                "comments are lines without a one-word key before a colon)",
+                                key, near);
+    }
     return SR_OK;
 }
 

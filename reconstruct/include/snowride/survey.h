@@ -15,7 +15,11 @@
  *   0,0
  *   10,-0.132
  * x strictly increasing, in metres from the first segment limit; z in metres
- * (any datum). Other '#' lines are ignored; blank lines are skipped. */
+ * (any datum). Other '#' lines are free comments and ignored, except a
+ * one-word key before a colon that is a misspelling of a known key (within
+ * two edits, or a known key's stem: "# sigma: 0.001"), an error naming it
+ * (issue 15); a method other than water-level or string-line and values
+ * out of range are errors too. Blank lines are skipped. */
 #ifndef SNOWRIDE_SURVEY_H
 #define SNOWRIDE_SURVEY_H
 
