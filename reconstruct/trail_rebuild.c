@@ -357,8 +357,17 @@ static bool slope_bias(const track *tk, const sr_survey *sv, const sr_trail_opts
 
 /* Warnings (stderr and drift.json): the X scale or the closure beyond what
  * a sound recording shows (issue 15: 3 %, 0.1 deg). */
-static void add_warnings(sr_drift_report *rep, double mismatch, const char *run_path)
+static void add_warnings(sr_drift_report *rep, double mismatch, double len_shift,
+                         double sigma_b, const char *run_path)
 {
+    if (isfinite(sigma_b) && fabs(len_shift) > SR_TRAIL_WARN_LENGTH * sigma_b &&
+        rep->nwarn < SR_DRIFT_MAX_WARN) {
+        snprintf(rep->warn[rep->nwarn], sizeof rep->warn[0],
+                 "the segment length needs a gyro bias %.1f sigma from the rests' and the "
+                 "protractor's (%.3g rad/s): wrong segment length, limits or survey distances?",
+                 len_shift / sigma_b, len_shift);
+        sr_log_warn("%s: %s", run_path, rep->warn[rep->nwarn++]);
+    }
     if (fabs(rep->x_scale - 1.0) > SR_TRAIL_WARN_XSCALE && rep->nwarn < SR_DRIFT_MAX_WARN) {
         snprintf(rep->warn[rep->nwarn], sizeof rep->warn[0],
                  "x_scale %.4f is more than %.0f %% from 1: the distance travelled disagrees "
@@ -469,6 +478,7 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
         flx[nfl++] = s.X[ie] - h * sin(s.theta[ie]) - gx0;
     }
     double s_theta_bias = s.gyro_bias, mismatch = s.theta1_mismatch;
+    double sigma_b = s.gyro_bias_sigma;
     char diag[5][96];
     snprintf(diag[0], sizeof diag[0], "%.6g,%.6g", s.ax_bias, s.az_bias);
     snprintf(diag[1], sizeof diag[1], "%.4f", s.theta1_mismatch * 180.0 / M_PI);
@@ -494,7 +504,7 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
         st = sr_drift_correct(x, z, k, flx, nfl, sv, survey_path, &dop, rep, err);
     }
     if (!st)
-        add_warnings(rep, mismatch, run_path);
+        add_warnings(rep, mismatch, len_shift, sigma_b, run_path);
     free(flx);
     free(sl);
     if (st) {

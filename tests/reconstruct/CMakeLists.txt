@@ -26,3 +26,4 @@ snowride_cli_test(reconstruct_help COMMAND sh -c
   "snowride-reconstruct profile --help | grep -q -- --drift && snowride-reconstruct motion --help | grep -q -- --final && snowride-reconstruct --help >/dev/null && ! snowride-reconstruct bogus 2>/dev/null")
 snowride_unit_test(reconstruct_strapdown test_strapdown.c LIBS snowride-reconstruct)
 snowride_cli_test(reconstruct_day_programs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_day.sh)
+snowride_unit_test(reconstruct_strict_files test_strict_files.c LIBS snowride-reconstruct)

@@ -54,6 +54,10 @@ typedef struct sr_trail_opts {
 /* Warning thresholds (issue 15): |x_scale - 1| and the closure left over */
 #define SR_TRAIL_WARN_XSCALE 0.03
 #define SR_TRAIL_WARN_CLOSURE 0.1 /* deg */
+/* ... and the shift the segment length asks of the gyro bias, in standard
+ * errors of the rests-and-closure estimate (a wrong length would otherwise
+ * be absorbed into the bias) */
+#define SR_TRAIL_WARN_LENGTH 2.5
 /* Uncertainty of the rebuilt distance between the limits when the gyro bias
  * is right: the accelerometer's scale error (1 %, Table 2.2 datasheet level)
  * and its 12-bit steps */
