@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "snowride/cli.h"
+#include "snowride/fsutil.h"
 #include "snowride/log.h"
 #include "snowride/status.h"
 #include "snowride/trail_rebuild.h"
@@ -35,25 +36,93 @@ static const sr_program prog = {
     "  --theta0 DEG     initial ski inclination, deg, positive nose-down\n"
     "                   (default: the survey's inclination_start_deg)\n"
     "  --theta1 DEG     final inclination, deg (default: the survey's inclination_end_deg):\n"
-    "                   a check when the recording ends at rest, else the seed's linear\n"
-    "                   gyro-bias correction\n"
-    "  --theta1-correct use the final inclination as the correction even so\n"
+    "                   with theta0, the closure that weighs into the constant gyro bias\n"
+    "                   with the rests' mean rate\n"
+    "  --theta1-correct the closure alone sets the gyro bias (the seed's linear\n"
+    "                   gyro-bias correction)\n"
     "  --aa-delay S     IMU anti-alias filter delay against the switch, s (default\n"
     "                   0.0154: 6-pole Butterworth at 40 Hz, Table 2.2)\n"
     "  --no-bridging    no bridging compensation of the survey points\n"
     "  --no-align       no static alignment on the initial rest\n"
     "  --no-zupt        no zero-velocity update on the final stop\n"
+    "  --rest-start S   length of the initial rest, s (default: found from the data,\n"
+    "                   up to the first flag)\n"
+    "  --rest-end S     length of the final rest, s (default: found from the data)\n"
+    "  --incl-sigma DEG protractor reading error, weighs the closure theta1 - theta0\n"
+    "                   against the rests in the gyro bias (default 0.05)\n"
+    "  --no-length      do not use the segment length as evidence on the gyro bias\n"
+    "  --survey-slopes  also fit the gyro bias to the survey's slopes (off: on the\n"
+    "                   issue-15 bench it raised the median error)\n"
+    "  --z-from-angle   Z from the ski angle along X (dz/dx = -tan theta) instead of\n"
+    "                   the doubly integrated accelerations: far better in endpoint mode\n"
+    "                   at 12-bit datasheet errors, but blind to the ski's rotations\n"
+    "                   about its contacts (several mm on error-free data)\n"
     "  --erd            also write the ERD file (ProVAL, RoadRuf)\n"
     "  -o, --output F   profile CSV to write (required; never overwritten without --force)\n"};
 
 enum { O_GEOM = SR_OPT_FIRST_FREE, O_SURVEY, O_LIMITS, O_EVENTS, O_EVNAME, O_DRIFT, O_FIT,
-       O_SPACING, O_ERD, O_T1C, O_AADELAY,
-       O_NOBRIDGE };
+       O_SPACING, O_ERD, O_T1C, O_AADELAY, O_NOBRIDGE, O_REST0, O_REST1, O_INCLSIG,
+       O_NOLENGTH, O_SLOPES, O_ZANGLE };
 
-int sr_reconstruct_cmd_profile(int argc, char **argv)
-{
+/* the command's options (GMT module shape: parse, check, run) */
+typedef struct profile_cmd {
     sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
+    sr_trail_opts o;
+    const char *run, *geom, *survey;
+    bool erd, limits, events;
+} profile_cmd;
+
+/* A value option of this command; returns 0 or the exit status (2). */
+static int profile_value(profile_cmd *p, int c, const char *arg)
+{
+    sr_cli *cli = &p->cli;
+    sr_trail_opts *o = &p->o;
+    sr_error err;
+    double deg;
+    switch (c) {
+    case O_LIMITS:
+        p->limits = true;
+        return sr_cli_parse_pair(cli, "--limits", arg, &o->t0, &o->t1) ? 0 : 2;
+    case O_DRIFT:
+        return sr_drift_mode_parse(arg, &o->drift, &err) ? sr_cli_usage_error(cli, "%s", err.what)
+                                                         : 0;
+    case O_FIT:
+        return sr_survey_fit_parse(arg, &o->fit, &err) ? sr_cli_usage_error(cli, "%s", err.what)
+                                                       : 0;
+    case O_SPACING:
+        if (!sr_cli_parse_double(cli, "--spacing", arg, &o->spacing))
+            return 2;
+        return o->spacing > 0 ? 0 : sr_cli_usage_error(cli, "--spacing must be > 0");
+    case O_AADELAY:
+        if (!sr_cli_parse_double(cli, "--aa-delay", arg, &o->aa_delay))
+            return 2;
+        return o->aa_delay >= 0 && o->aa_delay <= 1
+                   ? 0
+                   : sr_cli_usage_error(cli, "--aa-delay must be within 0 .. 1 s");
+    case O_REST0:
+    case O_REST1: {
+        const char *name = c == O_REST0 ? "--rest-start" : "--rest-end";
+        double *dst = c == O_REST0 ? &o->sd.rest_start_s : &o->sd.rest_end_s;
+        if (!sr_cli_parse_double(cli, name, arg, dst))
+            return 2;
+        return *dst >= 0 ? 0 : sr_cli_usage_error(cli, "%s must be >= 0 s", name);
+    }
+    case O_INCLSIG:
+        if (!sr_cli_parse_double(cli, "--incl-sigma", arg, &deg))
+            return 2;
+        if (!(deg > 0 && deg < 10))
+            return sr_cli_usage_error(cli, "--incl-sigma must be within (0, 10) deg");
+        o->sd.incl_sigma = deg * M_PI / 180.0;
+        return 0;
+    default: return sr_cli_usage_error(cli, NULL);
+    }
+}
+
+/* argv -> options; -1 to go on, else the exit status */
+static int profile_parse(int argc, char **argv, profile_cmd *p)
+{
+    memset(p, 0, sizeof *p);
+    sr_cli_init(&p->cli, &prog, argc, argv);
     static const struct option opts[] = {
         SR_CLI_COMMON_LONGOPTS,
         RC_STRAPDOWN_LONGOPTS,
@@ -69,77 +138,92 @@ int sr_reconstruct_cmd_profile(int argc, char **argv)
         {"theta1-correct", no_argument, 0, O_T1C},
         {"aa-delay", required_argument, 0, O_AADELAY},
         {"no-bridging", no_argument, 0, O_NOBRIDGE},
+        {"rest-start", required_argument, 0, O_REST0},
+        {"rest-end", required_argument, 0, O_REST1},
+        {"incl-sigma", required_argument, 0, O_INCLSIG},
+        {"no-length", no_argument, 0, O_NOLENGTH},
+        {"survey-slopes", no_argument, 0, O_SLOPES},
+        {"z-from-angle", no_argument, 0, O_ZANGLE},
         {0, 0, 0, 0}};
-    sr_trail_opts o;
-    sr_trail_opts_default(&o);
-    const char *geom = NULL, *survey = NULL;
-    bool erd = false, limits = false, events = false;
-    sr_error err;
-    sr_error_clear(&err);
-    int c, stop;
-    while ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts,
+    sr_trail_opts_default(&p->o);
+    int c, stop, rc;
+    while ((c = sr_cli_next_option(&p->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts,
                                    &stop)) != SR_CLI_END) {
         if (c == SR_CLI_STOP)
             return stop;
-        int sd = rc_strapdown_option(&cli, c, optarg, &o.theta0, &o.theta1, &o.sd);
+        int sd = rc_strapdown_option(&p->cli, c, optarg, &p->o.theta0, &p->o.theta1, &p->o.sd);
         if (sd < 0)
             return 2;
         if (sd > 0)
             continue;
         switch (c) {
-        case O_GEOM: geom = optarg; break;
-        case O_SURVEY: survey = optarg; break;
-        case O_LIMITS:
-            if (!sr_cli_parse_pair(&cli, "--limits", optarg, &o.t0, &o.t1))
-                return 2;
-            limits = true;
-            break;
-        case O_EVENTS: events = true; break;
-        case O_EVNAME: o.event_name = optarg; break;
-        case O_DRIFT:
-            if (sr_drift_mode_parse(optarg, &o.drift, &err))
-                return sr_cli_usage_error(&cli, "%s", err.what);
-            break;
-        case O_FIT:
-            if (sr_survey_fit_parse(optarg, &o.fit, &err))
-                return sr_cli_usage_error(&cli, "%s", err.what);
-            break;
-        case O_SPACING:
-            if (!sr_cli_parse_double(&cli, "--spacing", optarg, &o.spacing))
-                return 2;
-            if (!(o.spacing > 0))
-                return sr_cli_usage_error(&cli, "--spacing must be > 0");
-            break;
-        case O_ERD: erd = true; break;
-        case O_T1C: o.sd.theta1_correct = true; break;
-        case O_NOBRIDGE: o.bridging = false; break;
-        case O_AADELAY:
-            if (!sr_cli_parse_double(&cli, "--aa-delay", optarg, &o.aa_delay))
-                return 2;
-            if (o.aa_delay < 0 || o.aa_delay > 1)
-                return sr_cli_usage_error(&cli, "--aa-delay must be within 0 .. 1 s");
-            break;
-        default: return sr_cli_usage_error(&cli, NULL);
+        case O_GEOM: p->geom = optarg; break;
+        case O_SURVEY: p->survey = optarg; break;
+        case O_EVENTS: p->events = true; break;
+        case O_EVNAME: p->o.event_name = optarg; break;
+        case O_ERD: p->erd = true; break;
+        case O_T1C: p->o.sd.theta1_correct = true; break;
+        case O_NOBRIDGE: p->o.bridging = false; break;
+        case O_NOLENGTH: p->o.length_closure = false; break;
+        case O_SLOPES: p->o.survey_slopes = true; break;
+        case O_ZANGLE: p->o.z_from_angle = true; break;
+        default:
+            if ((rc = profile_value(p, c, optarg)))
+                return rc;
         }
     }
-    sr_cli_finish(&cli);
+    sr_cli_finish(&p->cli);
     if (optind + 1 != argc)
-        return sr_cli_usage_error(&cli, optind >= argc ? "missing RUN" : "more than one RUN");
-    if (!geom || !survey || !cli.output)
-        return sr_cli_usage_error(&cli, "--geometry, --survey and -o are required");
-    if (limits && events)
-        return sr_cli_usage_error(&cli, "--limits and --events exclude each other");
+        return sr_cli_usage_error(&p->cli, optind >= argc ? "missing RUN" : "more than one RUN");
+    p->run = argv[optind];
+    if (!p->geom || !p->survey || !p->cli.output)
+        return sr_cli_usage_error(&p->cli, "--geometry, --survey and -o are required");
+    if (p->limits && p->events)
+        return sr_cli_usage_error(&p->cli, "--limits and --events exclude each other");
+    return -1;
+}
+
+/* the inputs exist (exit 1 naming the one missing) */
+static int profile_check(const profile_cmd *p)
+{
+    const char *in[3] = {p->run, p->geom, p->survey};
+    for (int k = 0; k < 3; k++)
+        if (!sr_path_exists(in[k])) {
+            sr_error err;
+            sr_error_set(&err, SR_E_NOTFOUND, in[k], -1, -1, "no such file or directory");
+            sr_error_print(&err);
+            return 1;
+        }
+    return 0;
+}
+
+static int profile_run(const profile_cmd *p)
+{
+    sr_error err;
+    sr_error_clear(&err);
     sr_drift_report rep;
-    sr_status st = sr_trail_rebuild_files(argv[optind], geom, survey, &o, cli.output, erd,
-                                          cli.force, &rep, &err);
+    sr_status st = sr_trail_rebuild_files(p->run, p->geom, p->survey, &p->o, p->cli.output,
+                                          p->erd, p->cli.force, &rep, &err);
     if (st) {
         sr_error_print(&err);
         return sr_status_exit_code(st);
     }
-    printf("profile %s: %.2f m, drift %s, x_scale %.5f, survey rms residual %.4f m "
-           "(before correction %.4f m, %zu points)\n",
-           cli.output, rep.length, sr_drift_mode_name(rep.mode), rep.x_scale, rep.rms_after,
-           rep.rms_before, rep.n);
+    if (!p->cli.quiet)
+        printf("profile %s: %.2f m, drift %s, x_scale %.5f, survey rms residual %.4f m "
+               "(before correction %.4f m, %zu points), %zu warning%s\n",
+               p->cli.output, rep.length, sr_drift_mode_name(rep.mode), rep.x_scale,
+               rep.rms_after, rep.rms_before, rep.n, rep.nwarn, rep.nwarn == 1 ? "" : "s");
     sr_drift_report_free(&rep);
     return 0;
+}
+
+int sr_reconstruct_cmd_profile(int argc, char **argv)
+{
+    profile_cmd p;
+    int rc = profile_parse(argc, argv, &p);
+    if (rc >= 0)
+        return rc;
+    if ((rc = profile_check(&p)))
+        return rc;
+    return profile_run(&p);
 }

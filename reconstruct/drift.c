@@ -176,36 +176,16 @@ double sr_drift_bridge_raise(const double *x, const double *z, const double *slo
     return zk - u;
 }
 
-sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x, size_t nflag,
-                           const sr_survey *sv, const char *survey_path, const sr_drift_opts *o,
-                           sr_drift_report *rep, sr_error *err)
+/* X about the first limit: scaled so the last point lands on L, or (survey
+ * mode, one flag per interior station) piecewise linear through the
+ * stations. */
+static sr_status map_x(double *x, size_t n, const double *flag_x, size_t nflag,
+                       const sr_survey *sv, double L, bool survey, sr_drift_report *rep,
+                       sr_error *err)
 {
-    sr_drift_mode mode = o->mode;
-    sr_survey_fit fit = o->fit;
-    memset(rep, 0, sizeof *rep);
-    rep->lambda = NAN;
-    rep->mode = mode;
-    if (n < 2 || !(x[n - 1] > x[0]))
-        return sr_error_set(err, SR_E_RANGE, NULL, -1, -1,
-                            "rebuilt segment has no length (%zu samples)", n);
-    if (sv->n < 2)
-        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
-                            "survey has %zu point%s; drift correction needs at least two",
-                            sv->n, sv->n == 1 ? "" : "s");
-    double L = sr_survey_length(sv);
-    if (!(L > 0))
-        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
-                            "segment length %g m is not positive", L);
-    if (sv->x[0] > SR_DRIFT_COVER_TOL || sv->x[sv->n - 1] < L - SR_DRIFT_COVER_TOL)
-        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
-                            "survey covers x = %g .. %g m but the segment is 0 .. %g m",
-                            sv->x[0], sv->x[sv->n - 1], L);
-    rep->length = L;
-
-    /* X scaling about the first limit (step 7), or through the stations */
     double sx = L / (x[n - 1] - x[0]), xr0 = x[0], xr1 = x[n - 1];
     size_t k_first, m_int = interior(sv, L, &k_first);
-    bool knots = mode == SR_DRIFT_SURVEY && flag_x && nflag > 0 && nflag == m_int;
+    bool knots = survey && flag_x && nflag > 0 && nflag == m_int;
     for (size_t k = 0; knots && k < nflag; k++)
         if (!(flag_x[k] - xr0 > (k ? flag_x[k - 1] - xr0 : 0.0)) || !(flag_x[k] < xr1))
             knots = false;
@@ -236,6 +216,79 @@ sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x,
         for (size_t i = 0; i < n; i++)
             x[i] = (x[i] - xr0) * sx;
     }
+    return SR_OK;
+}
+
+/* Survey mode's Z: the correction c_i = z_survey - z through every survey
+ * point, piecewise linear or a smoothing spline with the survey's sigma. */
+static sr_status survey_correct(const double *x, double *z, size_t n, const sr_survey *sv,
+                                sr_survey_fit fit, sr_drift_report *rep, sr_error *err)
+{
+    size_t m = rep->n;
+    if (fit == SR_SURVEY_FIT_AUTO)
+        fit = !strcmp(sv->method, "string-line") ? SR_SURVEY_FIT_SPLINE : SR_SURVEY_FIT_LINEAR;
+    if (fit == SR_SURVEY_FIT_SPLINE && m < 3)
+        fit = SR_SURVEY_FIT_LINEAR;
+    rep->fit = fit;
+    double *c = malloc((m ? m : 1) * sizeof *c);
+    if (!c) {
+        sr_drift_report_free(rep);
+        return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
+    }
+    for (size_t i = 0; i < m; i++)
+        c[i] = rep->z_survey[i] - rep->z_before[i];
+    if (fit == SR_SURVEY_FIT_LINEAR) {
+        for (size_t i = 0; i < n; i++)
+            z[i] += sr_interp1(rep->x, c, m, x[i]);
+    } else {
+        sr_smooth_spline sp;
+        sr_status st = sr_smooth_spline_fit(rep->x, c, m, sr_survey_default_sigma(sv), -1.0, &sp,
+                                            err);
+        if (st) {
+            free(c);
+            sr_drift_report_free(rep);
+            return st;
+        }
+        rep->lambda = sp.lambda;
+        for (size_t i = 0; i < n; i++)
+            z[i] += sr_smooth_spline_eval(&sp, x[i]);
+        sr_smooth_spline_free(&sp);
+    }
+    free(c);
+    return SR_OK;
+}
+
+sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x, size_t nflag,
+                           const sr_survey *sv, const char *survey_path, const sr_drift_opts *o,
+                           sr_drift_report *rep, sr_error *err)
+{
+    sr_drift_mode mode = o->mode;
+    sr_survey_fit fit = o->fit;
+    memset(rep, 0, sizeof *rep);
+    rep->lambda = NAN;
+    rep->mode = mode;
+    if (n < 2 || !(x[n - 1] > x[0]))
+        return sr_error_set(err, SR_E_RANGE, NULL, -1, -1,
+                            "rebuilt segment has no length (%zu samples)", n);
+    if (sv->n < 2)
+        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
+                            "survey has %zu point%s; drift correction needs at least two",
+                            sv->n, sv->n == 1 ? "" : "s");
+    double L = sr_survey_length(sv);
+    if (!(L > 0))
+        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
+                            "segment length %g m is not positive", L);
+    if (sv->x[0] > SR_DRIFT_COVER_TOL || sv->x[sv->n - 1] < L - SR_DRIFT_COVER_TOL)
+        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
+                            "survey covers x = %g .. %g m but the segment is 0 .. %g m",
+                            sv->x[0], sv->x[sv->n - 1], L);
+    rep->length = L;
+
+    /* X scaling about the first limit (step 7), or through the stations */
+    double sx = L / (x[n - 1] - x[0]);
+    sr_status st = map_x(x, n, flag_x, nflag, sv, L, mode == SR_DRIFT_SURVEY, rep, err);
+    if (st)
+        return st;
     x[0] = 0.0;
     x[n - 1] = L;
     rep->x_scale = sx;
@@ -300,37 +353,8 @@ sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x,
         rep->z_offset += b0;
         rep->z_slope = slope;
         rep->fit = SR_SURVEY_FIT_LINEAR;
-    } else {
-        if (fit == SR_SURVEY_FIT_AUTO)
-            fit = !strcmp(sv->method, "string-line") ? SR_SURVEY_FIT_SPLINE : SR_SURVEY_FIT_LINEAR;
-        if (fit == SR_SURVEY_FIT_SPLINE && m < 3)
-            fit = SR_SURVEY_FIT_LINEAR;
-        rep->fit = fit;
-        double *c = malloc(m * sizeof *c);
-        if (!c) {
-            sr_drift_report_free(rep);
-            return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
-        }
-        for (size_t i = 0; i < m; i++)
-            c[i] = rep->z_survey[i] - rep->z_before[i];
-        if (fit == SR_SURVEY_FIT_LINEAR) {
-            for (size_t i = 0; i < n; i++)
-                z[i] += sr_interp1(rep->x, c, m, x[i]);
-        } else {
-            sr_smooth_spline sp;
-            sr_status st = sr_smooth_spline_fit(rep->x, c, m, sr_survey_default_sigma(sv), -1.0,
-                                                &sp, err);
-            if (st) {
-                free(c);
-                sr_drift_report_free(rep);
-                return st;
-            }
-            rep->lambda = sp.lambda;
-            for (size_t i = 0; i < n; i++)
-                z[i] += sr_smooth_spline_eval(&sp, x[i]);
-            sr_smooth_spline_free(&sp);
-        }
-        free(c);
+    } else if ((st = survey_correct(x, z, n, sv, fit, rep, err))) {
+        return st;
     }
     for (size_t i = 0; i < m; i++)
         rep->z_after[i] = sr_interp1(x, z, n, rep->x[i]);

@@ -12,10 +12,7 @@ static const sr_program prog = {
     "        [--limits t0,t1 | --events] [--drift endpoints|survey] [--spacing 0.05]\n"
     "        [--erd] -o PROFILE.csv\n"
     "  snowride-reconstruct motion RUN --geometry SENSORS.json [--force]\n"
-    "  snowride-reconstruct COMMAND --help     options of one command\n"
-    "\n"
-    "Common options: -h/--help, --version, -v/--verbose, -q/--quiet.\n"
-    "Exit status: 0 ok, 1 bad input, 2 usage, 3 internal error.\n"};
+    "  snowride-reconstruct COMMAND --help     options of one command\n"};
 
 static const sr_subcommand commands[] = {
     {"profile", sr_reconstruct_cmd_profile},

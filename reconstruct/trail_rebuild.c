@@ -385,6 +385,94 @@ static void add_warnings(sr_drift_report *rep, double mismatch, double len_shift
     }
 }
 
+/* Steps 2-6 with the gyro bias from all the evidence: the rests and the
+ * closure (strapdown.c), the segment length (length_bias), optionally the
+ * survey's slopes (slope_bias, iterated: the track moves with the bias). */
+static sr_status rebuild_track(const sr_channel *ch[3], const char *run_path,
+                               const sr_imu_geometry *geom, const sr_survey *sv,
+                               const sr_trail_opts *o, sr_strapdown_opts *sd, size_t i0,
+                               size_t i1, sr_strapdown *s, track *tk, double *len_shift,
+                               double *beta_sum, sr_error *err)
+{
+    sr_status st;
+    if (o->length_closure &&
+        (st = length_bias(ch, run_path, geom, sd, i0, i1, sr_survey_length(sv), len_shift, err)))
+        return st;
+    for (size_t it = 0;; it++) {
+        if ((st = run_strapdown(ch, run_path, geom, sd, s, err)))
+            return st;
+        if ((st = extract_track(s, i0, i1, geom, ch[0], o->z_from_angle, run_path, tk, err))) {
+            sr_strapdown_free(s);
+            return st;
+        }
+        double beta;
+        if (it >= SLOPE_ITER || !o->survey_slopes ||
+            !slope_bias(tk, sv, o, geom, s->gyro_bias_sigma, sd->incl_sigma, &beta) ||
+            fabs(beta) < 1e-9)
+            return SR_OK;
+        *beta_sum += beta;
+        sd->gyro_bias = s->gyro_bias - beta;
+        track_free(tk);
+        sr_strapdown_free(s);
+    }
+}
+
+/* Rebuilt x (from the first limit) at the flags strictly between the limits
+ * (station flags); *out owned by the caller (NULL: out of memory). */
+static size_t station_flags(const sr_run *run, const char *event_name, const sr_strapdown *s,
+                            const sr_channel *ch, double t0, double t1, double d, size_t i0,
+                            double h, double **out)
+{
+    double fs = ch->rate, gx0 = s->X[i0] - h * sin(s->theta[i0]);
+    size_t nfl = 0;
+    double *flx = malloc((run->nevents ? run->nevents : 1) * sizeof *flx);
+    for (size_t e = 0; flx && e < run->nevents; e++) {
+        const sr_event *ev = &run->events[e];
+        if (strcmp(ev->name, event_name) || !(ev->t > t0 + 0.5 / fs) || !(ev->t < t1 - 0.5 / fs))
+            continue;
+        size_t ie = (size_t)lround((ev->t + d - ch->t0) * fs);
+        if (ie >= s->n)
+            continue;
+        flx[nfl++] = s->X[ie] - h * sin(s->theta[ie]) - gx0;
+    }
+    *out = flx;
+    return nfl;
+}
+
+/* The profile's header: provenance, the corrections and their evidence. */
+static void set_meta(sr_profile *out, const sr_run *run, const char *run_path,
+                     const char *survey_path, const sr_trail_opts *o, const sr_drift_report *rep,
+                     double t0, double t1, double gyro_bias, char diag[5][96])
+{
+    char buf[208];
+    sr_profile_set_meta(out, "source", run_path);
+    sr_profile_set_meta(out, "run", run->id);
+    snprintf(buf, sizeof buf, "%g", o->spacing);
+    sr_profile_set_meta(out, "spacing_m", buf);
+    snprintf(buf, sizeof buf, "%s%s%s", sr_drift_mode_name(rep->mode),
+             rep->mode == SR_DRIFT_SURVEY ? " " : "",
+             rep->mode == SR_DRIFT_SURVEY ? sr_survey_fit_name(rep->fit) : "");
+    sr_profile_set_meta(out, "drift_correction", buf);
+    snprintf(buf, sizeof buf, "%.4f,%.4f", t0, t1);
+    sr_profile_set_meta(out, "limits_s", buf);
+    snprintf(buf, sizeof buf, "%.6f", rep->x_scale);
+    sr_profile_set_meta(out, "x_scale", buf);
+    snprintf(buf, sizeof buf, "%.6f", rep->rms_after);
+    sr_profile_set_meta(out, "survey_rms_residual_m", buf);
+    snprintf(buf, sizeof buf, "%.6g", gyro_bias);
+    sr_profile_set_meta(out, "gyro_bias_rad_s", buf);
+    sr_profile_set_meta(out, "accel_bias_mps2", diag[0]);
+    sr_profile_set_meta(out, "theta1_mismatch_deg", diag[1]);
+    sr_profile_set_meta(out, "rests_s", diag[2]);
+    sr_profile_set_meta(out, "zupt_removed_mps", diag[3]);
+    sr_profile_set_meta(out, "gyro_bias_rests_closure_length_survey", diag[4]);
+    snprintf(buf, sizeof buf, "%zu", rep->x_stations);
+    sr_profile_set_meta(out, "x_stations", buf);
+    sr_profile_set_meta(out, "z_source", o->z_from_angle ? "ski angle" : "accelerations");
+    sr_profile_set_meta(out, "survey", survey_path ? survey_path : "");
+    sr_profile_set_meta(out, "reference", "ski running surface below the pivot (seed 2.5.1)");
+}
+
 sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu_geometry *geom,
                            const sr_survey *sv, const char *survey_path, const sr_trail_opts *o,
                            sr_profile *out, sr_drift_report *rep, sr_error *err)
@@ -430,29 +518,10 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
         i0 = i1 > 0 ? i1 - 1 : 0;
     sr_strapdown s;
     track tk = {0};
-    size_t it = 0;
-    double beta_sum = 0.0, len_shift = 0.0;
-    if (o->length_closure &&
-        (st = length_bias(ch, run_path, geom, &sd, i0, i1, sr_survey_length(sv), &len_shift,
-                          err)))
+    double len_shift = 0.0, beta_sum = 0.0;
+    if ((st = rebuild_track(ch, run_path, geom, sv, o, &sd, i0, i1, &s, &tk, &len_shift,
+                            &beta_sum, err)))
         return st;
-    for (;; it++) {
-        if ((st = run_strapdown(ch, run_path, geom, &sd, &s, err)))
-            return st;
-        if ((st = extract_track(&s, i0, i1, geom, ch[0], o->z_from_angle, run_path, &tk, err))) {
-            sr_strapdown_free(&s);
-            return st;
-        }
-        double beta;
-        if (it >= SLOPE_ITER || !o->survey_slopes ||
-            !slope_bias(&tk, sv, o, geom, s.gyro_bias_sigma, sd.incl_sigma, &beta) ||
-            fabs(beta) < 1e-9)
-            break;
-        beta_sum += beta;
-        sd.gyro_bias = s.gyro_bias - beta;
-        track_free(&tk);
-        sr_strapdown_free(&s);
-    }
     size_t k = tk.k;
     double *x = tk.x, *z = tk.z, *sl = tk.sl;
     free(tk.t);
@@ -463,20 +532,9 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
     if (s.rest_end == 0)
         sr_log_warn("%s: no rest found at the end of the recording; no zero-velocity update",
                     run_path);
-    /* rebuilt x at the flags between the limits (station flags) */
-    const double h = geom->ref_height;
-    double gx0 = s.X[i0] - h * sin(s.theta[i0]);
-    size_t nfl = 0;
-    double *flx = malloc((run->nevents ? run->nevents : 1) * sizeof *flx);
-    for (size_t e = 0; flx && e < run->nevents; e++) {
-        const sr_event *ev = &run->events[e];
-        if (strcmp(ev->name, o->event_name) || !(ev->t > t0 + 0.5 / fs) || !(ev->t < t1 - 0.5 / fs))
-            continue;
-        size_t ie = (size_t)lround((ev->t + d - ch[0]->t0) * fs);
-        if (ie >= n)
-            continue;
-        flx[nfl++] = s.X[ie] - h * sin(s.theta[ie]) - gx0;
-    }
+    double *flx;
+    size_t nfl = station_flags(run, o->event_name, &s, ch[0], t0, t1, d, i0, geom->ref_height,
+                               &flx);
     double s_theta_bias = s.gyro_bias, mismatch = s.theta1_mismatch;
     double sigma_b = s.gyro_bias_sigma;
     char diag[5][96];
@@ -526,32 +584,7 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
             sr_drift_report_free(rep);
         return st;
     }
-    char buf[208];
-    sr_profile_set_meta(out, "source", run_path);
-    sr_profile_set_meta(out, "run", run->id);
-    snprintf(buf, sizeof buf, "%g", o->spacing);
-    sr_profile_set_meta(out, "spacing_m", buf);
-    snprintf(buf, sizeof buf, "%s%s%s", sr_drift_mode_name(rep->mode),
-             rep->mode == SR_DRIFT_SURVEY ? " " : "",
-             rep->mode == SR_DRIFT_SURVEY ? sr_survey_fit_name(rep->fit) : "");
-    sr_profile_set_meta(out, "drift_correction", buf);
-    snprintf(buf, sizeof buf, "%.4f,%.4f", t0, t1);
-    sr_profile_set_meta(out, "limits_s", buf);
-    snprintf(buf, sizeof buf, "%.6f", rep->x_scale);
-    sr_profile_set_meta(out, "x_scale", buf);
-    snprintf(buf, sizeof buf, "%.6f", rep->rms_after);
-    sr_profile_set_meta(out, "survey_rms_residual_m", buf);
-    snprintf(buf, sizeof buf, "%.6g", s_theta_bias);
-    sr_profile_set_meta(out, "gyro_bias_rad_s", buf);
-    sr_profile_set_meta(out, "accel_bias_mps2", diag[0]);
-    sr_profile_set_meta(out, "theta1_mismatch_deg", diag[1]);
-    sr_profile_set_meta(out, "rests_s", diag[2]);
-    sr_profile_set_meta(out, "zupt_removed_mps", diag[3]);
-    sr_profile_set_meta(out, "gyro_bias_rests_closure_length_survey", diag[4]);
-    snprintf(buf, sizeof buf, "%zu", rep->x_stations);
-    sr_profile_set_meta(out, "x_stations", buf);
-    sr_profile_set_meta(out, "survey", survey_path ? survey_path : "");
-    sr_profile_set_meta(out, "reference", "ski running surface below the pivot (seed 2.5.1)");
+    set_meta(out, run, run_path, survey_path, o, rep, t0, t1, s_theta_bias, diag);
     if (rep == &local)
         sr_drift_report_free(rep);
     return SR_OK;

@@ -25,4 +25,13 @@ grep -q '^# drift_correction: survey linear' S2.csv
 snowride-reconstruct profile runs/PS2 --geometry DAY/geometry/ski.json \
     --survey DAY/survey/S2.csv -o S2b.csv >/dev/null
 cmp S2.csv S2b.csv
+# -q: nothing on stdout or stderr (issue 12), the same profile
+snowride-reconstruct profile runs/PS2 --geometry DAY/geometry/ski.json \
+    --survey DAY/survey/S2.csv -q -o S2q.csv >out.txt 2>err.txt
+test ! -s out.txt && test ! -s err.txt
+cmp S2.csv S2q.csv
+# a missing input: exit 1 naming it, nothing written
+if snowride-reconstruct profile runs/NOPE --geometry DAY/geometry/ski.json \
+    --survey DAY/survey/S2.csv -o S2n.csv 2>err.txt; then echo "accepted a missing run"; exit 1; fi
+grep -q 'runs/NOPE' err.txt && test ! -e S2n.csv
 echo "cli_day: ok"
