@@ -6,7 +6,10 @@
  * median / worst the rms elevation error against the ground (issue 15's
  * figure) and against the ski-bridged truth, and the rebuild's speed in
  * recording seconds per wall second (the peer: real time).
- *   bench_reconstruct_drift [nseeds] [station_step]                          */
+ *   bench_reconstruct_drift [nseeds] [station_step]
+ * Environment knobs for the figures of docs/reconstruct.md: SR_BENCH_SLOPE
+ * (--survey-slopes), SR_BENCH_NOLENGTH (--no-length), SR_BENCH_ZANGLE
+ * (--z-from-angle), SR_BENCH_VERBOSE (rests, bias terms, x_scale per run). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
