@@ -1,5 +1,6 @@
 /* stats.c — the statistics of Tables 4.3-4.4: mean, std, rms, the
- * percentile (Hyndman & Fan type 7) behind peak@99 %, moving average. */
+ * percentile (Hyndman & Fan type 7, by selection in O(n)) behind peak@99 %,
+ * moving average. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -60,18 +61,88 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static double percentile_sorted(const double *s, size_t n, double p)
+static void swap_d(double *a, double *b)
 {
-    if (p <= 0)
-        return s[0];
-    if (p >= 100)
-        return s[n - 1];
-    double h = (double)(n - 1) * p / 100.0;
-    size_t lo = (size_t)floor(h);
-    double f = h - (double)lo;
-    if (lo + 1 >= n)
-        return s[n - 1];
-    return s[lo] + f * (s[lo + 1] - s[lo]);
+    double t = *a;
+    *a = *b;
+    *b = t;
+}
+
+/* Put the k-th smallest of w[0..n) at w[k], smaller ones before it and
+ * larger ones after (Hoare's FIND / quickselect, median-of-three pivot):
+ * O(n) expected. The percentile used to qsort a copy of the whole channel,
+ * which was most of a convert's time (issue 18). When the partitions stop
+ * shrinking (adversarial input) the remaining range is sorted, so the worst
+ * case stays O(n log n). NaN must not be present (callers filter them). */
+static void select_kth(double *w, size_t n, size_t k)
+{
+    size_t lo = 0, hi = n - 1;
+    int budget = 2 * 64; /* about 2 log2(n) rounds before the sort fallback */
+    while (hi > lo) {
+        if (budget-- <= 0) {
+            qsort(w + lo, hi - lo + 1, sizeof *w, cmp_double);
+            return;
+        }
+        size_t mid = lo + (hi - lo) / 2;
+        if (w[mid] < w[lo])
+            swap_d(&w[mid], &w[lo]);
+        if (w[hi] < w[lo])
+            swap_d(&w[hi], &w[lo]);
+        if (w[hi] < w[mid])
+            swap_d(&w[hi], &w[mid]);
+        double pivot = w[mid];
+        size_t i = lo, j = hi;
+        /* Hoare partition: [lo, j] <= pivot <= [i, hi] afterwards */
+        while (i <= j) {
+            while (w[i] < pivot)
+                i++;
+            while (w[j] > pivot)
+                j--;
+            if (i <= j) {
+                swap_d(&w[i], &w[j]);
+                i++;
+                if (j == 0)
+                    break;
+                j--;
+            }
+        }
+        if (k <= j && j != (size_t)-1)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            return; /* j < k < i: w[k] == pivot, in place */
+    }
+}
+
+/* Type-7 percentile of w (scrambled in place): the order statistics
+ * floor(h) and floor(h) + 1 by selection, the second as the minimum of the
+ * part above the first, so the value equals that of the sorted formula. */
+static double percentile_select(double *w, size_t n, double p)
+{
+    size_t lo;
+    double f;
+    if (p <= 0) {
+        lo = 0;
+        f = 0;
+    } else if (p >= 100) {
+        lo = n - 1;
+        f = 0;
+    } else {
+        double h = (double)(n - 1) * p / 100.0;
+        lo = (size_t)floor(h);
+        f = h - (double)lo;
+    }
+    if (lo >= n)
+        lo = n - 1;
+    select_kth(w, n, lo);
+    double a = w[lo];
+    if (f == 0 || lo + 1 >= n)
+        return a;
+    double b = w[lo + 1];
+    for (size_t i = lo + 2; i < n; i++)
+        b = w[i] < b ? w[i] : b;
+    return a + f * (b - a);
 }
 
 static double percentile_impl(const double *x, size_t n, double p, double *work, int absolute)
@@ -81,10 +152,10 @@ static double percentile_impl(const double *x, size_t n, double p, double *work,
     double *w = work ? work : malloc(n * sizeof *w);
     if (!w)
         return NAN;
-    for (size_t i = 0; i < n; i++)
-        w[i] = absolute ? fabs(x[i]) : x[i];
-    qsort(w, n, sizeof *w, cmp_double);
-    double r = percentile_sorted(w, n, p);
+    if (w != x || absolute)
+        for (size_t i = 0; i < n; i++)
+            w[i] = absolute ? fabs(x[i]) : x[i];
+    double r = percentile_select(w, n, p);
     if (!work)
         free(w);
     return r;

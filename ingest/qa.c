@@ -113,13 +113,16 @@ static void flag_end(flag *f, cJSON *flags, cJSON *threshold)
     cJSON_AddItemToArray(flags, f->obj);
 }
 
-static double finite_percentile(const double *x, size_t n, double p, double *work)
+/* p1 and p99 of the finite values: one copy, then two selections in place
+ * (O(n), core/stats.c; the second works on the first's reordering). */
+static void finite_p1_p99(const double *x, size_t n, double *work, double *p1, double *p99)
 {
     size_t m = 0;
     for (size_t i = 0; i < n; i++)
         if (isfinite(x[i]))
             work[m++] = x[i];
-    return m ? sr_percentile(work, m, p, NULL) : NAN;
+    *p1 = m ? sr_percentile(work, m, 1, work) : NAN;
+    *p99 = m ? sr_percentile(work, m, 99, work) : NAN;
 }
 
 static bool is_switch(const sr_channel *c)
@@ -185,7 +188,8 @@ static sr_status check_channel(sr_channel *c, const sr_qa_thresholds *t, const c
     f.open_from = -2;
     flag_end(&f, flags, cJSON_CreateObject());
 
-    double p1 = finite_percentile(x, n, 1, work), p99 = finite_percentile(x, n, 99, work);
+    double p1, p99;
+    finite_p1_p99(x, n, work, &p1, &p99);
     double spread = p99 - p1;
     double lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i < n; i++)
@@ -231,7 +235,7 @@ static sr_status check_channel(sr_channel *c, const sr_qa_thresholds *t, const c
             work[nr++] = (double)(j - i);
             i = j;
         }
-        double hold = nr ? sr_percentile(work, nr, 50, NULL) : 1;
+        double hold = nr ? sr_percentile(work, nr, 50, work) : 1;
         if (2 * (int64_t)hold + 1 > min_run && hold > 1)
             min_run = 2 * (int64_t)hold + 1;
     }
@@ -304,7 +308,7 @@ static sr_status check_channel(sr_channel *c, const sr_qa_thresholds *t, const c
         /* median |step|, not centred: a triangle's steps are +-a, half each */
         for (size_t i = 0; i < m; i++)
             work[i] = fabs(work[i]);
-        double sigma = m ? MAD_TO_SIGMA * sr_percentile(work, m, 50, NULL) : NAN;
+        double sigma = m ? MAD_TO_SIGMA * sr_percentile(work, m, 50, work) : NAN;
         /* a noise-free, piecewise-constant signal has sigma 0: floor at its spread */
         double floor_sigma = 1e-3 * (spread > 0 ? spread : 1.0);
         if (!(sigma > floor_sigma))

@@ -69,8 +69,10 @@ double sr_min(const double *x, size_t n);
 double sr_max(const double *x, size_t n);
 /* Percentile p in [0, 100] by linear interpolation between order statistics
  * (Hyndman & Fan type 7, numpy's default): h = (n-1)p/100, x[floor h] +
- * (h - floor h)(x[floor h + 1] - x[floor h]) of the sorted data. work: n
- * doubles of scratch or NULL (then allocated). NaN for n == 0. */
+ * (h - floor h)(x[floor h + 1] - x[floor h]) of the sorted data, found by
+ * selection in O(n) expected time (no sort). work: n doubles of scratch or
+ * NULL (then allocated); work may be x itself, which is then reordered.
+ * x must hold no NaN. NaN for n == 0. */
 double sr_percentile(const double *x, size_t n, double p, double *work);
 /* Same on |x| (the seed's peak@99 %: 99th percentile of |x|, Table 4.3). */
 double sr_abs_percentile(const double *x, size_t n, double p, double *work);
