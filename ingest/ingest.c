@@ -286,7 +286,8 @@ static void switch_events(sr_run *run, const sr_channel *c, double debounce_s)
     if (!(hi > lo))
         return;
     double on = lo + 0.6 * (hi - lo), off = lo + 0.4 * (hi - lo);
-    int64_t hold = (int64_t)ceil(debounce_s * c->rate);
+    double hd = ceil(debounce_s * c->rate); /* compared in double: no overflow */
+    int64_t hold = hd < (double)c->n ? (int64_t)hd : c->n;
     if (hold < 1)
         hold = 1;
     bool state = c->data[0] >= on;

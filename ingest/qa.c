@@ -220,7 +220,8 @@ static sr_status check_channel(sr_channel *c, const sr_qa_thresholds *t, const c
     }
 
     /* clipping: a run of identical values at the channel's extreme */
-    int64_t min_run = (int64_t)ceil(t->clip_min_s * c->rate);
+    double mr = ceil(t->clip_min_s * c->rate); /* clamped in double: no overflow */
+    int64_t min_run = mr < (double)n + 1 ? (int64_t)mr : (int64_t)n + 1;
     if (min_run < t->clip_min_samples)
         min_run = t->clip_min_samples;
     /* a sample-and-hold channel (GPS: one fix per second sampled at 10 Hz,
@@ -260,7 +261,8 @@ static sr_status check_channel(sr_channel *c, const sr_qa_thresholds *t, const c
 
     /* flatline: a stretch of flat_min_s whose values vary by less than
      * flat_rel of the spread (a disconnected sensor, a broken wire) */
-    int64_t win = (int64_t)ceil(t->flat_min_s * c->rate);
+    double wd = ceil(t->flat_min_s * c->rate);
+    int64_t win = wd < (double)n + 1 ? (int64_t)wd : (int64_t)n + 1;
     if (!is_switch(c) && win >= 2 && (int64_t)n >= win) {
         double tol = t->flat_rel * (spread > 0 ? spread : fabs(hi - lo));
         flag_begin(&f, c, "flatline", "fail");

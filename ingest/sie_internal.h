@@ -45,6 +45,10 @@ sr_status sie_src_read(sie_src *src, uint64_t off, void *dst, size_t n, sr_error
 const unsigned char *sie_src_view(sie_src *src, uint64_t off, size_t n, sr_error *err);
 
 /* ---- block layer ---- */
+/* Highest sample rate a time history may declare (1 GHz: beyond any data
+ * logger; keeps sample positions of days of data far below 2^53). */
+#define SIE_MAX_RATE 1e9
+
 typedef struct sie_block {
     uint64_t offset;               /* of the first size field */
     uint32_t size;                 /* whole block, >= 20 */

@@ -573,6 +573,12 @@ static void describe(sr_sie_file *f, sie_eff *e, sr_sie_channel_info *ci)
         why = "a time history needs data for dimensions 0 (time) and 1 (value)";
     else if (!(ci->rate > 0))
         why = "no constant sample rate (core:sample_rate or a time step)";
+    else if (!(ci->rate <= SIE_MAX_RATE)) {
+        /* 1e308 Hz made every sample position overflow (issue 18) */
+        snprintf(buf, sizeof buf, "sample rate %.6g Hz is beyond %.0e Hz (no logger samples "
+                 "that fast)", ci->rate, SIE_MAX_RATE);
+        why = buf;
+    }
     else if (ci->test_id < 0)
         why = "not part of a test";
     else if (d1->xf.kind == SIE_XF_MAP)

@@ -149,7 +149,7 @@ static sr_status fused_block(sr_sie_file *f, size_t i, const sie_program *p, con
 }
 
 static sr_status fused_blocks(sr_sie_file *f, size_t i, const sie_program *p, fused_fn fn,
-                              void *ctx, sr_error *err)
+                              void *ctx, int64_t *block_off, sr_error *err)
 {
     const sr_sie_channel_info *ci = &f->info[i];
     sie_rows tmp;
@@ -163,6 +163,8 @@ static sr_status fused_blocks(sr_sie_file *f, size_t i, const sie_program *p, fu
         sr_error_clear(&e2);
         sr_status bs;
         const unsigned char *blkp = sie_block_load(&f->src, blk, f->opt.verify_crc, &bs, &e2);
+        if (block_off)
+            *block_off = (int64_t)blk->offset;
         s = fused_block(f, i, p, blk, blkp, bs, &e2, &tmp, fn, ctx, err);
     }
     sie_rows_free(&tmp);
@@ -260,7 +262,7 @@ sr_status sr_sie_decode_stream(sr_sie_file *f, size_t i, sr_sie_scan_cb cb, void
     }
     if (fused) {
         scans_ctx sc = {progs[0], fxf, fhas, scans, cb, user};
-        s = fused_blocks(f, i, progs[0], scans_block, &sc, err);
+        s = fused_blocks(f, i, progs[0], scans_block, &sc, NULL, err);
     }
     for (size_t b = 0; !fused && b < f->nblocks && s == SR_OK; b++) {
         const sie_block *blk = &f->blocks[b];
@@ -387,6 +389,7 @@ typedef struct values_ctx {
     size_t cap;
     sr_sie_values_cb cb;
     void *user;
+    int64_t block_off;     /* of the block being rendered (set by the block loop) */
 } values_ctx;
 
 static sr_status values_block(void *ctx, const unsigned char *payload, int64_t rows,
@@ -401,7 +404,8 @@ static sr_status values_block(void *ctx, const unsigned char *payload, int64_t r
                                 c->v);
         /* index0 + k is the same exact integer sum sie_program_fast_scans
          * forms as (first + from) + k */
-        sr_sie_values ch = {c->v, cnt, NULL, first + (double)r, c->xf[0], c->xf[1]};
+        sr_sie_values ch = {c->v, cnt, NULL, first + (double)r, c->xf[0], c->xf[1],
+                            c->block_off, r == 0};
         s = c->cb(c->user, &ch, err);
     }
     return s;
@@ -424,7 +428,7 @@ static sr_status values_split(void *user, const double *scans, size_t n, int nd,
         c->t[k] = scans[k * (size_t)nd];
         c->v[k] = scans[k * (size_t)nd + 1];
     }
-    sr_sie_values ch = {c->v, n, c->t, n ? c->t[0] : 0, 1, 0};
+    sr_sie_values ch = {c->v, n, c->t, n ? c->t[0] : 0, 1, 0, -1, true};
     return c->cb(c->user, &ch, err);
 }
 
@@ -446,7 +450,7 @@ sr_status sr_sie_decode_values_stream(sr_sie_file *f, size_t i, sr_sie_values_cb
     if (c.p) {
         if (!(c.v = malloc(VCHUNK * sizeof *c.v)))
             return sr_error_set(err, SR_E_NOMEM, f->src.path, -1, -1, "decoded values");
-        s = fused_blocks(f, i, c.p, values_block, &c, err);
+        s = fused_blocks(f, i, c.p, values_block, &c, &c.block_off, err);
     } else {
         s = sr_sie_decode_stream(f, i, values_split, &c, err);
     }
@@ -533,6 +537,7 @@ sr_status sr_sie_decode_values_all(sr_sie_file *f, int64_t test_id, sr_sie_value
                 loaded = true;
             }
             sr_error e3 = e2; /* fused_block may rewrite it: keep the load's */
+            fast[k].c.block_off = (int64_t)blk->offset;
             s = fused_block(f, fast[k].i, fast[k].c.p, blk, blkp, bs, &e3, &tmp, values_block,
                             &fast[k].c, err);
         }

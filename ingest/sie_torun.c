@@ -4,7 +4,9 @@
  * channel (dimension 1 values, file units; SI conversion is ingest.c's job).
  * Sample positions come from dimension 0 (somat schema 1.0: "time"), so
  * missing samples between blocks - a gap or index jump - are found
- * exactly, filled with NAN and listed; every other channel of the test is
+ * exactly, filled with NAN and listed (up to SIE_MAX_GAP_S; a block whose
+ * index jumps further, backwards, or away from both neighbours is damage),
+ * every other channel of the test is
  * listed as present and not converted, with its schema. */
 #include "sie_internal.h"
 
@@ -15,11 +17,19 @@
 
 #include "snowride/json.h"
 
-#define SIE_MAX_FILL 100000000   /* samples a gap may add: 1e8 (~2 days at 500 Hz) */
+#define SIE_MAX_GAP_S 600.0      /* a gap between blocks may last up to 10 min of the
+                                    channel's own rate (docs/ingest.md "Time index") */
+#define SIE_MAX_FILL 100000000   /* and never add more than 1e8 samples */
+#define SIE_MAX_INDEX 9007199254740992.0 /* 2^53: sample positions stay exact integers */
 #define SIE_TIME_REL_TOL 1e-6    /* a sample off its grid by more than this (in
                                     sample periods) is reported as a jump */
 
+/* One channel's samples, and the block last received, held back until the
+ * next block's index is known: a block whose index disagrees with both
+ * neighbours while they agree with each other is a damaged index, not a gap
+ * (one flipped bit used to become a 67 M-sample NaN fill, issue 18). */
 typedef struct acc {
+    sr_sie_file *f;
     const char *path;
     const char *name;
     double rate;
@@ -30,6 +40,9 @@ typedef struct acc {
     cJSON *gaps;                 /* array */
     int64_t jumps;
     bool used;                   /* a time history of the test being read */
+    double *hv, *hk;             /* held block: values, sample positions (t - t0) * rate */
+    size_t hn, hcap;
+    int64_t hoff;                /* its byte offset, -1 unknown */
 } acc;
 
 static sr_status grow(acc *a, int64_t need, sr_error *err)
@@ -65,6 +78,101 @@ static double chunk_time(const sr_sie_values *c, size_t k)
     return c->t ? c->t[k] : (c->index0 + (double)k) * c->time_scale + c->time_offset;
 }
 
+static int64_t max_gap(const acc *a)
+{
+    double g = SIE_MAX_GAP_S * a->rate;
+    return g < SIE_MAX_FILL ? (int64_t)g : SIE_MAX_FILL;
+}
+
+/* A damaged time index: an error naming the block, or under --salvage a
+ * problem on record and the block dropped (its place NaN-filled when the
+ * neighbours fix it: `place` >= 0). */
+static sr_status index_damage(acc *a, int64_t place, int64_t jump, const char *why,
+                              sr_error *err)
+{
+    sr_error e;
+    sr_error_clear(&e);
+    sr_error_set(&e, SR_E_FORMAT, a->path, a->hoff, -1,
+                 "channel %s: the time index of the block at sample %lld jumps by %lld "
+                 "sample(s): %s", a->name, (long long)a->n, (long long)jump, why);
+    if (!a->f->opt.salvage) {
+        *err = e;
+        return SR_E_FORMAT;
+    }
+    sie_file_problem(a->f, &e);
+    a->f->damage.skipped++;
+    if (place >= 0) {
+        sr_status st = grow(a, a->n + (int64_t)a->hn, err);
+        if (st != SR_OK)
+            return st;
+        note_gap(a, a->n, a->n + (int64_t)a->hn, "bad_index");
+        for (size_t i = 0; i < a->hn; i++)
+            a->v[a->n++] = NAN;
+    }
+    a->hn = 0;
+    return SR_OK;
+}
+
+/* Place the held block; knext: position of the next block's first sample,
+ * NAN at the end of the channel. */
+static sr_status flush_held(acc *a, double knext, sr_error *err)
+{
+    size_t n = a->hn;
+    if (n == 0)
+        return SR_OK;
+    a->hn = 0;
+    const double *kd = a->hk;
+    int64_t k0 = (int64_t)llround(kd[0]);
+    int64_t jump = k0 - a->n;
+    if (jump != 0) {
+        bool isolated = isfinite(knext) && llround(knext) == a->n + (int64_t)n;
+        if (isolated) {
+            a->hn = n;
+            return index_damage(a, a->n, jump, "the blocks before and after it continue "
+                                "without the jump (a damaged index)", err);
+        }
+        if (jump < 0 || jump > max_gap(a)) {
+            char why[160];
+            snprintf(why, sizeof why, jump < 0 ? "backwards" : "a gap beyond the bound of "
+                     "%.0f s at the channel's rate (%g Hz)", SIE_MAX_GAP_S, a->rate);
+            a->hn = n;
+            return index_damage(a, -1, jump, why, err);
+        }
+    }
+    sr_status st = grow(a, a->n + (int64_t)n, err);
+    if (st != SR_OK)
+        return st;
+    /* fast case: the block continues the grid exactly */
+    if (jump == 0 && fabs(kd[n - 1] - (double)(a->n + (int64_t)n - 1)) < 0.5) {
+        memcpy(a->v + a->n, a->hv, n * sizeof *a->hv);
+        a->n += (int64_t)n;
+        return SR_OK;
+    }
+    for (size_t i = 0; i < n; i++) {
+        int64_t k = (int64_t)llround(kd[i]);
+        if (k > a->n) {
+            if (k - a->n > max_gap(a)) {
+                a->hn = n;
+                return index_damage(a, -1, k - a->n, "a gap inside the block beyond the "
+                                    "bound", err);
+            }
+            if ((st = grow(a, k + (int64_t)(n - i), err)) != SR_OK)
+                return st;
+            note_gap(a, a->n, k, "gap");
+            while (a->n < k)
+                a->v[a->n++] = NAN;
+        } else if (k < a->n) {
+            note_gap(a, k, a->n, "index_backwards");
+            a->jumps++;
+        } else if (fabs(kd[i] - (double)k) > SIE_TIME_REL_TOL * (fabs(kd[i]) + 1) &&
+                   a->jumps < 100) {
+            a->jumps++;
+        }
+        a->v[a->n++] = a->hv[i];
+    }
+    return SR_OK;
+}
+
 static sr_status acc_cb(void *user, const sr_sie_values *c, sr_error *err)
 {
     acc *a = user;
@@ -75,40 +183,37 @@ static sr_status acc_cb(void *user, const sr_sie_values *c, sr_error *err)
         a->t0 = chunk_time(c, 0);
         a->started = true;
     }
-    /* fast case: the block continues the grid exactly */
     double k_first = (chunk_time(c, 0) - a->t0) * a->rate;
-    double k_last = (chunk_time(c, n - 1) - a->t0) * a->rate;
-    sr_status st = grow(a, a->n + (int64_t)n, err);
-    if (st != SR_OK)
+    if (!(fabs(k_first) < SIE_MAX_INDEX))
+        return sr_error_set(err, SR_E_FORMAT, a->path, c->block_off, -1,
+                            "channel %s: sample time %g s is not a sample position at %g Hz",
+                            a->name, chunk_time(c, 0), a->rate);
+    sr_status st;
+    if (c->block_start && (st = flush_held(a, k_first, err)) != SR_OK)
         return st;
-    if (fabs(k_first - (double)a->n) < 0.5 && fabs(k_last - (double)(a->n + (int64_t)n - 1)) < 0.5) {
-        memcpy(a->v + a->n, c->v, n * sizeof *c->v);
-        a->n += (int64_t)n;
-        return SR_OK;
+    if (a->hn + n > a->hcap) {
+        size_t cap = a->hcap ? a->hcap : 4096;
+        while (cap < a->hn + n)
+            cap *= 2;
+        double *hv = realloc(a->hv, cap * sizeof *hv);
+        if (hv)
+            a->hv = hv;
+        double *hk = hv ? realloc(a->hk, cap * sizeof *hk) : NULL;
+        if (!hv || !hk)
+            return sr_error_set(err, SR_E_NOMEM, a->path, -1, -1, "channel %s: block", a->name);
+        a->hk = hk;
+        a->hcap = cap;
     }
+    if (a->hn == 0)
+        a->hoff = c->block_off;
     for (size_t i = 0; i < n; i++) {
         double kd = (chunk_time(c, i) - a->t0) * a->rate;
-        if (!isfinite(kd))
-            return sr_error_set(err, SR_E_FORMAT, a->path, -1, -1,
-                                "channel %s: sample time is not finite", a->name);
-        int64_t k = (int64_t)llround(kd);
-        if (k > a->n) {
-            if (k - a->n > SIE_MAX_FILL)
-                return sr_error_set(err, SR_E_RANGE, a->path, -1, -1,
-                                    "channel %s: gap of %lld samples after sample %lld",
-                                    a->name, (long long)(k - a->n), (long long)a->n);
-            if ((st = grow(a, k + (int64_t)(n - i), err)) != SR_OK)
-                return st;
-            note_gap(a, a->n, k, "gap");
-            while (a->n < k)
-                a->v[a->n++] = NAN;
-        } else if (k < a->n) {
-            note_gap(a, k, a->n, "index_backwards");
-            a->jumps++;
-        } else if (fabs(kd - (double)k) > SIE_TIME_REL_TOL * (fabs(kd) + 1) && a->jumps < 100) {
-            a->jumps++;
-        }
-        a->v[a->n++] = c->v[i];
+        if (!(fabs(kd) < SIE_MAX_INDEX))
+            return sr_error_set(err, SR_E_FORMAT, a->path, c->block_off, -1,
+                                "channel %s: sample time is not finite or beyond 2^53 samples",
+                                a->name);
+        a->hk[a->hn] = kd;
+        a->hv[a->hn++] = c->v[i];
     }
     return SR_OK;
 }
@@ -150,13 +255,13 @@ sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_e
                 test_id = f->info[i].test_id;
         if (test_id < 0) {
             /* name what there is, so the user sees why nothing converts */
-            char what[400] = "";
+            char what[800] = "";
             size_t used = 0;
-            for (size_t i = 0; i < f->nch && used + 80 < sizeof what; i++)
+            for (size_t i = 0; i < f->nch && used + 200 < sizeof what; i++)
                 if (f->info[i].test_id >= 0)
-                    used += (size_t)snprintf(what + used, sizeof what - used, "%s%s (%s)",
+                    used += (size_t)snprintf(what + used, sizeof what - used, "%s%s (%s: %.100s)",
                                              used ? ", " : "", f->info[i].name,
-                                             f->info[i].schema);
+                                             f->info[i].schema, f->info[i].why_not);
             return sr_error_set(err, SR_E_NOTFOUND, path, -1, -1,
                                 "no time-history channel to convert%s%s", used ? ": " : "",
                                 what);
@@ -218,12 +323,15 @@ sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_e
                 s = sr_error_set(err, SR_E_FORMAT, path, (int64_t)f->eff[i].def.file_off, -1,
                                  "two channels named \"%s\" in test %lld", ci->name,
                                  (long long)test_id);
-        accs[i] = (acc){.path = path, .name = ci->name, .rate = ci->rate, .used = true,
-                        .gaps = cJSON_CreateArray()};
+        accs[i] = (acc){.f = f, .path = path, .name = ci->name, .rate = ci->rate, .used = true,
+                        .gaps = cJSON_CreateArray(), .hoff = -1};
     }
     /* values only, times implicit where the layout allows (sie.h) */
     if (s == SR_OK)
         s = sr_sie_decode_values_all(f, test_id, acc_all_cb, accs, err);
+    for (size_t i = 0; accs && i < f->nch && s == SR_OK; i++)
+        if (accs[i].used)
+            s = flush_held(&accs[i], NAN, err);
     for (size_t i = 0; accs && i < f->nch && s == SR_OK; i++) {
         const sr_sie_channel_info *ci = &f->info[i];
         acc *a = &accs[i];
@@ -256,6 +364,8 @@ sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_e
     }
     for (size_t i = 0; accs && i < f->nch; i++) {
         free(accs[i].v);
+        free(accs[i].hv);
+        free(accs[i].hk);
         cJSON_Delete(accs[i].gaps);
     }
     free(accs);

@@ -3,6 +3,8 @@
  * each error names line and byte offset. */
 #include "snowride/textlog.h"
 
+#define TL_MAX_RATE 1e9 /* as SIE_MAX_RATE: no logger samples faster */
+
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -431,6 +433,12 @@ sr_status sr_textlog_read_memory(const char *data, size_t size, const char *name
     } else if (!(rate > 0)) {
         s = tl_err(err, SR_E_FORMAT, name, hl.off, hl.no,
                          "no time column (time, t, time_s) and no declared sample rate");
+        goto fail;
+    }
+    if (!(rate <= TL_MAX_RATE)) {
+        /* sample positions (t * rate) must stay exact integers: no overflow */
+        s = tl_err(err, SR_E_RANGE, name, hl.off, hl.no,
+                   "sample rate %.6g Hz is beyond %.0e Hz", rate, TL_MAX_RATE);
         goto fail;
     }
     const char *b = strrchr(name, '/');

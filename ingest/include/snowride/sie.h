@@ -121,6 +121,8 @@ typedef struct sr_sie_values {
     double index0;         /* raw dimension-0 value (sample index) of v[0] */
     double time_scale;     /* dimension-0 xform (1, 0 when none) */
     double time_offset;
+    int64_t block_off;     /* byte offset of the block the values come from, -1 unknown */
+    bool block_start;      /* the first chunk of its block (or of a general-layout call) */
 } sr_sie_values;
 typedef sr_status (*sr_sie_values_cb)(void *user, const sr_sie_values *chunk, sr_error *err);
 sr_status sr_sie_decode_values_stream(sr_sie_file *f, size_t i, sr_sie_values_cb cb,
