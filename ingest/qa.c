@@ -141,7 +141,7 @@ static bool in_gap(const cJSON *gaps, double t)
     return false;
 }
 
-static double median5(const double *x)
+static double median5_sort(const double *x)
 {
     double a[5];
     memcpy(a, x, sizeof a);
@@ -154,26 +154,38 @@ static double median5(const double *x)
     return a[2];
 }
 
-static sr_status check_channel(sr_channel *c, const sr_qa_thresholds *t, const cJSON *gaps,
-                               cJSON *flags, sr_error *err)
+static double min2(double a, double b) { return b < a ? b : a; }
+static double max2(double a, double b) { return b > a ? b : a; }
+
+/* Median of 5: of x0..x3, the smallest and the largest lie on opposite
+ * sides of the median of all five, so dropping them leaves it: the median
+ * of x4 and the middle two of x0..x3 (the larger of the pair minima and the
+ * smaller of the pair maxima). Six comparisons, no stores: the insertion
+ * sort it replaces was ~40 % of a convert's QA. Samples with a NaN keep the
+ * sort (its NaN behaviour is the one the tests know). */
+static double median5(const double *x)
+{
+    if (!isfinite(x[0] + x[1] + x[2] + x[3] + x[4]))
+        return median5_sort(x);
+    double f = max2(min2(x[0], x[1]), min2(x[2], x[3]));
+    double g = min2(max2(x[0], x[1]), max2(x[2], x[3]));
+    double lo = min2(f, g), hi = max2(f, g);
+    return x[4] < lo ? lo : x[4] > hi ? hi : x[4];
+}
+
+/* nonfinite (samples that a listed gap filled are reported as the gap) and
+ * the reader's gaps */
+static void check_nonfinite_gaps(const sr_channel *c, const cJSON *gaps, cJSON *flags)
 {
     size_t n = (size_t)c->n;
     const double *x = c->data;
-    if (n == 0 || !x)
-        return SR_OK;
-    double *work = malloc(n * sizeof *work);
-    if (!work)
-        return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "QA of %s", c->name);
     flag f;
-
-    /* nonfinite (samples that a listed gap filled are reported as the gap) */
     flag_begin(&f, c, "nonfinite", "fail");
     for (size_t i = 0; i < n; i++)
         if (!isfinite(x[i]) && !in_gap(gaps, sr_channel_time(c, (int64_t)i)))
             flag_mark(&f, (int64_t)i, (int64_t)i);
     flag_end(&f, flags, cJSON_CreateObject());
 
-    /* gaps, from the reader */
     flag_begin(&f, c, "gap", "fail");
     const cJSON *g;
     cJSON_ArrayForEach(g, gaps) {
@@ -187,7 +199,227 @@ static sr_status check_channel(sr_channel *c, const sr_qa_thresholds *t, const c
     }
     f.open_from = -2;
     flag_end(&f, flags, cJSON_CreateObject());
+}
 
+/* saturation at the declared range. Not for switches (they live at their
+ * range ends), and not at the lower end of a one-sided range (min >= 0:
+ * speed, rpm, spring compression, Table 2.3) whose bottom is the rest
+ * state, not a sensor limit: a parked sled is not saturated. */
+static void check_saturation(const sr_channel *c, const sr_qa_thresholds *t, cJSON *flags)
+{
+    const cJSON *range = c->qa ? cJSON_GetObjectItem(c->qa, "range") : NULL;
+    if (is_switch(c) || cJSON_GetArraySize(range) != 2)
+        return;
+    size_t n = (size_t)c->n;
+    const double *x = c->data;
+    double rmin = cJSON_GetArrayItem(range, 0)->valuedouble;
+    double rmax = cJSON_GetArrayItem(range, 1)->valuedouble;
+    double tol = t->sat_frac * (rmax - rmin);
+    bool low_end = rmin < 0;
+    flag f;
+    flag_begin(&f, c, "saturation", "fail");
+    for (size_t i = 0; i < n; i++)
+        if (isfinite(x[i]) && (x[i] >= rmax - tol || (low_end && x[i] <= rmin + tol)))
+            flag_mark(&f, (int64_t)i, (int64_t)i);
+    cJSON *th = cJSON_CreateObject();
+    sr_json_add_number(th, "range_min", rmin);
+    sr_json_add_number(th, "range_max", rmax);
+    sr_json_add_number(th, "tolerance", tol);
+    flag_end(&f, flags, th);
+}
+
+/* clipping: a run of identical values at the channel's extreme */
+static void check_clipping(const sr_channel *c, const sr_qa_thresholds *t, double lo, double hi,
+                           double *work, cJSON *flags)
+{
+    size_t n = (size_t)c->n;
+    const double *x = c->data;
+    double mr = ceil(t->clip_min_s * c->rate); /* clamped in double: no overflow */
+    int64_t min_run = mr < (double)n + 1 ? (int64_t)mr : (int64_t)n + 1;
+    if (min_run < t->clip_min_samples)
+        min_run = t->clip_min_samples;
+    /* a sample-and-hold channel (GPS: one fix per second sampled at 10 Hz,
+     * section 2.4.1) repeats every value: only runs well beyond its usual
+     * hold count as clipping */
+    size_t nr = 0;
+    for (size_t i = 0; i < n;) {
+        size_t j = i + 1;
+        while (j < n && x[j] == x[i])
+            j++;
+        work[nr++] = (double)(j - i);
+        i = j;
+    }
+    double hold = nr ? sr_percentile(work, nr, 50, work) : 1;
+    if (2 * (int64_t)hold + 1 > min_run && hold > 1)
+        min_run = 2 * (int64_t)hold + 1;
+    if (is_switch(c) || !(hi > lo))
+        return;
+    flag f;
+    flag_begin(&f, c, "clipping", "fail");
+    for (size_t i = 0; i < n;) {
+        size_t j = i + 1;
+        while (j < n && x[j] == x[i])
+            j++;
+        /* exact zeros at the bottom of a never-negative channel are its rest
+         * state (speed, rpm at standstill), not a clipped sensor; a dead
+         * sensor's zeros are still caught as a flatline */
+        bool rest_zero = x[i] == 0.0 && lo == 0.0;
+        if ((x[i] == hi || (x[i] == lo && !rest_zero)) && (int64_t)(j - i) >= min_run)
+            flag_mark(&f, (int64_t)i, (int64_t)j - 1);
+        i = j;
+    }
+    cJSON *th = cJSON_CreateObject();
+    cJSON_AddNumberToObject(th, "min_samples", (double)min_run);
+    flag_end(&f, flags, th);
+}
+
+/* Monotone queue of sample indices (ring of cap entries) for the sliding
+ * maximum or minimum of a window (the window is never longer than cap). */
+typedef struct mono {
+    size_t *q, cap, head, len;
+} mono;
+
+static size_t mono_front(const mono *m) { return m->q[m->head]; }
+static size_t mono_back(const mono *m) { return m->q[(m->head + m->len - 1) % m->cap]; }
+static void mono_push(mono *m, const double *x, size_t i, int sign)
+{
+    /* sign +1 keeps the maximum at the front, -1 the minimum */
+    while (m->len && sign * (x[mono_back(m)] - x[i]) <= 0)
+        m->len--;
+    m->q[(m->head + m->len++) % m->cap] = i;
+}
+static void mono_pop_to(mono *m, size_t i)
+{
+    while (m->len && mono_front(m) < i) {
+        m->head = (m->head + 1) % m->cap;
+        m->len--;
+    }
+}
+
+/* flatline: a stretch of flat_min_s whose values vary by less than flat_rel
+ * of the spread (a disconnected sensor, a broken wire). Each start i has a
+ * longest window [i, j(i)) with max - min <= tol, and j(i) never decreases,
+ * so one left-to-right pass with sliding max/min queues (capped at the
+ * minimum length: only whether it is reached matters; past it the start is
+ * fixed and plain running extremes suffice) finds them in O(n). It used to
+ * restart at i + 1, O(n x run length). Flags the same samples. */
+static sr_status check_flatline(const sr_channel *c, const sr_qa_thresholds *t, double spread,
+                                double lo, double hi, cJSON *flags, sr_error *err)
+{
+    size_t n = (size_t)c->n;
+    const double *x = c->data;
+    double wd = ceil(t->flat_min_s * c->rate);
+    int64_t win = wd < (double)n + 1 ? (int64_t)wd : (int64_t)n + 1;
+    if (is_switch(c) || win < 2 || (int64_t)n < win)
+        return SR_OK;
+    double tol = t->flat_rel * (spread > 0 ? spread : fabs(hi - lo));
+    mono mx = {malloc((size_t)win * sizeof(size_t)), (size_t)win, 0, 0};
+    mono mn = {malloc((size_t)win * sizeof(size_t)), (size_t)win, 0, 0};
+    if (!mx.q || !mn.q) {
+        free(mx.q);
+        free(mn.q);
+        return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "QA of %s", c->name);
+    }
+    flag f;
+    flag_begin(&f, c, "flatline", "fail");
+    size_t i = 0, j = 0;
+    while (i < n) {
+        if (!isfinite(x[i])) {
+            j = ++i;
+            mx.len = mn.len = 0;
+            continue;
+        }
+        if (j < i) {
+            j = i;
+            mx.len = mn.len = 0;
+        }
+        mono_pop_to(&mx, i);
+        mono_pop_to(&mn, i);
+        while (j < n && isfinite(x[j]) && (int64_t)(j - i) < win) {
+            double a = mx.len && x[mono_front(&mx)] > x[j] ? x[mono_front(&mx)] : x[j];
+            double b = mn.len && x[mono_front(&mn)] < x[j] ? x[mono_front(&mn)] : x[j];
+            if (a - b > tol)
+                break;
+            mono_push(&mx, x, j, 1);
+            mono_push(&mn, x, j, -1);
+            j++;
+        }
+        if ((int64_t)(j - i) >= win) {
+            double hi_w = x[mono_front(&mx)], lo_w = x[mono_front(&mn)];
+            while (j < n && isfinite(x[j])) {
+                double a = x[j] > hi_w ? x[j] : hi_w, b = x[j] < lo_w ? x[j] : lo_w;
+                if (a - b > tol)
+                    break;
+                hi_w = a;
+                lo_w = b;
+                j++;
+            }
+            flag_mark(&f, (int64_t)i, (int64_t)j - 1);
+            i = j;
+        } else if (j >= n || !isfinite(x[j])) {
+            i = j; /* every later start in [i, j) ends there too, shorter */
+        } else {
+            i++;
+        }
+    }
+    free(mx.q);
+    free(mn.q);
+    cJSON *th = cJSON_CreateObject();
+    cJSON_AddNumberToObject(th, "min_s", t->flat_min_s);
+    sr_json_add_number(th, "max_variation", tol);
+    flag_end(&f, flags, th);
+    return SR_OK;
+}
+
+/* spikes: an isolated sample far from the 5-point running median of its
+ * neighbourhood, measured against the robust scale of the first
+ * differences (1.4826 * MAD): corners of a triangle or a coarsely sampled
+ * sine move the median by about one step and stay far below spike_z steps;
+ * a single bad sample does not. */
+static void check_spike(const sr_channel *c, const sr_qa_thresholds *t, double spread,
+                        double *work, cJSON *flags)
+{
+    size_t n = (size_t)c->n;
+    const double *x = c->data;
+    if (is_switch(c) || n < 5)
+        return;
+    size_t m = 0;
+    for (size_t i = 1; i < n; i++)
+        if (isfinite(x[i]) && isfinite(x[i - 1]))
+            work[m++] = fabs(x[i] - x[i - 1]);
+    /* median |step|, not centred: a triangle's steps are +-a, half each */
+    double sigma = m ? MAD_TO_SIGMA * sr_percentile(work, m, 50, work) : NAN;
+    /* a noise-free, piecewise-constant signal has sigma 0: floor at its spread */
+    double floor_sigma = 1e-3 * (spread > 0 ? spread : 1.0);
+    if (!(sigma > floor_sigma))
+        sigma = floor_sigma;
+    flag f;
+    flag_begin(&f, c, "spike", "warn");
+    /* residuals against the running median, tested as they are computed
+     * (no second channel-sized array) */
+    for (size_t i = 0; i < n; i++) {
+        size_t a0 = i < 2 ? 0 : i + 2 >= n ? n - 5 : i - 2;
+        double r = x[i] - median5(x + a0);
+        if (isfinite(r) && fabs(r) > t->spike_z * sigma)
+            flag_mark(&f, (int64_t)i, (int64_t)i);
+    }
+    cJSON *th = cJSON_CreateObject();
+    cJSON_AddNumberToObject(th, "z", t->spike_z);
+    sr_json_add_number(th, "sigma", sigma);
+    flag_end(&f, flags, th);
+}
+
+/* All checks of one channel; work: scratch of n doubles for the selections
+ * (p1/p99, median hold, median |step|: O(n) each), shared by the channels
+ * of a run so its pages are faulted in once. */
+static sr_status check_channel(sr_channel *c, const sr_qa_thresholds *t, const cJSON *gaps,
+                               double *work, cJSON *flags, sr_error *err)
+{
+    size_t n = (size_t)c->n;
+    const double *x = c->data;
+    if (n == 0 || !x)
+        return SR_OK;
+    check_nonfinite_gaps(c, gaps, flags);
     double p1, p99;
     finite_p1_p99(x, n, work, &p1, &p99);
     double spread = p99 - p1;
@@ -197,140 +429,12 @@ static sr_status check_channel(sr_channel *c, const sr_qa_thresholds *t, const c
             lo = x[i] < lo ? x[i] : lo;
             hi = x[i] > hi ? x[i] : hi;
         }
-
-    /* saturation at the declared range. Not for switches (they live at
-     * their range ends), and not at the lower end of a one-sided range
-     * (min >= 0: speed, rpm, spring compression, Table 2.3) whose bottom is
-     * the rest state, not a sensor limit: a parked sled is not saturated. */
-    const cJSON *range = c->qa ? cJSON_GetObjectItem(c->qa, "range") : NULL;
-    if (!is_switch(c) && cJSON_GetArraySize(range) == 2) {
-        double rmin = cJSON_GetArrayItem(range, 0)->valuedouble;
-        double rmax = cJSON_GetArrayItem(range, 1)->valuedouble;
-        double tol = t->sat_frac * (rmax - rmin);
-        bool low_end = rmin < 0;
-        flag_begin(&f, c, "saturation", "fail");
-        for (size_t i = 0; i < n; i++)
-            if (isfinite(x[i]) && (x[i] >= rmax - tol || (low_end && x[i] <= rmin + tol)))
-                flag_mark(&f, (int64_t)i, (int64_t)i);
-        cJSON *th = cJSON_CreateObject();
-        sr_json_add_number(th, "range_min", rmin);
-        sr_json_add_number(th, "range_max", rmax);
-        sr_json_add_number(th, "tolerance", tol);
-        flag_end(&f, flags, th);
-    }
-
-    /* clipping: a run of identical values at the channel's extreme */
-    double mr = ceil(t->clip_min_s * c->rate); /* clamped in double: no overflow */
-    int64_t min_run = mr < (double)n + 1 ? (int64_t)mr : (int64_t)n + 1;
-    if (min_run < t->clip_min_samples)
-        min_run = t->clip_min_samples;
-    /* a sample-and-hold channel (GPS: one fix per second sampled at 10 Hz,
-     * section 2.4.1) repeats every value: only runs well beyond its usual
-     * hold count as clipping */
-    {
-        size_t nr = 0;
-        for (size_t i = 0; i < n;) {
-            size_t j = i + 1;
-            while (j < n && x[j] == x[i])
-                j++;
-            work[nr++] = (double)(j - i);
-            i = j;
-        }
-        double hold = nr ? sr_percentile(work, nr, 50, work) : 1;
-        if (2 * (int64_t)hold + 1 > min_run && hold > 1)
-            min_run = 2 * (int64_t)hold + 1;
-    }
-    if (!is_switch(c) && hi > lo) {
-        flag_begin(&f, c, "clipping", "fail");
-        for (size_t i = 0; i < n;) {
-            size_t j = i + 1;
-            while (j < n && x[j] == x[i])
-                j++;
-            /* exact zeros at the bottom of a never-negative channel are its
-             * rest state (speed, rpm at standstill), not a clipped sensor;
-             * a dead sensor's zeros are still caught as a flatline */
-            bool rest_zero = x[i] == 0.0 && lo == 0.0;
-            if ((x[i] == hi || (x[i] == lo && !rest_zero)) && (int64_t)(j - i) >= min_run)
-                flag_mark(&f, (int64_t)i, (int64_t)j - 1);
-            i = j;
-        }
-        cJSON *th = cJSON_CreateObject();
-        cJSON_AddNumberToObject(th, "min_samples", (double)min_run);
-        flag_end(&f, flags, th);
-    }
-
-    /* flatline: a stretch of flat_min_s whose values vary by less than
-     * flat_rel of the spread (a disconnected sensor, a broken wire) */
-    double wd = ceil(t->flat_min_s * c->rate);
-    int64_t win = wd < (double)n + 1 ? (int64_t)wd : (int64_t)n + 1;
-    if (!is_switch(c) && win >= 2 && (int64_t)n >= win) {
-        double tol = t->flat_rel * (spread > 0 ? spread : fabs(hi - lo));
-        flag_begin(&f, c, "flatline", "fail");
-        /* extend runs greedily: [i, j) with max - min <= tol */
-        for (size_t i = 0; i < n;) {
-            if (!isfinite(x[i])) {
-                i++;
-                continue;
-            }
-            double mn = x[i], mx = x[i];
-            size_t j = i + 1;
-            while (j < n && isfinite(x[j])) {
-                double a = x[j] < mn ? x[j] : mn, b = x[j] > mx ? x[j] : mx;
-                if (b - a > tol)
-                    break;
-                mn = a;
-                mx = b;
-                j++;
-            }
-            if ((int64_t)(j - i) >= win)
-                flag_mark(&f, (int64_t)i, (int64_t)j - 1);
-            i = j > i + 1 ? (j - i >= (size_t)win ? j : i + 1) : i + 1;
-        }
-        cJSON *th = cJSON_CreateObject();
-        cJSON_AddNumberToObject(th, "min_s", t->flat_min_s);
-        sr_json_add_number(th, "max_variation", tol);
-        flag_end(&f, flags, th);
-    }
-
-    /* spikes: an isolated sample far from the 5-point running median of its
-     * neighbourhood, measured against the robust scale of the first
-     * differences (1.4826 * MAD): corners of a triangle or a coarsely
-     * sampled sine move the median by about one step and stay far below
-     * spike_z steps; a single bad sample does not. */
-    if (!is_switch(c) && n >= 5) {
-        size_t m = 0;
-        double *res = malloc(n * sizeof *res);
-        if (!res) {
-            free(work);
-            return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "QA of %s", c->name);
-        }
-        for (size_t i = 1; i < n; i++)
-            if (isfinite(x[i]) && isfinite(x[i - 1]))
-                work[m++] = x[i] - x[i - 1];
-        /* median |step|, not centred: a triangle's steps are +-a, half each */
-        for (size_t i = 0; i < m; i++)
-            work[i] = fabs(work[i]);
-        double sigma = m ? MAD_TO_SIGMA * sr_percentile(work, m, 50, work) : NAN;
-        /* a noise-free, piecewise-constant signal has sigma 0: floor at its spread */
-        double floor_sigma = 1e-3 * (spread > 0 ? spread : 1.0);
-        if (!(sigma > floor_sigma))
-            sigma = floor_sigma;
-        for (size_t i = 0; i < n; i++) {
-            size_t a0 = i < 2 ? 0 : i + 2 >= n ? n - 5 : i - 2;
-            res[i] = x[i] - median5(x + a0);
-        }
-        flag_begin(&f, c, "spike", "warn");
-        for (size_t i = 0; i < n; i++)
-            if (isfinite(res[i]) && fabs(res[i]) > t->spike_z * sigma)
-                flag_mark(&f, (int64_t)i, (int64_t)i);
-        cJSON *th = cJSON_CreateObject();
-        cJSON_AddNumberToObject(th, "z", t->spike_z);
-        sr_json_add_number(th, "sigma", sigma);
-        flag_end(&f, flags, th);
-        free(res);
-    }
-    free(work);
-    return SR_OK;
+    check_saturation(c, t, flags);
+    check_clipping(c, t, lo, hi, work, flags);
+    sr_status s = check_flatline(c, t, spread, lo, hi, flags, err);
+    if (s == SR_OK)
+        check_spike(c, t, spread, work, flags);
+    return s;
 }
 
 static bool name_is(const char *a, const char *const *names)
@@ -444,18 +548,28 @@ sr_status sr_qa_run(sr_run *run, const sr_qa_thresholds *th, cJSON **qa_json, in
     cJSON_AddNumberToObject(tj, "duration_tol_s", t.duration_tol_s);
     cJSON *chans = cJSON_AddObjectToObject(root, "channels");
     const cJSON *gaps_all = cJSON_GetObjectItem(cJSON_GetObjectItem(run->extra, "ingest"), "gaps");
+    size_t nmax = 1;
+    for (size_t i = 0; i < run->nchannels; i++)
+        nmax = (size_t)run->channels[i].n > nmax ? (size_t)run->channels[i].n : nmax;
+    double *work = malloc(nmax * sizeof *work);
+    if (!work) {
+        cJSON_Delete(root);
+        return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "QA of run %s", run->id);
+    }
     for (size_t i = 0; i < run->nchannels; i++) {
         sr_channel *c = &run->channels[i];
         cJSON *co = cJSON_AddObjectToObject(chans, c->name);
         cJSON *flags = cJSON_AddArrayToObject(co, "flags");
         const char *src = c->source[0] ? c->source : c->name;
         const cJSON *gaps = cJSON_GetObjectItem(gaps_all, src);
-        sr_status s = check_channel(c, &t, gaps, flags, err);
+        sr_status s = check_channel(c, &t, gaps, work, flags, err);
         if (s != SR_OK) {
+            free(work);
             cJSON_Delete(root);
             return s;
         }
     }
+    free(work);
     check_gps(run, &t, chans);
     check_durations(run, &t, chans);
     int fails = 0, warns = 0;

@@ -49,7 +49,7 @@ static sr_status grow(acc *a, int64_t need, sr_error *err)
 {
     if (need <= a->cap)
         return SR_OK;
-    int64_t cap = a->cap ? a->cap : 65536;
+    int64_t cap = a->cap ? a->cap : need > 65536 ? need : 65536;
     while (cap < need)
         cap *= 2;
     double *v = realloc(a->v, (size_t)cap * sizeof *v);
@@ -325,6 +325,10 @@ sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_e
                                  (long long)test_id);
         accs[i] = (acc){.f = f, .path = path, .name = ci->name, .rate = ci->rate, .used = true,
                         .gaps = cJSON_CreateArray(), .hoff = -1};
+        /* the eDAQ layout tells the count from the block sizes: one
+         * allocation of the right size, no doubling copies */
+        if (ci->samples > 0 && ci->samples <= SIE_MAX_FILL * 100LL)
+            s = grow(&accs[i], ci->samples, err);
     }
     /* values only, times implicit where the layout allows (sie.h) */
     if (s == SR_OK)

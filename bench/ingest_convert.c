@@ -1,0 +1,240 @@
+/* ingest_convert.c — `snowride-ingest convert` against the decode alone and
+ * the I/O bound, with the convert's peak memory (issue 18 item 1).
+ *
+ * For each file (written here with snowride's SIE writer into a fresh
+ * folder under /tmp, int16 time histories, 32768-sample blocks, indexed):
+ *   A: >= 200 MB, 4 channels at 2 kHz (the file of ingest_throughput.c);
+ *   B: a test day, 2 h x 32 channels x 2.5 kHz = 576 M samples (1.15 GB),
+ *      skipped with --no-day;
+ * it times, page cache warm, in this order:
+ *   convert : the program, `snowride-ingest convert FILE -o RUNDIR -q`, as
+ *             a child; peak memory = the child's getrusage ru_maxrss;
+ *   decode  : sr_sie_open + sr_sie_decode_values_all in this process;
+ *   I/O     : `cat FILE > /dev/null` plus `dd if=/dev/zero bs=1M` writing
+ *             as many bytes as the run store holds into the same folder
+ *             (then fsync-free, as convert; the file is removed).
+ * Prints the three times, convert / I/O bound (target <= 4) and the peak
+ * memory against the target 64 MiB + 1 MiB per channel. Everything it
+ * wrote is deleted. Usage: bench_ingest_convert [MB] [--no-day]. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "snowride/fsutil.h"
+#include "snowride/sie.h"
+#include "snowride/sie_write.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int write_file(const char *path, int nch, double rate, long long per_ch)
+{
+    sr_sie_writer_options wo = sr_sie_writer_options_default();
+    wo.block_samples = 32768;
+    wo.index = true;
+    sr_sie_writer *w;
+    sr_error err;
+    if (sr_sie_writer_open(path, true, &wo, &w, &err) != SR_OK) {
+        fprintf(stderr, "%s\n", err.what);
+        return 3;
+    }
+    sr_sie_writer_begin_test(w, "2026-12-14T00:00:00Z", NULL, &err);
+    int ch[64];
+    for (int c = 0; c < nch; c++) {
+        sr_sie_channel_spec s = sr_sie_channel_spec_default();
+        char name[16];
+        snprintf(name, sizeof name, "acc%d", c);
+        s.name = name;
+        s.units = "g";
+        s.rate = rate;
+        s.type = SR_SIE_INT16;
+        s.scale = 16.0 / 32767;
+        s.range_min = -16;
+        s.range_max = 16;
+        sr_sie_writer_add_channel(w, &s, &ch[c], &err);
+    }
+    int16_t buf[4096];
+    unsigned long long rng = 1234567;
+    for (long long i = 0; i < per_ch; i += 4096) {
+        size_t n = per_ch - i < 4096 ? (size_t)(per_ch - i) : 4096;
+        for (int c = 0; c < nch; c++) {
+            /* a vibration-like signal: two tones plus noise of a few LSB */
+            for (size_t k = 0; k < n; k++) {
+                rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
+                double t = (double)(i + (long long)k) / rate;
+                buf[k] = (int16_t)(6000.0 * sin(2 * M_PI * (3.0 + c) * t) +
+                                   2000.0 * sin(2 * M_PI * 41.0 * t) +
+                                   (double)((rng >> 33) % 9) - 4.0);
+            }
+            if (sr_sie_writer_append_raw(w, ch[c], buf, n, &err) != SR_OK) {
+                fprintf(stderr, "%s\n", err.what);
+                return 3;
+            }
+        }
+    }
+    if (sr_sie_writer_close(w, &err) != SR_OK) {
+        fprintf(stderr, "%s\n", err.what);
+        return 3;
+    }
+    return 0;
+}
+
+typedef struct sink { double sum; long long n; } sink;
+
+static sr_status consume(void *user, size_t i, const sr_sie_values *c, sr_error *err)
+{
+    (void)i;
+    (void)err;
+    sink *k = user;
+    for (size_t j = 0; j < c->n; j++)
+        k->sum += c->v[j];
+    k->n += (long long)c->n;
+    return SR_OK;
+}
+
+static double decode(const char *path, long long *samples)
+{
+    sr_sie_read_options o = sr_sie_read_options_default();
+    double t0 = now();
+    sr_sie_file *f;
+    sr_error err;
+    sink k = {0, 0};
+    if (sr_sie_open(path, &o, &f, &err) != SR_OK) {
+        fprintf(stderr, "open: %s\n", err.what);
+        exit(3);
+    }
+    for (size_t t = 0; t < sr_sie_test_count(f); t++)
+        if (sr_sie_decode_values_all(f, sr_sie_test_at(f, t)->id, consume, &k, &err) != SR_OK) {
+            fprintf(stderr, "decode: %s\n", err.what);
+            exit(3);
+        }
+    sr_sie_close(f);
+    *samples = k.n;
+    return now() - t0;
+}
+
+/* run argv as a child; its wall time, exit code and peak RSS (KiB) */
+static double run_child(char *const argv[], int *rc, long *maxrss_kib)
+{
+    double t0 = now();
+    pid_t pid = fork();
+    if (pid == 0) {
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    int st = 0;
+    struct rusage ru;
+    wait4(pid, &st, 0, &ru);
+    *rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
+    *maxrss_kib = ru.ru_maxrss;
+    return now() - t0;
+}
+
+static long long dir_bytes(const char *dir)
+{
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "du -sb '%s'", dir);
+    FILE *p = popen(cmd, "r");
+    long long b = 0;
+    if (p) {
+        if (fscanf(p, "%lld", &b) != 1)
+            b = 0;
+        pclose(p);
+    }
+    return b;
+}
+
+static int one(const char *what, const char *tmp, const char *prog, int nch, double rate,
+               long long per_ch)
+{
+    char path[800], out[800], cmd[2400];
+    snprintf(path, sizeof path, "%s/%s.sie", tmp, what);
+    snprintf(out, sizeof out, "%s/%s_run", tmp, what);
+    double tw = now();
+    if (write_file(path, nch, rate, per_ch))
+        return 3;
+    tw = now() - tw;
+    struct stat sb;
+    stat(path, &sb);
+    double bytes = (double)sb.st_size;
+    printf("\n[%s] %d int16 channels x %lld samples at %g Hz (%.0f s): %.1f MB, written in "
+           "%.1f s\n", what, nch, per_ch, rate, (double)per_ch / rate, bytes / 1e6, tw);
+    snprintf(cmd, sizeof cmd, "cat '%s' >/dev/null", path);
+    if (system(cmd) != 0) /* page cache warm for everyone */
+        return 3;
+    char *argv[] = {(char *)prog, "convert", path, "-o", out, "-q", "--force", NULL};
+    int rc;
+    long rss;
+    double tconv = run_child(argv, &rc, &rss);
+    if (rc != 0) {
+        fprintf(stderr, "convert exited %d\n", rc);
+        return 3;
+    }
+    long long store = dir_bytes(out);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    if (system(cmd) != 0)
+        return 3;
+    long long ns;
+    double tdec = decode(path, &ns);
+    double tio = now();
+    snprintf(cmd, sizeof cmd,
+             "cat '%s' >/dev/null && dd if=/dev/zero of='%s/io_bound.bin' bs=1M count=%lld "
+             "status=none && rm -f '%s/io_bound.bin'",
+             path, tmp, (store + (1 << 20) - 1) >> 20, tmp);
+    if (system(cmd) != 0)
+        return 3;
+    tio = now() - tio;
+    double target_mib = 64.0 + nch;
+    printf("  run store          : %.1f MB (%lld samples)\n", (double)store / 1e6, ns);
+    printf("  convert (program)  : %8.2f s   peak memory %.1f MiB (target <= %.0f MiB: %s)\n",
+           tconv, (double)rss / 1024.0, target_mib, rss / 1024.0 <= target_mib ? "met" : "NOT met");
+    printf("  decode alone       : %8.2f s\n", tdec);
+    printf("  I/O bound          : %8.2f s   (cat FILE + dd of the run store's bytes)\n", tio);
+    printf("  convert / I/O bound: %8.2f x   (target <= 4: %s); convert / decode %.1f x\n",
+           tconv / tio, tconv / tio <= 4 ? "met" : "NOT met", tconv / tdec);
+    unlink(path);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    double mb = 208.0;
+    int day = 1;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--no-day"))
+            day = 0;
+        else
+            mb = atof(argv[i]);
+    }
+    char exe[1024], prog[1200];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0)
+        return 3;
+    exe[n] = 0;
+    *strrchr(exe, '/') = 0;
+    snprintf(prog, sizeof prog, "%s/../bin/snowride-ingest", exe);
+    char tmp[] = "/tmp/snowride-bench-convert-XXXXXX";
+    if (!mkdtemp(tmp)) {
+        perror("mkdtemp");
+        return 3;
+    }
+    printf("bench_ingest_convert: program %s; times are wall clock, one run each\n", prog);
+    int rc = one("A", tmp, prog, 4, 2000.0, (long long)(mb * 1e6 / 2 / 4));
+    if (rc == 0 && day)
+        rc = one("day", tmp, prog, 32, 2500.0, 2LL * 3600 * 2500);
+    char cmd[200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
+    if (system(cmd) != 0)
+        rc = 3;
+    return rc;
+}
