@@ -374,9 +374,12 @@ static const cJSON *manifest_run(const cJSON *m, const char *input)
     return NULL;
 }
 
+/* Everything of one run into dir (a fresh folder inside the caller's
+ * staging folder): the run store, qa.json and the exports, so that they are
+ * committed together or not at all (issue 18: a failed --mat used to leave
+ * the run store behind). */
 static sr_status write_one(sr_run *run, const char *dir, const sr_ingest_options *o,
-                           const sr_qa_thresholds *th, sr_ingest_result *res, bool first,
-                           sr_error *err)
+                           const sr_qa_thresholds *th, sr_ingest_result *res, sr_error *err)
 {
     cJSON *qa;
     int nf, nw;
@@ -388,7 +391,7 @@ static sr_status write_one(sr_run *run, const char *dir, const sr_ingest_options
         return sr_error_set(err, SR_E_RANGE, run->source, -1, -1,
                             "run %s: %d channel(s) failed QA (--strict)", run->id, nf);
     }
-    s = sr_run_write(run, dir, o->force, err);
+    s = sr_run_write(run, dir, true, err);
     char p[1200];
     if (s == SR_OK) {
         snprintf(p, sizeof p, "%s/qa.json", dir);
@@ -411,10 +414,9 @@ static sr_status write_one(sr_run *run, const char *dir, const sr_ingest_options
         res->nruns++;
         res->qa_fail += nf;
         res->qa_warn += nw;
-        if (first) {
+        if (!res->qa) {
             res->not_converted = cJSON_GetArraySize(
                 sr_json_path(run->extra, "ingest.not_converted"));
-            cJSON_Delete(res->qa);
             res->qa = qa;
             qa = NULL;
         }
@@ -422,6 +424,141 @@ static sr_status write_one(sr_run *run, const char *dir, const sr_ingest_options
     cJSON_Delete(qa);
     return SR_OK;
 }
+
+/* The manifest run's field measurements (protractor inclinations, final
+ * position: docs/formats.md "Manifest") go with the run, as run.json
+ * extra.measured, when it keeps the manifest's id; pieces of --split do not
+ * (the readings belong to the whole run's ends). */
+static sr_status add_measured(sr_run *run, const cJSON *mrun, const sr_ingest_options *o,
+                              const char *input, sr_error *err)
+{
+    const cJSON *meas = mrun ? cJSON_GetObjectItem(mrun, "measured") : NULL;
+    if (!cJSON_IsObject(meas) || o->split || strcmp(run->id, sr_json_string_or(mrun, "id", "")))
+        return SR_OK;
+    if (!run->extra)
+        run->extra = cJSON_CreateObject();
+    cJSON *dup = cJSON_Duplicate(meas, 1);
+    if (!run->extra || !dup) {
+        cJSON_Delete(dup);
+        return sr_error_set(err, SR_E_NOMEM, input, -1, -1, "out of memory");
+    }
+    cJSON_DeleteItemFromObjectCaseSensitive(run->extra, "measured");
+    cJSON_AddItemToObject(run->extra, "measured", dup);
+    return SR_OK;
+}
+
+/* One run (test test_id) read, mapped, named and given its events. multi:
+ * one of several tests converted together (its id gets the test's). */
+static sr_status build_run(const char *input, const sr_ingest_options *o, int64_t test_id,
+                           bool multi, const cJSON *m, const cJSON *mrun, sr_run **out,
+                           sr_error *err)
+{
+    sr_ingest_options oo = *o;
+    oo.test_id = test_id;
+    sr_run *run = NULL;
+    sr_status s = sr_ingest_read(input, &oo, &run, err);
+    if (s == SR_OK)
+        s = sr_ingest_apply_manifest(run, m, o->manifest, err);
+    if (s == SR_OK) {
+        const char *id = o->run_id ? o->run_id : mrun ? sr_json_string_or(mrun, "id", NULL) : NULL;
+        if (id && multi) {
+            char buf[sizeof run->id];
+            snprintf(buf, sizeof buf, "%.100s_T%lld", id, (long long)test_id);
+            copy_str(run->id, sizeof run->id, buf);
+        } else if (id) {
+            copy_str(run->id, sizeof run->id, id);
+        }
+        s = add_measured(run, mrun, o, input, err);
+    }
+    if (s == SR_OK) {
+        const cJSON *ev = cJSON_GetObjectItem(m, "events");
+        const char *flag = o->flag_channel ? o->flag_channel
+                                           : sr_json_string_or(ev, "channel", NULL);
+        double deb = o->debounce_s > 0 ? o->debounce_s
+                                       : sr_json_number_or(ev, "debounce_s", DEFAULT_DEBOUNCE_S);
+        sr_channel *fc = find_flag(run, flag);
+        if (flag && !fc)
+            s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,
+                             "no flag channel \"%s\" in the recording", flag);
+        else if (fc) {
+            copy_str(fc->quantity, sizeof fc->quantity, "switch");
+            switch_events(run, fc, deb);
+        }
+    }
+    if (s == SR_OK && o->split && run->nevents == 0)
+        s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,
+                         "--split: no flag events in the recording (flag channel?)");
+    if (s != SR_OK) {
+        sr_run_free(run);
+        return s;
+    }
+    *out = run;
+    return SR_OK;
+}
+
+/* The run, or its pieces at the flag events, into the staging folder
+ * stage: at its root (whole, alone) or as stage/<id>/ (pieces, tests). */
+static sr_status emit_run(sr_run *run, const char *stage, bool at_root, const sr_ingest_options *o,
+                          const sr_qa_thresholds *th, sr_ingest_result *res, sr_error *err)
+{
+    char p[1200];
+    if (!o->split) {
+        if (at_root)
+            return write_one(run, stage, o, th, res, err);
+        snprintf(p, sizeof p, "%s/%s", stage, run->id);
+        return write_one(run, p, o, th, res, err);
+    }
+    sr_status s = SR_OK;
+    double prev = -INFINITY;
+    for (size_t k = 0; s == SR_OK && k <= run->nevents; k++) {
+        double tb = k < run->nevents ? run->events[k].t : INFINITY;
+        sr_run *piece = NULL;
+        s = slice_run(run, prev == -INFINITY ? 0.0 : prev, tb, (int)k + 1, &piece, err);
+        if (s == SR_OK && piece->nchannels > 0) {
+            snprintf(p, sizeof p, "%s/%s", stage, piece->id);
+            s = write_one(piece, p, o, th, res, err);
+        }
+        sr_run_free(piece);
+        prev = tb;
+    }
+    return s;
+}
+
+/* The tests to convert: the one asked for (or -1: the reader's choice),
+ * or, for an SIE file with several tests holding time histories and no
+ * --test, every one of them (issue 18: the others used to be dropped
+ * without a word). */
+static sr_status tests_to_convert(const char *input, const sr_ingest_options *o,
+                                  int64_t *ids, size_t max, size_t *n, sr_error *err)
+{
+    *n = 1;
+    ids[0] = o->test_id;
+    if (o->test_id >= 0 || !(looks_sie(input) || has_ext(input, ".sie")))
+        return SR_OK;
+    sr_sie_read_options so = sr_sie_read_options_default();
+    so.salvage = o->salvage;
+    sr_sie_file *f;
+    sr_status s = sr_sie_open(input, &so, &f, err);
+    if (s != SR_OK)
+        return s;
+    size_t k = 0;
+    for (size_t t = 0; t < sr_sie_test_count(f) && k < max; t++) {
+        int64_t id = sr_sie_test_at(f, t)->id;
+        bool any = false;
+        for (size_t i = 0; i < sr_sie_channel_count(f) && !any; i++) {
+            const sr_sie_channel_info *ci = sr_sie_channel_at(f, i);
+            any = ci->test_id == id && ci->convertible;
+        }
+        if (any)
+            ids[k++] = id;
+    }
+    sr_sie_close(f);
+    if (k > 1)
+        *n = k;
+    return SR_OK;
+}
+
+#define MAX_TESTS 1000
 
 sr_status sr_ingest_convert(const char *input, const char *outdir, const sr_ingest_options *opt,
                             sr_ingest_result *res, sr_error *err)
@@ -439,75 +576,45 @@ sr_status sr_ingest_convert(const char *input, const char *outdir, const sr_inge
     const cJSON *mrun = m ? manifest_run(m, input) : NULL;
     if (mrun && o.test_id < 0)
         o.test_id = (int64_t)sr_json_number_or(mrun, "test", -1);
-    sr_run *run = NULL;
-    s = sr_ingest_read(input, &o, &run, err);
-    if (s == SR_OK)
-        s = sr_ingest_apply_manifest(run, m, o.manifest, err);
-    if (s == SR_OK) {
-        const char *id = o.run_id ? o.run_id : mrun ? sr_json_string_or(mrun, "id", NULL) : NULL;
-        if (id)
-            copy_str(run->id, sizeof run->id, id);
-        /* the manifest run's field measurements (protractor inclinations,
-         * final position: docs/formats.md "Manifest") go with the run, as
-         * run.json extra.measured, when it keeps the manifest's id; pieces
-         * of --split do not (the readings belong to the whole run's ends) */
-        const cJSON *meas = mrun ? cJSON_GetObjectItem(mrun, "measured") : NULL;
-        if (cJSON_IsObject(meas) && !o.split &&
-            !strcmp(run->id, sr_json_string_or(mrun, "id", ""))) {
-            if (!run->extra)
-                run->extra = cJSON_CreateObject();
-            cJSON *dup = cJSON_Duplicate(meas, 1);
-            if (!run->extra || !dup) {
-                cJSON_Delete(dup);
-                s = sr_error_set(err, SR_E_NOMEM, input, -1, -1, "out of memory");
-            } else {
-                cJSON_DeleteItemFromObjectCaseSensitive(run->extra, "measured");
-                cJSON_AddItemToObject(run->extra, "measured", dup);
-            }
-        }
-        const cJSON *ev = cJSON_GetObjectItem(m, "events");
-        const char *flag = o.flag_channel ? o.flag_channel : sr_json_string_or(ev, "channel", NULL);
-        double deb = o.debounce_s > 0 ? o.debounce_s
-                                      : sr_json_number_or(ev, "debounce_s", DEFAULT_DEBOUNCE_S);
-        sr_channel *fc = find_flag(run, flag);
-        if (flag && !fc)
-            s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,
-                             "no flag channel \"%s\" in the recording", flag);
-        else if (fc) {
-            copy_str(fc->quantity, sizeof fc->quantity, "switch");
-            switch_events(run, fc, deb);
-        }
-    }
     sr_qa_thresholds th = sr_qa_defaults();
     sr_qa_thresholds_from_json(&th, cJSON_GetObjectItem(m, "qa"));
-    if (s == SR_OK && o.split && run->nevents == 0)
-        s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,
-                         "--split: no flag events in the recording (flag channel?)");
-    if (s == SR_OK && !o.split) {
-        s = write_one(run, outdir, &o, &th, res, true, err);
-    } else if (s == SR_OK) {
-        /* pieces into one folder, committed together */
-        sr_adir *d;
+    int64_t *ids = malloc(MAX_TESTS * sizeof *ids);
+    size_t nt = 1;
+    if (!ids)
+        s = sr_error_set(err, SR_E_NOMEM, input, -1, -1, "out of memory");
+    else if (sr_path_exists(input) && !sr_path_is_dir(input))
+        s = tests_to_convert(input, &o, ids, MAX_TESTS, &nt, err);
+    else
+        ids[0] = o.test_id; /* sr_ingest_read names the problem */
+    /* every output of the call is staged in one folder, committed at the end */
+    sr_adir *d = NULL;
+    if (s == SR_OK)
         s = sr_adir_begin(outdir, o.force, &d, err);
-        double prev = -INFINITY;
-        for (size_t k = 0; s == SR_OK && k <= run->nevents; k++) {
-            double tb = k < run->nevents ? run->events[k].t : INFINITY;
-            sr_run *piece = NULL;
-            s = slice_run(run, prev == -INFINITY ? 0.0 : prev, tb, (int)k + 1, &piece, err);
-            if (s == SR_OK && piece->nchannels > 0) {
-                char p[1200];
-                snprintf(p, sizeof p, "%s/%s", sr_adir_path(d), piece->id);
-                s = write_one(piece, p, &o, &th, res, k == 0, err);
-            }
-            sr_run_free(piece);
-            prev = tb;
-        }
+    for (size_t k = 0; k < nt && s == SR_OK; k++) {
+        sr_run *run = NULL;
+        s = build_run(input, &o, ids[k], nt > 1, m, mrun, &run, err);
         if (s == SR_OK)
-            s = sr_adir_commit(d, err);
-        else
-            sr_adir_abort(d);
+            s = emit_run(run, sr_adir_path(d), nt == 1, &o, &th, res, err);
+        sr_run_free(run);
     }
-    sr_run_free(run);
+    if (s == SR_OK) {
+        s = sr_adir_commit(d, err);
+    } else if (d) {
+        /* name the place the user asked for, not the staging folder */
+        const char *sp = sr_adir_path(d);
+        size_t n = strlen(sp);
+        if (err && !strncmp(err->file, sp, n)) {
+            char buf[sizeof err->file];
+            snprintf(buf, sizeof buf, "%s%s", outdir, err->file + n);
+            copy_str(err->file, sizeof err->file, buf);
+        }
+        sr_adir_abort(d);
+    }
+    if (s != SR_OK && res) {
+        cJSON_Delete(res->qa);
+        memset(res, 0, sizeof *res);
+    }
+    free(ids);
     cJSON_Delete(m);
     return s;
 }

@@ -13,6 +13,8 @@ add_dependencies(test_ingest_bad_input prog-ingest)
 snowride_unit_test(ingest_textlog test_textlog.c LIBS snowride-ingest)
 snowride_unit_test(ingest_convert test_convert.c LIBS snowride-ingest)
 snowride_unit_test(ingest_time_index test_time_index.c LIBS snowride-ingest)
+snowride_unit_test(ingest_convert_outputs test_convert_outputs.c LIBS snowride-ingest)
+add_dependencies(test_ingest_convert_outputs prog-ingest)
 add_dependencies(test_ingest_time_index prog-ingest)
 
 # Fuzz targets: the replay runs each over its seed corpus (small files made by
