@@ -1,7 +1,8 @@
 /* units.c — logger units to SI. Factors are exact by definition where a
  * definition exists: inch = 0.0254 m, pound-force = 4.4482216152605 N
  * (avoirdupois pound 0.45359237 kg times g0), g0 = 9.80665 m/s^2, psi =
- * lbf/in^2. */
+ * lbf/in^2, knot = 1852 m / 3600 s. Unit "logic" (SoMat digital inputs) is
+ * a 0/1 switch: dimensionless, quantity "switch". */
 #include "snowride/units.h"
 
 #include <ctype.h>
@@ -33,6 +34,7 @@ static const sr_unit table[] = {
     {"mph", "m/s", 1609.344 / 3600.0, 0.0, "velocity"},
     {"mm/s", "m/s", 1e-3, 0.0, "velocity"},
     {"in/s", "m/s", INCH, 0.0, "velocity"},
+    {"kn", "m/s", 1852.0 / 3600.0, 0.0, "velocity"}, /* knot: 1 nmi/h, nmi = 1852 m */
     /* acceleration */
     {"m/s^2", "m/s^2", 1.0, 0.0, "acceleration"},
     {"g", "m/s^2", SR_G0, 0.0, "acceleration"},
@@ -82,6 +84,8 @@ static const sr_unit table[] = {
     {"", "", 1.0, 0.0, "dimensionless"},
     {"1", "", 1.0, 0.0, "dimensionless"},
     {"%", "", 1e-2, 0.0, "dimensionless"},
+    /* a digital input as SoMat writes it (0/1): a switch, thresholded */
+    {"logic", "", 1.0, 0.0, "switch"},
 };
 
 static const struct {
@@ -95,6 +99,18 @@ static const struct {
     /* spellings seen in real SoMat files (../shared/realdata) */
     {"millivolts", "mV"},     {"Degrees C", "degC"}, {"deg C", "degC"}, {"Seconds", "s"},
     {"seconds", "s"},         {"deg F", "degF"},     {"Degrees F", "degF"},
+    /* SoMat/eDAQ spellings of other example files (issue 18): one run store
+     * had speed_mph in m/s beside speed_kn still in knots */
+    {"Second", "s"},          {"second", "s"},       {"Meters", "m"},    {"meters", "m"},
+    {"Meter", "m"},           {"metres", "m"},       {"Feet", "ft"},     {"feet", "ft"},
+    {"Inches", "in"},         {"inches", "in"},      {"Millimeters", "mm"},
+    {"millimeters", "mm"},    {"Kilometers", "km"},  {"Degrees", "deg"}, {"degrees", "deg"},
+    {"Degree", "deg"},        {"Radians", "rad"},    {"radians", "rad"}, {"knots", "kn"},
+    {"Knots", "kn"},          {"knot", "kn"},        {"kt", "kn"},       {"kts", "kn"},
+    {"MPH", "mph"},           {"km/hr", "km/h"},     {"m/sec", "m/s"},   {"Deg/Sec", "deg/s"},
+    {"Degrees/Second", "deg/s"}, {"Hertz", "Hz"},    {"Percent", "%"},   {"percent", "%"},
+    {"Volt", "V"},            {"Logic", "logic"},    {"LOGIC", "logic"}, {"g's", "g"},
+    {"G's", "g"},
 };
 
 sr_status sr_unit_lookup(const char *name, const sr_unit **out)

@@ -6,6 +6,7 @@
  * core table (units.h). Events: the time-flag switch of sections 2.4.1-2.4.2
  * (a N.O. switch recorded at 500 Hz and 10 Hz) becomes one event per press,
  * debounced. Manifest fields: docs/ingest.md "Manifest". */
+#define _GNU_SOURCE /* strcasestr */
 #include "snowride/ingest.h"
 
 #include <ctype.h>
@@ -95,6 +96,18 @@ static void copy_str(char *dst, size_t n, const char *src)
     dst[len] = 0;
 }
 
+/* Geographic latitude/longitude: kept in degrees (every GPS tool expects
+ * them so; qa.c converts for its distances). "lon" alone, not as a part:
+ * "longitudinal" is an axis. */
+static bool is_geographic(const char *name)
+{
+    static const char *const exact[] = {"lat", "lon", "lng", "gps_lat", "gps_lon", "gps_lng", NULL};
+    for (const char *const *e = exact; *e; e++)
+        if (!strcasecmp(name, *e))
+            return true;
+    return strcasestr(name, "latitude") || strcasestr(name, "longitude");
+}
+
 /* Convert one channel to SI; returns the status for an unknown unit. */
 static sr_status to_si(sr_channel *c, const char *file, sr_error *err, bool strict_unit)
 {
@@ -105,6 +118,12 @@ static sr_status to_si(sr_channel *c, const char *file, sr_error *err, bool stri
                                 "channel %s: unit \"%s\" is not known (see docs/ingest.md)",
                                 c->name, c->unit);
         return SR_OK; /* kept in its own unit, recorded in run.json */
+    }
+    if (!strcmp(u->name, "deg") && (is_geographic(c->name) || is_geographic(c->source))) {
+        copy_str(c->unit, sizeof c->unit, "deg");
+        if (!c->quantity[0])
+            copy_str(c->quantity, sizeof c->quantity, "geographic_angle");
+        return SR_OK;
     }
     if (u->scale != 1.0 || u->offset != 0.0)
         for (int64_t i = 0; i < c->n; i++)

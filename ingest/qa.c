@@ -468,8 +468,10 @@ static void check_gps(sr_run *run, const sr_qa_thresholds *t, cJSON *chans)
     sr_channel *pos = px ? px : (lat && lon && lat->n == lon->n && lat->rate == lon->rate) ? lat : NULL;
     if (!v || !pos || !v->data || !pos->data)
         return;
-    /* lat/lon in SI radians after conversion: metres on a sphere (WGS-84 mean radius) */
+    /* lat/lon: degrees are kept for geographic coordinates (ingest.c), radians
+     * otherwise; metres on a sphere (WGS-84 mean radius) */
     const double R = 6371008.8;
+    double ks = lat && !strcmp(lat->unit, "deg") ? 3.14159265358979323846 / 180.0 : 1.0;
     flag f;
     flag_begin(&f, pos, "gps_jump", "fail");
     int64_t last = 0;
@@ -483,8 +485,9 @@ static void check_gps(sr_run *run, const sr_qa_thresholds *t, cJSON *chans)
         if (px) {
             d = fabs(pos->data[i] - pos->data[last]);
         } else {
-            double dlat = lat->data[i] - lat->data[last];
-            double dlon = (lon->data[i] - lon->data[last]) * cos(0.5 * (lat->data[i] + lat->data[last]));
+            double dlat = ks * (lat->data[i] - lat->data[last]);
+            double dlon = ks * (lon->data[i] - lon->data[last]) *
+                          cos(0.5 * ks * (lat->data[i] + lat->data[last]));
             d = R * sqrt(dlat * dlat + dlon * dlon);
         }
         if (!isfinite(d) || d == 0)

@@ -15,6 +15,7 @@
 
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
+#include "snowride/units.h"
 
 #include <stdarg.h>
 
@@ -129,22 +130,46 @@ static sr_status split(const line *l, char delim, fields *fs, const char *file, 
             fs->off = no;
             fs->cap = cap;
         }
-        char *d = strchr(s, delim);
-        if (d)
-            *d = 0;
         char *a = s;
-        while (isspace((unsigned char)*a))
+        while (isspace((unsigned char)*a) && *a != delim)
             a++;
-        char *z = a + strlen(a);
-        while (z > a && isspace((unsigned char)z[-1]))
-            *--z = 0;
-        if (z - a >= 2 && a[0] == '"' && z[-1] == '"') {
-            a++;
-            *--z = 0;
+        char *d, *z;
+        if (*a == '"') {
+            /* a quoted field may hold the delimiter; "" is a quote (RFC 4180) */
+            char *w = a, *r = a + 1;
+            for (; *r; r++) {
+                if (*r == '"' && r[1] == '"')
+                    *w++ = *r++;
+                else if (*r == '"')
+                    break;
+                else
+                    *w++ = *r;
+            }
+            if (!*r)
+                return tl_err(err, SR_E_FORMAT, file, l->off + (int64_t)(a - fs->buf), l->no,
+                              "unclosed quote");
+            z = w;
+            d = strchr(r + 1, delim);
+            for (char *q = r + 1; q < (d ? d : r + 1 + strlen(r + 1)); q++)
+                if (!isspace((unsigned char)*q))
+                    return tl_err(err, SR_E_FORMAT, file, l->off + (int64_t)(q - fs->buf), l->no,
+                                  "text after a closing quote");
+            *z = 0;
+        } else {
+            d = strchr(a, delim);
+            if (d)
+                *d = 0;
+            z = a + strlen(a);
+            while (z > a && isspace((unsigned char)z[-1]))
+                *--z = 0;
         }
         fs->f[fs->n] = a;
         fs->off[fs->n] = l->off + (int64_t)(a - fs->buf);
         fs->n++;
+        /* a trailing delimiter (as some loggers end every line) ends the row */
+        if (d && !d[1 + strspn(d + 1, " \t")] && fs->n > 0) {
+            break;
+        }
         if (!d)
             break;
         s = d + 1;
@@ -158,6 +183,12 @@ static bool parse_number(const char *s, char decimal, double *out)
         return false;
     if (!strcasecmp(s, "nan")) {
         *out = NAN;
+        return true;
+    }
+    /* infinities as C, numpy and spreadsheets print them; QA flags them */
+    const char *q = s + (*s == '+' || *s == '-');
+    if (!strcasecmp(q, "inf") || !strcasecmp(q, "infinity")) {
+        *out = *s == '-' ? -INFINITY : INFINITY;
         return true;
     }
     char buf[128];
@@ -389,9 +420,13 @@ sr_status sr_textlog_read_memory(const char *data, size_t size, const char *name
     double rate = o.sample_rate, t0 = 0.0;
     if (tcol >= 0) {
         double scale = 1.0;
-        if (!strcmp(cols[tcol].unit, "ms"))
-            scale = 1e-3;
-        else if (cols[tcol].unit[0] && strcmp(cols[tcol].unit, "s") && strcmp(cols[tcol].unit, "sec")) {
+        const sr_unit *tu = NULL;
+        /* any spelling of seconds the unit table knows ("Second", "sec", "ms") */
+        bool known = sr_unit_lookup(cols[tcol].unit, &tu) == SR_OK && !strcmp(tu->si, "s") &&
+                     tu->offset == 0 && tu->scale <= 1.0;
+        if (known)
+            scale = tu->scale;
+        else if (cols[tcol].unit[0]) {
             s = tl_err(err, SR_E_FORMAT, name, hl.off, hl.no,
                              "time column \"%s\" in \"%s\": expected s or ms", cols[tcol].name,
                              cols[tcol].unit);

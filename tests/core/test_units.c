@@ -28,6 +28,8 @@ static const struct {
     {"uV", "V", 1e-6, 0}, {"ue", "", 1e-6, 0}, {"K", "K", 1, 0}, {"degC", "K", 1, 273.15},
     {"degF", "K", 5.0 / 9.0, 459.67 * 5.0 / 9.0},
     {"Hz", "Hz", 1, 0}, {"", "", 1, 0}, {"1", "", 1, 0}, {"%", "", 0.01, 0},
+    {"kn", "m/s", 0.51444444444444444, 0}, /* 1852 m / 3600 s (NIST SP 811 B.8) */
+    {"logic", "", 1, 0},
 };
 #define NEXP (sizeof expected / sizeof expected[0])
 #define REL 1e-14 /* definitions are exact; allow rounding of the factor products */
@@ -67,5 +69,19 @@ int main(void)
              "-40 degF = 233.15 K and 212 degF = 373.15 K");
     SR_CHECK(sr_unit_lookup("millivolts", &u) == SR_OK && u->scale == 1e-3, "'millivolts' as in real SoMat files");
     SR_CHECK(sr_unit_lookup("Seconds", &u) == SR_OK && u->scale == 1, "'Seconds' as in real SoMat files");
+    /* SoMat spellings of issue 18, each against the unit it means */
+    static const struct { const char *spelled, *means; } somat[] = {
+        {"Meters", "m"}, {"Degrees", "deg"}, {"knots", "kn"}, {"Second", "s"}, {"logic", "logic"},
+        {"MPH", "mph"}, {"Feet", "ft"}, {"Knots", "kn"}, {"Percent", "%"},
+    };
+    for (size_t i = 0; i < sizeof somat / sizeof *somat; i++) {
+        const sr_unit *a = NULL;
+        SR_CHECK(sr_unit_lookup(somat[i].spelled, &a) == SR_OK && !strcmp(a->name, somat[i].means),
+                 "SoMat '%s' is %s", somat[i].spelled, somat[i].means);
+    }
+    sr_unit_lookup("knots", &u);
+    sr_check_rel("10 knots in m/s", 10 * u->scale, 5.1444444444444, 1e-12, "1 kn = 1852/3600 m/s");
+    SR_CHECK(sr_unit_lookup("logic", &u) == SR_OK && !strcmp(u->what, "switch"),
+             "'logic' is a switch (quantity)");
     return sr_test_end();
 }

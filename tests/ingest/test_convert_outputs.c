@@ -7,13 +7,15 @@
  *     --test 5 (not in the file) is an error naming it, nothing written;
  *   - a failed --mat export (channels a.b and a_b collide once made
  *     MATLAB-safe) exits 1 and leaves nothing: no run store, no qa.json;
- *     the message names the requested folder, not the staging one. */
+ *     the message names the requested folder, not the staging one;
+ *   - SoMat unit spellings (Second, knots, Meters, Degrees, logic). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
+#include "snowride/runstore.h"
 #include "snowride/sie_write.h"
 #include "testlib.h"
 
@@ -136,11 +138,76 @@ static void failed_export(void)
     SR_CHECK(rc == 0 && samples(out, "a.b") == 50, "without --mat: exit 0, 50 samples");
 }
 
+static const cJSON *channel(const cJSON *run, const char *name)
+{
+    const cJSON *c;
+    cJSON_ArrayForEach(c, cJSON_GetObjectItem(run, "channels")) {
+        if (!strcmp(sr_json_string_or(c, "name", ""), name))
+            return c;
+    }
+    return NULL;
+}
+
+/* Units as SoMat writes them (issue 18 item 5 / issue 15): values after
+ * conversion against factors written here (1 kn = 1852/3600 m/s). */
+static void somat_units(void)
+{
+    char path[700], man[700], out[800], args[2400];
+    snprintf(path, sizeof path, "%s/units.csv", tmp);
+    FILE *f = fopen(path, "w");
+    fputs("time [Second],speed_kn [knots],altitude [Meters],lat [Degrees],pitch [Degrees],"
+          "dig [logic]\n", f);
+    for (int i = 0; i < 400; i++)
+        fprintf(f, "%g,%g,%g,%.7f,%g,%d\n", i * 0.01, 10.0 + 0.001 * i, 100.0 + 0.01 * i,
+                46.5 + 1e-6 * i, 2.0, i >= 150 && i < 260);
+    fclose(f);
+    snprintf(man, sizeof man, "%s/units_manifest.json", tmp);
+    f = fopen(man, "w");
+    fputs("{\"channels\": {\"altitude\": {\"name\": \"X_gps\"}, "
+          "\"speed_kn\": {\"name\": \"V_gps\", \"unit\": \"knots\"}}}\n", f);
+    fclose(f);
+    snprintf(out, sizeof out, "%s/units_run", tmp);
+    snprintf(args, sizeof args, "convert '%s' -o '%s' -q --manifest '%s'", path, out, man);
+    char *o = NULL;
+    int rc = run_cmd(args, &o);
+    SR_CHECK(rc == 0, "knots declarable, altitude [Meters] maps to X_gps (%d: %s)", rc,
+             o ? o : "");
+    free(o);
+    char p[900];
+    snprintf(p, sizeof p, "%s/run.json", out);
+    cJSON *j = NULL;
+    sr_json_read_file(p, &j, NULL);
+    const cJSON *v = channel(j, "V_gps"), *x = channel(j, "X_gps"), *lat = channel(j, "lat");
+    const cJSON *pitch = channel(j, "pitch"), *dig = channel(j, "dig");
+    SR_CHECK(v && !strcmp(sr_json_string_or(v, "unit", ""), "m/s") && x &&
+                 !strcmp(sr_json_string_or(x, "unit", ""), "m"),
+             "speed in m/s, altitude in m");
+    SR_CHECK(lat && !strcmp(sr_json_string_or(lat, "unit", ""), "deg") && pitch &&
+                 !strcmp(sr_json_string_or(pitch, "unit", ""), "rad"),
+             "latitude stays in degrees, another angle goes to rad");
+    SR_CHECK(dig && !strcmp(sr_json_string_or(dig, "quantity", ""), "switch") &&
+                 !strcmp(sr_json_string_or(sr_json_path(dig, "qa"), "status", ""), "ok"),
+             "a logic channel is a switch and passes QA");
+    cJSON_Delete(j);
+    double *data = NULL;
+    int64_t n = 0;
+    if (sr_run_read_range(out, "V_gps", 0, 1e9, &data, &n, NULL, NULL) == SR_OK && n == 400)
+        sr_check_rel("V_gps[100]", data[100], (10.0 + 0.1) * 1852.0 / 3600.0, 1e-12,
+                     "10.1 kn = 10.1 * 1852/3600 m/s");
+    else
+        SR_CHECK(0, "V_gps readable");
+    free(data);
+    if (sr_run_read_range(out, "lat", 0, 1e9, &data, &n, NULL, NULL) == SR_OK && n == 400)
+        sr_check_close("lat[399]", data[399], 46.5 + 399e-6, 1e-9, "degrees as written");
+    free(data);
+}
+
 int main(void)
 {
     sr_test_begin("ingest_convert_outputs");
     snprintf(tmp, sizeof tmp, "%s", sr_test_tmpdir());
     multi_test();
     failed_export();
+    somat_units();
     return sr_test_end();
 }

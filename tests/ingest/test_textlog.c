@@ -72,5 +72,32 @@ int main(void)
     SR_CHECK(!r && strstr(err.what, "expected a channel name"), "numeric header rejected");
     r = read_text("t [h],a\n0,1\n1,2\n", 0, &err);
     SR_CHECK(!r && strstr(err.what, "expected s or ms"), "time unit checked");
+
+    /* issue 18: what real exports write. Values checked against the text. */
+    r = read_text("time,a,b,\n0,1,2,\n0.1,3,4,\n", 0, &err);
+    SR_CHECK(r && r->nchannels == 2 && sr_run_find(r, "b") && sr_run_find(r, "b")->data[1] == 4 &&
+                 sr_run_find(r, "a")->rate == 10,
+             "a trailing delimiter on every line: two channels, 10 Hz (%s)", r ? "" : err.what);
+    sr_run_free(r);
+    r = read_text("a,b\n1,inf\n-inf,2\n+Infinity,3\n", 10, &err);
+    SR_CHECK(r && isinf(sr_run_find(r, "b")->data[0]) && sr_run_find(r, "b")->data[0] > 0 &&
+                 isinf(sr_run_find(r, "a")->data[1]) && sr_run_find(r, "a")->data[1] < 0 &&
+                 isinf(sr_run_find(r, "a")->data[2]),
+             "inf, -inf, +Infinity read as infinities (%s)", r ? "" : err.what);
+    sr_run_free(r);
+    r = read_text("time,\"speed, km/h\",\"note \"\"x\"\"\"\n0,\"1.5\",2\n0.5,\"2\",3\n", 0, &err);
+    SR_CHECK(r && r->nchannels == 2 && r->channels[0].data[1] == 2 &&
+                 !strcmp(r->channels[1].name, "note \"x\"") && r->channels[1].data[0] == 2,
+             "quoted fields hold the delimiter (header \"speed, km/h\") and doubled quotes "
+             "(%s)", r ? r->channels[0].name : err.what);
+    sr_run_free(r);
+    r = read_text("a,b\n\"1\"x,2\n", 10, &err);
+    SR_CHECK(!r && strstr(err.what, "after a closing quote"), "text after a quote refused: %s",
+             err.what);
+    r = read_text("a,b\n\"1,2\n", 10, &err);
+    SR_CHECK(!r && strstr(err.what, "unclosed quote") && err.offset == 4,
+             "unclosed quote at byte 4: %s", err.what);
+    r = read_text("a,b\n1,1e999\n", 10, &err);
+    SR_CHECK(!r, "an overflowing number (1e999) is still refused");
     return sr_test_end();
 }
