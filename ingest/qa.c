@@ -507,6 +507,28 @@ static void check_gps(sr_run *run, const sr_qa_thresholds *t, cJSON *chans)
     flag_end(&f, cJSON_GetObjectItem(co, "flags"), th);
 }
 
+/* The reader's "possibly truncated" (a cut at a block boundary that the
+ * format cannot prove): a warning on every channel, from its last sample. */
+static void check_truncation(sr_run *run, cJSON *chans)
+{
+    const cJSON *pt = sr_json_path(run->extra, "ingest.possibly_truncated");
+    if (!cJSON_IsString(pt))
+        return;
+    for (size_t i = 0; i < run->nchannels; i++) {
+        const sr_channel *c = &run->channels[i];
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddStringToObject(o, "check", "possibly_truncated");
+        cJSON_AddStringToObject(o, "severity", "warn");
+        double e = sr_channel_time(c, c->n > 0 ? c->n - 1 : 0), r[2] = {e, e};
+        cJSON *rs = cJSON_AddArrayToObject(o, "ranges");
+        cJSON_AddItemToArray(rs, cJSON_CreateDoubleArray(r, 2));
+        cJSON_AddNumberToObject(o, "count", 1);
+        cJSON *th = cJSON_AddObjectToObject(o, "threshold");
+        cJSON_AddStringToObject(th, "why", pt->valuestring);
+        cJSON_AddItemToArray(cJSON_GetObjectItem(cJSON_GetObjectItem(chans, c->name), "flags"), o);
+    }
+}
+
 static void check_durations(sr_run *run, const sr_qa_thresholds *t, cJSON *chans)
 {
     double tend = -INFINITY;
@@ -575,6 +597,7 @@ sr_status sr_qa_run(sr_run *run, const sr_qa_thresholds *th, cJSON **qa_json, in
     free(work);
     check_gps(run, &t, chans);
     check_durations(run, &t, chans);
+    check_truncation(run, chans);
     int fails = 0, warns = 0;
     for (size_t i = 0; i < run->nchannels; i++) {
         sr_channel *c = &run->channels[i];

@@ -526,8 +526,11 @@ static void describe(sr_sie_file *f, sie_eff *e, sr_sie_channel_info *ci)
             ci->blocks++;
     ci->samples = -1;
     static const char *const cnt_ids[] = {"core:output_samples", "SampleCount", NULL};
-    if (parse_num(first_tag(f, e, -1, cnt_ids), &v) && v >= 0)
+    ci->samples_declared = false;
+    if (parse_num(first_tag(f, e, -1, cnt_ids), &v) && v >= 0) {
         ci->samples = (int64_t)v;
+        ci->samples_declared = true;
+    }
     /* the eDAQ layout tells its sample count from the block sizes alone */
     const sie_dimdef *dv = sie_eff_dim(e, 1);
     const sie_program *fp = dv && dv->has_data ? sie_meta_decoder(&f->meta, dv->decoder) : NULL;

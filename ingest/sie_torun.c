@@ -218,6 +218,77 @@ static sr_status acc_cb(void *user, const sr_sie_values *c, sr_error *err)
     return SR_OK;
 }
 
+/* A file cut exactly at a block boundary has no half block to show it
+ * (issue 18: 69 of 745 cut points converted with exit 0). Where the format
+ * tells, it is truncation: a channel decoded to fewer samples than its
+ * declared core:output_samples, or, in a file whose groups are closed by
+ * empty blocks (snowride's writer: end of test), a data group left open.
+ * Otherwise a file with index blocks whose last blocks no index follows, or
+ * one ending with a data block, is "possibly truncated" (run.json
+ * extra.ingest.possibly_truncated and a QA warning on every channel, exit 0):
+ * HBM's real files end with index blocks, the writer's with closing blocks. */
+static sr_status boundary_cut(sr_sie_file *f, const acc *accs, int64_t test_id, cJSON *ing,
+                              sr_error *err)
+{
+    bool closes = false, index_seen = false, tail_unindexed = false;
+    /* the last block a data block: complete files (eDAQ, the writer) end
+     * with an index, metadata or the empty blocks closing the test */
+    bool last_is_data = f->nblocks > 0 && f->blocks[f->nblocks - 1].group >= 2 &&
+                        sie_block_payload_size(&f->blocks[f->nblocks - 1]) > 0;
+    for (size_t b = 0; b < f->nblocks; b++) {
+        const sie_block *blk = &f->blocks[b];
+        closes |= blk->group >= 2 && sie_block_payload_size(blk) == 0;
+        if (blk->group == 1) {
+            index_seen = true;
+            tail_unindexed = false;
+        } else if (index_seen && blk->group >= 2 && sie_block_payload_size(blk) > 0) {
+            tail_unindexed = true;
+        }
+    }
+    char why[600] = "";
+    for (size_t i = 0; i < f->nch && !why[0]; i++) {
+        const sr_sie_channel_info *ci = &f->info[i];
+        if (!accs[i].used || ci->test_id != test_id)
+            continue;
+        int64_t got = accs[i].n;
+        if (ci->samples_declared && ci->samples > got && !f->damage.truncated &&
+            f->damage.skipped == 0) {
+            snprintf(why, sizeof why, "channel %.64s: %lld samples of the %lld declared: the file "
+                     "ends at a block boundary before its data", ci->name, (long long)got,
+                     (long long)ci->samples);
+        }
+        bool open_group = closes && ci->blocks > 0;
+        for (size_t b = 0; b < f->nblocks && open_group; b++)
+            open_group = !((int64_t)f->blocks[b].group == ci->group &&
+                           sie_block_payload_size(&f->blocks[b]) == 0);
+        if (!why[0] && open_group)
+            snprintf(why, sizeof why, "channel %.64s: its group %lld is not closed (the writer "
+                     "ends every test with empty blocks): the file ends at a block boundary",
+                     ci->name, (long long)ci->group);
+    }
+    if (why[0]) {
+        sr_error e;
+        sr_error_clear(&e);
+        sr_error_set(&e, SR_E_TRUNCATED, f->src.path, (int64_t)f->src.size, -1,
+                     "truncated: %s", why);
+        if (!f->opt.salvage) {
+            *err = e;
+            return SR_E_TRUNCATED;
+        }
+        sie_file_problem(f, &e);
+        f->damage.truncated = true;
+        f->damage.truncated_at = (int64_t)f->src.size;
+    } else if (tail_unindexed || (!closes && last_is_data)) {
+        cJSON_AddStringToObject(ing, "possibly_truncated",
+                                tail_unindexed ? "data blocks after the last index block: the file "
+                                                 "may have been cut at a block boundary"
+                                               : "the file ends with a data block (no index, "
+                                                 "metadata or closing block after it): it may "
+                                                 "have been cut at a block boundary");
+    }
+    return SR_OK;
+}
+
 /* sr_sie_decode_values_all's callback: channel i's chunk to its accumulator. */
 static sr_status acc_all_cb(void *user, size_t i, const sr_sie_values *c, sr_error *err)
 {
@@ -336,6 +407,8 @@ sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_e
     for (size_t i = 0; accs && i < f->nch && s == SR_OK; i++)
         if (accs[i].used)
             s = flush_held(&accs[i], NAN, err);
+    if (s == SR_OK && accs)
+        s = boundary_cut(f, accs, test_id, ing, err);
     for (size_t i = 0; accs && i < f->nch && s == SR_OK; i++) {
         const sr_sie_channel_info *ci = &f->info[i];
         acc *a = &accs[i];

@@ -11,7 +11,10 @@
  *   - a real gap (blocks 4-5 shifted by 100 samples): exit 0, gap of 100;
  *   - a shift beyond the documented 600 s bound: exit 1;
  *   - the last block's index flipped (no neighbour after it): exit 1;
- *   - core:sample_rate 1e308 (UBSan overflow before): exit 1, the reason. */
+ *   - core:sample_rate 1e308 (UBSan overflow before): exit 1, the reason;
+ *   - the file cut exactly at each block boundary before the test's end
+ *     (no half block to see; this file has no index and declares no
+ *     counts): never silent, exit 1 or a possibly_truncated QA warning. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -220,6 +223,62 @@ int main(void)
         at = add_block(buf, at, 2, pay, sizeof pay);
         p = write_bytes("rate1e308.sie", buf, at);
         expect_bad("sample rate 1e308", p, -1, "beyond 1e+09 Hz");
+    }
+    /* cut exactly at every block boundary before the test's end (the
+     * writer closes the data group with an empty block): exit 1 each time,
+     * never a silent short run; with --salvage the cut is reported */
+    {
+        size_t off = 0, close_off = 0;
+        while (off + 20 <= n) {
+            uint32_t size = be32(g + off), grp = be32(g + off + 4);
+            if (grp == 2 && size == 20)
+                close_off = off;
+            off += size;
+        }
+        int cuts = 0, exit1 = 0, warn = 0;
+        for (off = 0; off + 20 <= n && off <= close_off && close_off;) {
+            if (off > 0) {
+                char name[64];
+                snprintf(name, sizeof name, "cut_%zu.sie", off);
+                const char *cp = write_bytes(name, g, off);
+                char out[800];
+                snprintf(out, sizeof out, "%s/cut_%zu", tmp, off);
+                char *o = NULL;
+                int rc = convert(cp, out, NULL, &o);
+                cuts++;
+                bool warned = false;
+                if (rc == 0) {
+                    char q[900];
+                    snprintf(q, sizeof q, "%s/qa.json", out);
+                    cJSON *qa = NULL;
+                    sr_json_read_file(q, &qa, NULL);
+                    const cJSON *fl = cJSON_GetArrayItem(
+                        sr_json_path(qa, "channels.acc.flags"), 0);
+                    const cJSON *fj;
+                    cJSON_ArrayForEach(fj, sr_json_path(qa, "channels.acc.flags"))
+                        warned |= !strcmp(sr_json_string_or(fj, "check", ""),
+                                          "possibly_truncated");
+                    (void)fl;
+                    cJSON_Delete(qa);
+                }
+                exit1 += rc == 1 && !sr_path_exists(out);
+                warn += warned;
+                if (rc != 1 && !warned)
+                    SR_CHECK(0, "cut at byte %zu: exit %d, no warning — %s", off, rc,
+                             o ? o : "");
+                free(o);
+            }
+            off += be32(g + off);
+        }
+        SR_CHECK(cuts >= 6 && exit1 + warn == cuts,
+                 "%d block-boundary cuts: %d exit 1, %d flagged possibly_truncated in the QA, "
+                 "none silent", cuts, exit1, warn);
+        const char *cp = write_bytes("cut_data3.sie", g, b[2].off + b[2].size);
+        cJSON *jc = convert_ok("cut after the 3rd data block", cp, NULL);
+        SR_CHECK(samples_of(jc) == 600 &&
+                     cJSON_IsString(sr_json_path(jc, "extra.ingest.possibly_truncated")),
+                 "600 samples, run.json notes possibly_truncated");
+        cJSON_Delete(jc);
     }
     free(d);
     free(g);

@@ -55,6 +55,7 @@ typedef struct sr_sie_channel_info {
     int64_t samples;       /* core:output_samples / SampleCount tag, else counted
                               from the block sizes for the eDAQ layout; -1
                               unknown (sr_sie_decode fills in the true count) */
+    bool samples_declared; /* samples is the declared count (a tag) */
     bool convertible;      /* constant-rate somat:sequential time history */
     char why_not[160];     /* reason when !convertible ("schema somat:histogram
                               is not a time history", "no data") */
