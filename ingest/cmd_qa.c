@@ -72,7 +72,8 @@ int sr_ingest_cmd_qa(int argc, char **argv)
         cJSON_Delete(qa);
         return sr_status_exit_code(s);
     }
-    sr_qa_print(qa, stdout);
+    if (!cli.quiet)
+        sr_qa_print(qa, stdout); /* the human summary: -q silences it */
     sr_run_free(run);
     cJSON_Delete(qa);
     if (strict && nf > 0) {

@@ -83,10 +83,15 @@ static void multi_test(void)
     free(o);
 
     snprintf(out, sizeof out, "%s/all", tmp);
-    snprintf(args, sizeof args, "convert '%s' -o '%s' -q", path, out);
+    snprintf(args, sizeof args, "convert '%s' -o '%s'", path, out);
     rc = run_cmd(args, &o);
     SR_CHECK(rc == 0 && o && strstr(o, "2 run store(s)"), "convert: both tests (%d: %s)", rc,
              o ? o : "");
+    free(o);
+    /* -q: nothing on stdout or stderr when all goes well (issue 12) */
+    snprintf(args, sizeof args, "convert '%s' -o '%s' -q --force 2>&1", path, out);
+    rc = run_cmd(args, &o);
+    SR_CHECK(rc == 0 && o && !o[0], "-q: silent (%d: \"%s\")", rc, o ? o : "");
     free(o);
     char r0[900], r1[900];
     snprintf(r0, sizeof r0, "%s/RN_T0", out);
