@@ -7,10 +7,15 @@ snowride_unit_test(ingest_sie_fastpath test_sie_fastpath.c LIBS snowride-ingest)
 snowride_unit_test(ingest_sie_decoder test_sie_decoder.c LIBS snowride-ingest)
 target_include_directories(test_ingest_sie_decoder PRIVATE ${CMAKE_SOURCE_DIR}/ingest)
 snowride_unit_test(ingest_qa test_qa.c LIBS snowride-ingest)
+snowride_unit_test(ingest_qa_flatline test_qa_flatline.c LIBS snowride-ingest)
 snowride_unit_test(ingest_bad_input test_bad_input.c LIBS snowride-ingest)
 add_dependencies(test_ingest_bad_input prog-ingest)
 snowride_unit_test(ingest_textlog test_textlog.c LIBS snowride-ingest)
 snowride_unit_test(ingest_convert test_convert.c LIBS snowride-ingest)
+snowride_unit_test(ingest_time_index test_time_index.c LIBS snowride-ingest)
+snowride_unit_test(ingest_convert_outputs test_convert_outputs.c LIBS snowride-ingest)
+add_dependencies(test_ingest_convert_outputs prog-ingest)
+add_dependencies(test_ingest_time_index prog-ingest)
 
 # Fuzz targets: the replay runs each over its seed corpus (small files made by
 # tests/ingest/corpus/make_corpus.c's writer calls, committed) and over the

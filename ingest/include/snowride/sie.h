@@ -55,6 +55,7 @@ typedef struct sr_sie_channel_info {
     int64_t samples;       /* core:output_samples / SampleCount tag, else counted
                               from the block sizes for the eDAQ layout; -1
                               unknown (sr_sie_decode fills in the true count) */
+    bool samples_declared; /* samples is the declared count (a tag) */
     bool convertible;      /* constant-rate somat:sequential time history */
     char why_not[160];     /* reason when !convertible ("schema somat:histogram
                               is not a time history", "no data") */
@@ -121,6 +122,8 @@ typedef struct sr_sie_values {
     double index0;         /* raw dimension-0 value (sample index) of v[0] */
     double time_scale;     /* dimension-0 xform (1, 0 when none) */
     double time_offset;
+    int64_t block_off;     /* byte offset of the block the values come from, -1 unknown */
+    bool block_start;      /* the first chunk of its block (or of a general-layout call) */
 } sr_sie_values;
 typedef sr_status (*sr_sie_values_cb)(void *user, const sr_sie_values *chunk, sr_error *err);
 sr_status sr_sie_decode_values_stream(sr_sie_file *f, size_t i, sr_sie_values_cb cb,
