@@ -4,3 +4,7 @@ add_executable(bench_spectral_welch ${CMAKE_CURRENT_SOURCE_DIR}/spectral_welch.c
 target_link_libraries(bench_spectral_welch PRIVATE snowride-spectral)
 target_compile_definitions(bench_spectral_welch PRIVATE
   SR_BENCH_SCIPY_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/spectral_welch_scipy.py")
+
+# Bias and 95 % coverage of the roughness fit on short segments (issue 16).
+add_executable(bench_spectral_fit_bias ${CMAKE_CURRENT_SOURCE_DIR}/spectral_fit_bias.c)
+target_link_libraries(bench_spectral_fit_bias PRIVATE snowride-spectral)

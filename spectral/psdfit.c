@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "snowride/psdfit.h"
+#include "psdfit_internal.h"
 
 /* Simplex initial steps in (log10 c0, s1, s2): a tenth of a decade and a
  * tenth of an exponent, small against the basin, large against round-off. */
@@ -28,6 +29,7 @@ void sr_fit_opts_default(sr_fit_opts *o)
     o->bands[2] = (sr_fit_band){2.0, 10.0, 1e7};
     o->max_iter = 20000;
     o->tol = 1e-10;
+    o->skip_low = 1;
 }
 
 sr_status sr_fit_bands_parse(const char *spec, sr_fit_opts *o, sr_error *err)
@@ -60,7 +62,7 @@ sr_status sr_fit_bands_parse(const char *spec, sr_fit_opts *o, sr_error *err)
 }
 
 /* Weight of a bin (0: not used). */
-static double band_weight(const sr_fit_opts *o, double f)
+double sr_fit_band_weight_(const sr_fit_opts *o, double f)
 {
     for (size_t b = 0; b < o->nbands; b++)
         if (f > o->bands[b].lo && f <= o->bands[b].hi)
@@ -68,9 +70,9 @@ static double band_weight(const sr_fit_opts *o, double f)
     return 0.0;
 }
 
-static bool usable(const sr_fit_opts *o, double f, double s)
+bool sr_fit_usable_(const sr_fit_opts *o, double f, double s)
 {
-    return f > 0.0 && isfinite(f) && s > 0.0 && isfinite(s) && band_weight(o, f) > 0.0;
+    return f > 0.0 && isfinite(f) && s > 0.0 && isfinite(s) && sr_fit_band_weight_(o, f) > 0.0;
 }
 
 double sr_fit_wsae(const double *freq, const double *psd, size_t n, const sr_fit_opts *o,
@@ -79,9 +81,9 @@ double sr_fit_wsae(const double *freq, const double *psd, size_t n, const sr_fit
     double sum = 0.0;
     size_t used = 0;
     for (size_t i = 0; i < n; i++) {
-        if (!usable(o, freq[i], psd[i]))
+        if (!sr_fit_usable_(o, freq[i], psd[i]))
             continue;
-        sum += band_weight(o, freq[i]) * fabs(psd[i] - sr_powerlaw_eval(law, freq[i]));
+        sum += sr_fit_band_weight_(o, freq[i]) * fabs(psd[i] - sr_powerlaw_eval(law, freq[i]));
         used++;
     }
     if (nused)
@@ -104,7 +106,7 @@ static sr_status check_inputs(const double *freq, size_t n, const sr_fit_opts *o
     return SR_OK;
 }
 
-static void finish(const double *freq, const double *psd, size_t n, const sr_fit_opts *o,
+void sr_fit_finish_(const double *freq, const double *psd, size_t n, const sr_fit_opts *o,
                    sr_fit_result *r)
 {
     r->c1 = sr_powerlaw_c1(&r->law);
@@ -112,7 +114,7 @@ static void finish(const double *freq, const double *psd, size_t n, const sr_fit
     double ss = 0.0;
     size_t m = 0;
     for (size_t i = 0; i < n; i++)
-        if (usable(o, freq[i], psd[i])) {
+        if (sr_fit_usable_(o, freq[i], psd[i])) {
             double d = log10(psd[i] / sr_powerlaw_eval(&r->law, freq[i]));
             ss += d * d;
             m++;
@@ -133,7 +135,7 @@ static sr_status logls_joint(const double *freq, const double *const *psd, size_
     size_t rows = 0, below = 0, above = 0;
     for (size_t j = 0; j < m; j++)
         for (size_t i = 0; i < n; i++)
-            if (usable(o, freq[i], psd[j][i])) {
+            if (sr_fit_usable_(o, freq[i], psd[j][i])) {
                 rows++;
                 if (freq[i] < o->omega1)
                     below++;
@@ -158,7 +160,7 @@ static sr_status logls_joint(const double *freq, const double *const *psd, size_
     size_t r = 0;
     for (size_t j = 0; j < m; j++)
         for (size_t i = 0; i < n; i++) {
-            if (!usable(o, freq[i], psd[j][i]))
+            if (!sr_fit_usable_(o, freq[i], psd[j][i]))
                 continue;
             double L = log10(freq[i]);
             gsl_matrix_set(X, r, j, 1.0);
@@ -202,7 +204,7 @@ sr_status sr_fit_logls(const double *freq, const double *psd, size_t n, const sr
     if (s != SR_OK)
         return s;
     out->law = (sr_powerlaw){pow(10.0, a), s1, s2, o->omega1};
-    finish(freq, psd, n, o, out);
+    sr_fit_finish_(freq, psd, n, o, out);
     return SR_OK;
 }
 
@@ -295,7 +297,7 @@ sr_status sr_fit_joint(const double *freq, const double *const *psd, size_t ncur
             out[j].law = (sr_powerlaw){pow(10.0, gsl_vector_get(x, j)), gsl_vector_get(x, ncurves),
                                        gsl_vector_get(x, ncurves + 1), o->omega1};
             out[j].iterations = iters;
-            finish(freq, psd[j], n, o, &out[j]);
+            sr_fit_finish_(freq, psd[j], n, o, &out[j]);
         }
     }
     gsl_vector_free(x);

@@ -12,6 +12,7 @@
 #include <string.h>
 #include "snowride/numerics.h"
 #include "snowride/welch.h"
+#include "snowride/powerlaw.h"
 
 struct sr_welch {
     size_t n;            /* nperseg */
@@ -40,6 +41,15 @@ void sr_welch_opts_default(sr_welch_opts *o)
 size_t sr_welch_default_nperseg(size_t n)
 {
     return n >= 4096 ? 2048 : 256;
+}
+
+size_t sr_welch_roughness_nperseg(size_t n, double fs)
+{
+    double need = ceil((double)SR_ROUGHNESS_LOW_BINS / SR_POWERLAW_OMEGA1 * fs);
+    size_t nn = 2;
+    while ((double)nn < need && nn < ((size_t)1 << 40))
+        nn *= 2;
+    return n < nn ? n : nn;
 }
 
 size_t sr_welch_noverlap(size_t nperseg, double overlap)

@@ -26,6 +26,9 @@ typedef struct sr_fit_opts {
     sr_fit_band bands[SR_FIT_MAX_BANDS];
     size_t max_iter;                     /* simplex iterations (default 20000) */
     double tol;                          /* simplex size to stop at (default 1e-10) */
+    size_t skip_low;                     /* Whittle: lowest positive-frequency bins left
+                                            out (default 1: bin 1/L carries the window's
+                                            leakage from below 1/L and the detrend) */
 } sr_fit_opts;
 void sr_fit_opts_default(sr_fit_opts *o);
 /* Parse "lo:hi:w,lo:hi:w,..." into o->bands. */
@@ -40,6 +43,13 @@ typedef struct sr_fit_result {
     size_t iterations;
     double gd_n0;      /* S_model(0.1 cycle/m), m^3 (ISO 8608 Gd(n0)) */
     char iso_class;    /* ISO 8608 class of gd_n0 */
+    /* 95 % confidence intervals (Whittle fit only; has_ci false otherwise):
+     * c0 log-normal exp(ln c0 +- 1.96 se), s1 and s2 +- 1.96 se. */
+    int has_ci;
+    double se_ln_c0, se_s1, se_s2;
+    double c0_lo, c0_hi, s1_lo, s1_hi, s2_lo, s2_hi;
+    double dispersion; /* Pearson dispersion of P/S - 1 (1/2 for... see whittle.c) */
+    double rho[3];     /* correlation of neighbouring bins' residuals, lags 1..3 */
 } sr_fit_result;
 
 /* Log-space least squares: minimise sum of w_ls*(log10 S - log10 model)^2 over
@@ -47,6 +57,21 @@ typedef struct sr_fit_result {
  * (log10 c0, s1, s2) for fixed omega1, so solved exactly (GSL multifit). */
 sr_status sr_fit_logls(const double *freq, const double *psd, size_t n, const sr_fit_opts *o,
                        sr_fit_result *out, sr_error *err);
+/* Whittle (likelihood) fit of the PSD bins: minimise
+ *   sum_k [ln S(f_k) + P_k / S(f_k)]
+ * over (ln c0, s1, s2) for fixed omega1, the likelihood of independent
+ * scaled chi^2 (Gamma) estimates with a common shape (Whittle 1953; the same
+ * minimiser for a periodogram or a Welch average of any segment count).
+ * ln S is linear in the parameters, so the objective is convex; Newton with
+ * step halving from the log-space least-squares start. Bins: those inside
+ * the bands (their weights are not used: the likelihood needs none) except
+ * the skip_low lowest. The 95 % intervals come from the sandwich covariance
+ * H^-1 V H^-1, H = sum x_k x_k^T, V = phi * sum_jk rho_|j-k| x_j x_k^T with
+ * the dispersion phi and the lag-1..3 correlations rho of the residuals
+ * P_k/S_k - 1 estimated from the data (Welch averaging lowers phi below 1;
+ * the Hann window correlates neighbouring bins). */
+sr_status sr_fit_whittle(const double *freq, const double *psd, size_t n, const sr_fit_opts *o,
+                         sr_fit_result *out, sr_error *err);
 /* Weighted-SAE Nelder-Mead fit (the seed's method). */
 sr_status sr_fit_sae(const double *freq, const double *psd, size_t n, const sr_fit_opts *o,
                      sr_fit_result *out, sr_error *err);

@@ -60,6 +60,15 @@ void sr_welch_opts_default(sr_welch_opts *o);
  * original length of the data"), made explicit: 2048 when n >= 4096 (at least
  * five 75 %-overlapped blocks), else 256. */
 size_t sr_welch_default_nperseg(size_t n);
+/* Segment length for a roughness profile at fs samples per metre (issue 16):
+ * the fit of eq. 2.1 needs SR_ROUGHNESS_LOW_BINS bins below omega1 =
+ * 0.25 cycle/m, so a segment must span LOW_BINS/omega1 = 96 m; the smallest
+ * power of two that long (2048 at the seed's 0.05 m, the seed's own choice
+ * for long records), or the whole record (one Hann segment) when shorter.
+ * Short segments of the seed's 256 samples (12.8 m) leave 3 bins below
+ * omega1 and bias c0 by +150 %. */
+#define SR_ROUGHNESS_LOW_BINS 24
+size_t sr_welch_roughness_nperseg(size_t n, double fs);
 /* noverlap = floor(overlap*nperseg), as scipy takes an integer noverlap. */
 size_t sr_welch_noverlap(size_t nperseg, double overlap);
 
