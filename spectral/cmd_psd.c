@@ -6,6 +6,13 @@
 #include <string.h>
 #include "cmd.h"
 #include "snowride/plot.h"
+#include "snowride/powerlaw.h"
+
+/* Bins below omega1 the Whittle fit needs: 3, plus the lowest one it leaves
+ * out (psdfit.h skip_low). */
+#define PSD_MIN_LOW_BINS 4
+/* Round-off of a detrended straight line is ~1e-32 of its variance. */
+#define PSD_DEGENERATE_RATIO 1e-20
 
 static const sr_program prog = {
     "snowride-spectral psd",
@@ -25,6 +32,41 @@ static const sr_program prog = {
     "  -o, --output FILE     Spectra CSV freq,psd with units and settings in '#' lines\n"
     "                        (default: stdout)\n"
     "      --svg FILE        also draw the PSD (log-log) as SVG\n"};
+
+/* Profiles without -N: the segment the roughness fit needs (welch.h,
+ * sr_welch_roughness_nperseg), refused when even the whole record leaves
+ * too few bins below omega1 for eq. 2.1 (issue 16: a 3 m profile). */
+static sr_status psd_profile_segment(const sp_signal *sig, sr_welch_opts *wo, sr_error *err)
+{
+    wo->nperseg = sr_welch_roughness_nperseg(sig->n, sig->fs);
+    double seg_m = (double)wo->nperseg / sig->fs, need = PSD_MIN_LOW_BINS / SR_POWERLAW_OMEGA1;
+    if (seg_m < need)
+        return sr_error_set(err, SR_E_RANGE, sig->source, -1, -1,
+                            "profile of %.4g m is too short for the roughness band: the fit of "
+                            "eq. 2.1 needs %d PSD bins below omega1 = %g cycle/m, so at least "
+                            "%g m (give -N to take a PSD anyway)",
+                            seg_m, PSD_MIN_LOW_BINS, SR_POWERLAW_OMEGA1, need);
+    return SR_OK;
+}
+
+/* Nothing left after the detrend (a pure ramp with --detrend linear, a
+ * constant): refused, not classified as the smoothest road. */
+static sr_status psd_not_degenerate(const sp_signal *sig, const sr_psd *p, sr_error *err)
+{
+    double mean = 0.0, var = 0.0, pv = 0.0;
+    for (size_t i = 0; i < sig->n; i++)
+        mean += sig->x[i] / (double)sig->n;
+    for (size_t i = 0; i < sig->n; i++)
+        var += (sig->x[i] - mean) * (sig->x[i] - mean) / (double)sig->n;
+    for (size_t k = 1; k < p->nfreq; k++)
+        pv += p->psd[k] * p->df;
+    if (!(pv > PSD_DEGENERATE_RATIO * var))
+        return sr_error_set(err, SR_E_RANGE, sig->source, -1, -1,
+                            "nothing left after the %s detrend (PSD variance %.3g against the "
+                            "signal's %.3g): a straight line or a constant has no roughness",
+                            sr_detrend_name(p->detrend), pv, var);
+    return SR_OK;
+}
 
 int sr_spectral_cmd_psd(int argc, char **argv)
 {
@@ -77,8 +119,14 @@ int sr_spectral_cmd_psd(int argc, char **argv)
         return code;
     sr_error err;
     sr_error_clear(&err);
+    if (sig.space && wo.nperseg == 0 && psd_profile_segment(&sig, &wo, &err) != SR_OK) {
+        sp_signal_free(&sig);
+        return sp_fail(&err);
+    }
     sr_psd p;
     sr_status st = sr_welch_psd(sig.x, sig.n, sig.fs, &wo, sig.source, &p, &err);
+    if (st == SR_OK)
+        st = psd_not_degenerate(&sig, &p, &err);
     if (st != SR_OK) {
         sp_signal_free(&sig);
         return sp_fail(&err);
