@@ -3,6 +3,7 @@
 snowride_unit_test(spectral_welch test_welch.c LIBS snowride-spectral)
 snowride_unit_test(spectral_welch_scipy test_welch_scipy.c LIBS snowride-spectral)
 snowride_unit_test(spectral_fit test_fit.c LIBS snowride-spectral)
+snowride_unit_test(spectral_fit_short test_fit_short.c LIBS snowride-spectral)
 snowride_unit_test(spectral_comfort test_comfort.c LIBS snowride-spectral)
 snowride_unit_test(spectral_frf_peaks test_frf_peaks.c LIBS snowride-spectral)
 snowride_unit_test(spectral_spectrum_io test_spectrum_io.c LIBS snowride-spectral)
