@@ -205,3 +205,20 @@ sr_status sr_butter_filtfilt(int order, double fc, double fs, sr_filter_kind kin
     sr_sos_free(&s);
     return st;
 }
+
+/* scipy's convention (issue 16): the one-pass Butterworth designed at fc, run
+ * forward and backward, so the pair is -6 dB at fc; equals
+ * scipy.signal.sosfiltfilt(butter(order, fc, output='sos', fs=fs), x), and
+ * filtfilt(*butter(order, fc, fs=fs), x) up to round-off (same padding for
+ * order 2). Added beside sr_butter_filtfilt, whose pair is -3 dB at fc. */
+sr_status sr_butter_filtfilt_scipy(int order, double fc, double fs, sr_filter_kind kind,
+                                   const double *x, size_t n, double *y, sr_error *err)
+{
+    sr_sos s;
+    sr_status st = sr_butter(order, fc, fs, kind, &s, err);
+    if (st != SR_OK)
+        return st;
+    st = sr_sos_filtfilt(&s, x, n, y, err);
+    sr_sos_free(&s);
+    return st;
+}

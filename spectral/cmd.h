@@ -6,6 +6,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include "snowride/cli.h"
+#include "snowride/profile.h"
 #include "snowride/spectrum_csv.h"
 #include "snowride/status.h"
 #include "snowride/welch.h"
@@ -26,7 +27,7 @@ enum {
     OPT_SPACING, OPT_LENGTH, OPT_SEED, OPT_FMIN, OPT_FMAX, OPT_TIME, OPT_PROMINENCE, OPT_MAX,
     OPT_GAP, OPT_MIN_LISTS, OPT_INPUT, OPT_OUTPUT_CH, OPT_NFFT, OPT_OUT_WINDOW, OPT_WEIGHTING,
     OPT_K, OPT_HOURS, OPT_UNIT, OPT_QUANTITY, OPT_NSAMPLES, OPT_INPUT_RUN, OPT_JSON,
-    OPT_CSV, OPT_DX, OPT_HP_CONVENTION
+    OPT_CSV, OPT_DX, OPT_HP_CONVENTION, OPT_ERD_CHANNEL
 };
 
 /* One uniformly sampled record: a run-store channel (time domain, fs in Hz)
@@ -47,7 +48,7 @@ void sp_signal_free(sp_signal *s);
  * (run) or an x range (profile); pass -INFINITY/INFINITY for all. Prints
  * the error and returns the exit code (0 when loaded). */
 int sp_load_signal(const sr_cli *cli, const char *run, const char *channel, const char *profile,
-                   double from, double to, sp_signal *out);
+                   const sr_profile_read_opts *ro, double from, double to, sp_signal *out);
 
 /* Handle the Welch options (-N, --overlap PCT, --window, --detrend,
  * --average, --highpass, --highpass-order). Returns 1 when handled, 0 when
@@ -62,7 +63,8 @@ int sp_welch_option(const sr_cli *cli, int c, const char *arg, sr_welch_opts *o,
     {"detrend", required_argument, 0, OPT_DETREND},              \
     {"average", required_argument, 0, OPT_AVERAGE},              \
     {"highpass", required_argument, 0, OPT_HIGHPASS},            \
-    {"highpass-order", required_argument, 0, OPT_HP_ORDER}
+    {"highpass-order", required_argument, 0, OPT_HP_ORDER},      \
+    {"highpass-convention", required_argument, 0, OPT_HP_CONVENTION}
 #define SP_WELCH_HELP                                                                        \
     "  -N, --nperseg N       segment length, samples (default: 2048 when the record has\n"  \
     "                        >= 4096 samples, else 256; the seed's rule, §2.5.1)\n"          \
@@ -73,7 +75,10 @@ int sp_welch_option(const sr_cli *cli, int c, const char *arg, sr_welch_opts *o,
     "      --highpass F      zero-phase Butterworth high-pass before segmenting, Hz or\n"    \
     "                        cycle/m (default: none; the seed high-passed profiles)\n"       \
     "      --highpass-order K  order of that filter, applied forward and backward\n"       \
-    "                        (default 2)\n"
+    "                        (default 2)\n"                                                 \
+    "      --highpass-convention C  pair (default: the forward-backward pair is -3 dB\n"  \
+    "                        at F) or scipy (filtfilt(butter(K, F)): the one-pass design\n" \
+    "                        at F, the pair -6 dB at F)\n"
 
 /* Print err as the program's error and return its exit code. */
 int sp_fail(const sr_error *err);

@@ -82,7 +82,7 @@ int sr_spectral_cmd_comfort(int argc, char **argv)
         return sp_fail(&err);
     }
     sp_signal s;
-    if ((code = sp_load_signal(&cli, run, channel, NULL, from, to, &s)) != 0)
+    if ((code = sp_load_signal(&cli, run, channel, NULL, NULL, from, to, &s)) != 0)
         return code;
     if (s.unit[0] && strcmp(s.unit, "m/s^2") != 0)
         sr_log_warn("%s: unit '%s', ISO 2631-1 expects m/s^2", s.source, s.unit);

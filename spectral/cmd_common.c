@@ -30,7 +30,7 @@ int sp_fail_input(const sr_error *err)
 }
 
 int sp_load_signal(const sr_cli *cli, const char *run, const char *channel, const char *profile,
-                   double from, double to, sp_signal *out)
+                   const sr_profile_read_opts *ro, double from, double to, sp_signal *out)
 {
     memset(out, 0, sizeof *out);
     sr_error err;
@@ -39,7 +39,7 @@ int sp_load_signal(const sr_cli *cli, const char *run, const char *channel, cons
         return sr_cli_usage_error(cli, "give either --profile or --run with --channel, not both");
     if (profile) {
         sr_profile p;
-        if (sr_profile_read(profile, &p, &err) != SR_OK)
+        if (sr_profile_read_ex(profile, ro, &p, &err) != SR_OK)
             return sp_fail(&err);
         size_t i0 = 0, i1 = p.n;
         for (size_t i = 0; i < p.n; i++) {
@@ -165,6 +165,12 @@ int sp_welch_option(const sr_cli *cli, int c, const char *arg, sr_welch_opts *o,
             return -1;
         }
         o->highpass = v;
+        return 1;
+    case OPT_HP_CONVENTION:
+        if (sr_highpass_convention_parse(arg, &o->hp_convention, &err) != SR_OK) {
+            *exit_code = sp_fail_input(&err);
+            return -1;
+        }
         return 1;
     case OPT_HP_ORDER:
         if (!sr_cli_parse_long(cli, "--highpass-order", arg, &l)) {

@@ -102,9 +102,9 @@ int sr_spectral_cmd_frf(int argc, char **argv)
     }
     io.nfft = (size_t)nfft;
     sp_signal x, y;
-    if ((code = sp_load_signal(&cli, irun ? irun : run, in, NULL, from, to, &x)) != 0)
+    if ((code = sp_load_signal(&cli, irun ? irun : run, in, NULL, NULL, from, to, &x)) != 0)
         return code;
-    if ((code = sp_load_signal(&cli, run, outc, NULL, from, to, &y)) != 0) {
+    if ((code = sp_load_signal(&cli, run, outc, NULL, NULL, from, to, &y)) != 0) {
         sp_signal_free(&x);
         return code;
     }

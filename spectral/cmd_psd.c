@@ -25,9 +25,16 @@ static const sr_program prog = {
     "Input:\n"
     "      --run DIR         run store folder (time domain, fs = channel rate)\n"
     "      --channel NAME    channel of that run\n"
-    "      --profile FILE    profile CSV x_m,z_m (space domain, fs = 1/dx samples per m)\n"
+    "      --profile FILE    profile (space domain, fs = 1/dx samples per m): CSV or blank-\n"
+    "                        separated text 'x z' (units from the column header, default m;\n"
+    "                        x may be rounded to its printed digits), or an ERD file\n"
+    "      --dx D            spacing, m, of a profile file holding z only\n"
+    "      --erd-channel K   channel of an ERD file (default 1)\n"
     "      --from T, --to T  time range, s (run) or x range, m (profile) (default: all)\n"
     "Welch:\n" SP_WELCH_HELP
+    "                        (profiles without -N: the smallest power of two spanning 96 m,\n"
+    "                        24 bins below 0.25 cycle/m for the roughness fit, or the whole\n"
+    "                        profile if shorter; refused below 16 m)\n"
     "Output:\n"
     "  -o, --output FILE     Spectra CSV freq,psd with units and settings in '#' lines\n"
     "                        (default: stdout)\n"
@@ -68,119 +75,179 @@ static sr_status psd_not_degenerate(const sp_signal *sig, const sr_psd *p, sr_er
     return SR_OK;
 }
 
-int sr_spectral_cmd_psd(int argc, char **argv)
-{
+typedef struct psd_options {
     sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
+    sr_welch_opts wo;
+    sr_profile_read_opts ro;
+    const char *run, *channel, *profile, *svg;
+    double from, to;
+} psd_options;
+
+/* argv -> options. Returns -1 to go on, else the exit code. */
+static int psd_parse(int argc, char **argv, psd_options *o)
+{
+    memset(o, 0, sizeof *o);
+    sr_cli_init(&o->cli, &prog, argc, argv);
     struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
                             SP_WELCH_LONGOPTS,
                             {"run", required_argument, 0, OPT_RUN},
                             {"channel", required_argument, 0, OPT_CHANNEL},
                             {"profile", required_argument, 0, OPT_PROFILE},
+                            {"dx", required_argument, 0, OPT_DX},
+                            {"erd-channel", required_argument, 0, OPT_ERD_CHANNEL},
                             {"from", required_argument, 0, OPT_FROM},
                             {"to", required_argument, 0, OPT_TO},
                             {"svg", required_argument, 0, OPT_SVG},
                             {0, 0, 0, 0}};
-    sr_welch_opts wo;
-    sr_welch_opts_default(&wo);
-    const char *run = NULL, *channel = NULL, *profile = NULL, *svg = NULL;
-    double from = -INFINITY, to = INFINITY;
+    sr_welch_opts_default(&o->wo);
+    sr_profile_read_opts_default(&o->ro);
+    o->from = -INFINITY;
+    o->to = INFINITY;
     int c, code, stop;
-    while ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS SP_WELCH_SHORTOPTS, opts,
-                                   &stop)) != SR_CLI_END) {
+    double v;
+    while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS SP_WELCH_SHORTOPTS,
+                                   opts, &stop)) != SR_CLI_END) {
         if (c == SR_CLI_STOP)
             return stop;
-        int w = sp_welch_option(&cli, c, optarg, &wo, &code);
+        int w = sp_welch_option(&o->cli, c, optarg, &o->wo, &code);
         if (w < 0)
             return code;
         if (w > 0)
             continue;
         switch (c) {
-        case OPT_RUN: run = optarg; break;
-        case OPT_CHANNEL: channel = optarg; break;
-        case OPT_PROFILE: profile = optarg; break;
-        case OPT_SVG: svg = optarg; break;
+        case OPT_RUN: o->run = optarg; break;
+        case OPT_CHANNEL: o->channel = optarg; break;
+        case OPT_PROFILE: o->profile = optarg; break;
+        case OPT_SVG: o->svg = optarg; break;
+        case OPT_DX:
+            if (!sr_cli_parse_double(&o->cli, "--dx", optarg, &o->ro.dx))
+                return 2;
+            break;
+        case OPT_ERD_CHANNEL:
+            if (!sr_cli_parse_double(&o->cli, "--erd-channel", optarg, &v))
+                return 2;
+            o->ro.erd_channel = (int)v;
+            if (v != (double)o->ro.erd_channel || v < 1)
+                return sr_cli_usage_error(&o->cli, "--erd-channel %s: need a channel number >= 1", optarg);
+            break;
         case OPT_FROM:
-            if (!sr_cli_parse_double(&cli, "--from", optarg, &from))
+            if (!sr_cli_parse_double(&o->cli, "--from", optarg, &o->from))
                 return 2;
             break;
         case OPT_TO:
-            if (!sr_cli_parse_double(&cli, "--to", optarg, &to))
+            if (!sr_cli_parse_double(&o->cli, "--to", optarg, &o->to))
                 return 2;
             break;
-        default: return sr_cli_usage_error(&cli, NULL);
+        default: return sr_cli_usage_error(&o->cli, NULL);
         }
     }
-    sr_cli_finish(&cli);
+    sr_cli_finish(&o->cli);
     if (optind < argc)
-        return sr_cli_usage_error(&cli, "unexpected argument '%s'", argv[optind]);
+        return sr_cli_usage_error(&o->cli, "unexpected argument '%s'", argv[optind]);
+    return -1;
+}
+
+/* Values consistent. Returns -1 to go on, else the exit code. */
+static int psd_check(const psd_options *o)
+{
+    if ((o->ro.dx != 0.0 || o->ro.erd_channel != 1) && !o->profile)
+        return sr_cli_usage_error(&o->cli, "--dx and --erd-channel go with --profile");
+    if (o->ro.dx < 0.0 || !isfinite(o->ro.dx)) {
+        sr_error err;
+        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--dx %g must be > 0", o->ro.dx);
+        return sp_fail(&err);
+    }
+    return -1;
+}
+
+/* The PSD as a Spectra table with its settings in the header. */
+static sr_status psd_table(const sp_signal *sig, const sr_psd *p, sr_spectrum *s, sr_error *err)
+{
+    if (sr_spectrum_init(s, p->nfreq, "freq,psd", err) != SR_OK)
+        return err->status;
+    memcpy(s->col[0], p->freq, p->nfreq * sizeof(double));
+    memcpy(s->col[1], p->psd, p->nfreq * sizeof(double));
+    char unit[64];
+    sp_psd_unit(sig, unit, sizeof unit);
+    double var = 0.0;
+    for (size_t k = 0; k < p->nfreq; k++)
+        var += p->psd[k] * p->df;
+    sr_spectrum_set_meta(s, "snowride-spectral", "psd %s", SR_VERSION);
+    sr_spectrum_set_meta(s, "source", "%s", sig->source);
+    sr_spectrum_set_meta(s, "domain", "%s", sig->space ? "space" : "time");
+    sr_spectrum_set_meta(s, "quantity", "%s", sig->quantity[0] ? sig->quantity : "unknown");
+    sr_spectrum_set_meta(s, "unit_freq", "%s", sig->space ? "cycle/m" : "Hz");
+    sr_spectrum_set_meta(s, "unit_psd", "%s", unit);
+    sr_spectrum_set_meta(s, "fs", "%.12g %s", sig->fs, sig->space ? "samples/m" : "Hz");
+    sr_spectrum_set_meta(s, "samples", "%zu", sig->n);
+    sr_spectrum_set_meta(s, "start", "%.12g %s", sig->t0, sig->space ? "m" : "s");
+    sr_spectrum_set_meta(s, "nperseg", "%zu", p->nperseg);
+    sr_spectrum_set_meta(s, "noverlap", "%zu", p->noverlap);
+    sr_spectrum_set_meta(s, "segments", "%zu", p->nseg);
+    sr_spectrum_set_meta(s, "df", "%.12g", p->df);
+    sr_spectrum_set_meta(s, "window", "%s (periodic)", sr_window_name(p->window));
+    sr_spectrum_set_meta(s, "detrend", "%s", sr_detrend_name(p->detrend));
+    sr_spectrum_set_meta(s, "average", "%s", sr_average_name(p->average));
+    if (p->highpass > 0.0)
+        sr_spectrum_set_meta(s, "highpass", "%.12g, Butterworth order %d, zero-phase, %s",
+                             p->highpass, p->highpass_order, sr_highpass_convention_text(p->hp_convention));
+    else
+        sr_spectrum_set_meta(s, "highpass", "none");
+    sr_spectrum_set_meta(s, "scaling", "one-sided density, 1/(fs*sum(w^2))");
+    sr_spectrum_set_meta(s, "variance", "%.12g (sum psd*df)", var);
+    return SR_OK;
+}
+
+static sr_status psd_svg(const psd_options *o, const sp_signal *sig, const sr_psd *p, sr_error *err)
+{
+    char title[800], xl[64], yl[96], unit[64];
+    sp_psd_unit(sig, unit, sizeof unit);
+    snprintf(title, sizeof title, "PSD of %s", sig->source);
+    snprintf(xl, sizeof xl, "%s", sig->space ? "spatial frequency (cycle/m)" : "frequency (Hz)");
+    snprintf(yl, sizeof yl, "PSD (%s)", unit);
+    sr_plot *pl = sr_plot_new(title, xl, yl, SR_PLOT_LOGX | SR_PLOT_LOGY);
+    sr_plot_line(pl, p->freq + 1, p->psd + 1, p->nfreq - 1, "Welch", SR_PLOT_SOLID);
+    sr_status st = sr_plot_write_svg(pl, o->svg, o->cli.force, err);
+    sr_plot_free(pl);
+    return st;
+}
+
+static int psd_run(psd_options *o)
+{
     sp_signal sig;
-    if ((code = sp_load_signal(&cli, run, channel, profile, from, to, &sig)) != 0)
+    int code = sp_load_signal(&o->cli, o->run, o->channel, o->profile, &o->ro, o->from, o->to, &sig);
+    if (code != 0)
         return code;
     sr_error err;
     sr_error_clear(&err);
-    if (sig.space && wo.nperseg == 0 && psd_profile_segment(&sig, &wo, &err) != SR_OK) {
-        sp_signal_free(&sig);
-        return sp_fail(&err);
-    }
     sr_psd p;
-    sr_status st = sr_welch_psd(sig.x, sig.n, sig.fs, &wo, sig.source, &p, &err);
+    memset(&p, 0, sizeof p);
+    sr_spectrum s;
+    memset(&s, 0, sizeof s);
+    sr_status st = SR_OK;
+    if (sig.space && o->wo.nperseg == 0)
+        st = psd_profile_segment(&sig, &o->wo, &err);
+    if (st == SR_OK)
+        st = sr_welch_psd(sig.x, sig.n, sig.fs, &o->wo, sig.source, &p, &err);
     if (st == SR_OK)
         st = psd_not_degenerate(&sig, &p, &err);
-    if (st != SR_OK) {
-        sp_signal_free(&sig);
-        return sp_fail(&err);
-    }
-    sr_spectrum s;
-    if (sr_spectrum_init(&s, p.nfreq, "freq,psd", &err) != SR_OK) {
-        sr_psd_free(&p);
-        sp_signal_free(&sig);
-        return sp_fail(&err);
-    }
-    memcpy(s.col[0], p.freq, p.nfreq * sizeof(double));
-    memcpy(s.col[1], p.psd, p.nfreq * sizeof(double));
-    char unit[64];
-    sp_psd_unit(&sig, unit, sizeof unit);
-    double var = 0.0;
-    for (size_t k = 0; k < p.nfreq; k++)
-        var += p.psd[k] * p.df;
-    sr_spectrum_set_meta(&s, "snowride-spectral", "psd %s", SR_VERSION);
-    sr_spectrum_set_meta(&s, "source", "%s", sig.source);
-    sr_spectrum_set_meta(&s, "domain", "%s", sig.space ? "space" : "time");
-    sr_spectrum_set_meta(&s, "quantity", "%s", sig.quantity[0] ? sig.quantity : "unknown");
-    sr_spectrum_set_meta(&s, "unit_freq", "%s", sig.space ? "cycle/m" : "Hz");
-    sr_spectrum_set_meta(&s, "unit_psd", "%s", unit);
-    sr_spectrum_set_meta(&s, "fs", "%.12g %s", sig.fs, sig.space ? "samples/m" : "Hz");
-    sr_spectrum_set_meta(&s, "samples", "%zu", sig.n);
-    sr_spectrum_set_meta(&s, "start", "%.12g %s", sig.t0, sig.space ? "m" : "s");
-    sr_spectrum_set_meta(&s, "nperseg", "%zu", p.nperseg);
-    sr_spectrum_set_meta(&s, "noverlap", "%zu", p.noverlap);
-    sr_spectrum_set_meta(&s, "segments", "%zu", p.nseg);
-    sr_spectrum_set_meta(&s, "df", "%.12g", p.df);
-    sr_spectrum_set_meta(&s, "window", "%s (periodic)", sr_window_name(p.window));
-    sr_spectrum_set_meta(&s, "detrend", "%s", sr_detrend_name(p.detrend));
-    sr_spectrum_set_meta(&s, "average", "%s", sr_average_name(p.average));
-    if (p.highpass > 0.0)
-        sr_spectrum_set_meta(&s, "highpass", "%.12g, Butterworth order %d, zero-phase", p.highpass,
-                             p.highpass_order);
-    else
-        sr_spectrum_set_meta(&s, "highpass", "none");
-    sr_spectrum_set_meta(&s, "scaling", "one-sided density, 1/(fs*sum(w^2))");
-    sr_spectrum_set_meta(&s, "variance", "%.12g (sum psd*df)", var);
-    const char *outp = cli.output ? cli.output : "-";
-    st = sr_spectrum_write(outp, &s, cli.force, &err);
-    if (st == SR_OK && svg) {
-        char title[800], xl[64], yl[96];
-        snprintf(title, sizeof title, "PSD of %s", sig.source);
-        snprintf(xl, sizeof xl, "%s", sig.space ? "spatial frequency (cycle/m)" : "frequency (Hz)");
-        snprintf(yl, sizeof yl, "PSD (%s)", unit);
-        sr_plot *pl = sr_plot_new(title, xl, yl, SR_PLOT_LOGX | SR_PLOT_LOGY);
-        sr_plot_line(pl, p.freq + 1, p.psd + 1, p.nfreq - 1, "Welch", SR_PLOT_SOLID);
-        st = sr_plot_write_svg(pl, svg, cli.force, &err);
-        sr_plot_free(pl);
-    }
+    if (st == SR_OK)
+        st = psd_table(&sig, &p, &s, &err);
+    if (st == SR_OK)
+        st = sr_spectrum_write(o->cli.output ? o->cli.output : "-", &s, o->cli.force, &err);
+    if (st == SR_OK && o->svg)
+        st = psd_svg(o, &sig, &p, &err);
     sr_spectrum_free(&s);
     sr_psd_free(&p);
     sp_signal_free(&sig);
     return st == SR_OK ? 0 : sp_fail(&err);
+}
+
+int sr_spectral_cmd_psd(int argc, char **argv)
+{
+    psd_options o;
+    int code = psd_parse(argc, argv, &o);
+    if (code < 0)
+        code = psd_check(&o);
+    return code < 0 ? psd_run(&o) : code;
 }

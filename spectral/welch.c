@@ -43,6 +43,24 @@ size_t sr_welch_default_nperseg(size_t n)
     return n >= 4096 ? 2048 : 256;
 }
 
+const char *sr_highpass_convention_text(sr_highpass_convention c)
+{
+    return c == SR_HP_SCIPY ? "scipy: filtfilt(butter(order, F)), the pair -6 dB at F"
+                            : "pair: the forward-backward pair -3 dB at F";
+}
+
+sr_status sr_highpass_convention_parse(const char *name, sr_highpass_convention *c, sr_error *err)
+{
+    if (!strcmp(name, "pair"))
+        *c = SR_HP_PAIR_3DB;
+    else if (!strcmp(name, "scipy"))
+        *c = SR_HP_SCIPY;
+    else
+        return sr_error_set(err, SR_E_INVALID, NULL, -1, -1,
+                            "unknown high-pass convention '%s' (expected pair, scipy)", name);
+    return SR_OK;
+}
+
 size_t sr_welch_roughness_nperseg(size_t n, double fs)
 {
     double need = ceil((double)SR_ROUGHNESS_LOW_BINS / SR_POWERLAW_OMEGA1 * fs);
@@ -257,7 +275,9 @@ static sr_status setup(const sr_welch *w, const double *x, size_t n, double fs,
         double *y = malloc(n * sizeof *y);
         if (!y)
             return sr_error_set(err, SR_E_NOMEM, nm, -1, -1, "high-pass copy of %zu samples", n);
-        s = sr_butter_filtfilt(o->highpass_order, o->highpass, fs, SR_HIGHPASS, x, n, y, err);
+        s = o->hp_convention == SR_HP_SCIPY
+                ? sr_butter_filtfilt_scipy(o->highpass_order, o->highpass, fs, SR_HIGHPASS, x, n, y, err)
+                : sr_butter_filtfilt(o->highpass_order, o->highpass, fs, SR_HIGHPASS, x, n, y, err);
         if (s != SR_OK) {
             free(y);
             return s;
@@ -331,6 +351,7 @@ sr_status sr_welch_run(sr_welch *w, const double *x, size_t n, double fs,
     out->average = o->average;
     out->highpass = o->highpass;
     out->highpass_order = o->highpass > 0.0 ? o->highpass_order : 0;
+    out->hp_convention = o->hp_convention;
     return SR_OK;
 }
 

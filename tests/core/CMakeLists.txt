@@ -7,5 +7,6 @@ endforeach()
 snowride_cli_test(dispatch COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/dispatch_test.sh)
 
 # Fuzz targets of the core parsers, replayed over their seed corpora.
+snowride_unit_test(core_profile_formats test_profile_formats.c LIBS snowride-core)
 snowride_fuzz_target(profile_csv fuzz_profile_csv.c CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/profile LIBS snowride-core snowride-testlib)
 snowride_fuzz_target(run_json fuzz_run_json.c CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/runjson LIBS snowride-core)

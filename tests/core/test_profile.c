@@ -82,9 +82,12 @@ int main(void)
 
     bad(tmp, "decreasing.csv", "x_m,z_m\n0,0\n0.05,0.1\n0.04,0.2\n", ":4: x must increase");
     bad(tmp, "repeated.csv", "# source: test\nx_m,z_m\n0,0\n0,0.1\n", ":4: x must increase");
-    bad(tmp, "irregular.csv", "x_m,z_m\n0,0\n0.05,0\n0.10,0\n0.16,0\n", ":5: spacing");
+    /* 0.16 after 0, 0.05, 0.10 is on a grid of 0.0517 printed to 0.01, but not
+     * printed to 0.001 (issue 16: rounding is allowed, no more). */
+    bad(tmp, "irregular.csv", "x_m,z_m\n0,0\n0.050,0\n0.100,0\n0.160,0\n", ":5: x 0.16 is off the uniform grid");
     bad(tmp, "text.csv", "x_m,z_m\n0,0\n0.05,abc\n", ":3: expected two finite numbers");
     bad(tmp, "short.csv", "x_m,z_m\n0,0\n", "at least two points");
-    bad(tmp, "onefield.csv", "x_m,z_m\n0\n", ":2: expected two fields");
+    bad(tmp, "onefield.csv", "x_m,z_m\n0,0\n1\n", ":3: expected two finite numbers");
+    bad(tmp, "zonly.csv", "z_m\n0\n1\n", "z only");
     return sr_test_end();
 }

@@ -33,7 +33,19 @@ awk 'NR == 200 { sub(/,.*/, ",nan") } { print }' good.csv > nan.csv
 awk -F, 'NR == 400 { printf "%.10g,%s\n", $1 + 0.013, $2; next } { print }' good.csv > irregular.csv
 $B synth --law mean --time --spacing 0.002 --length 10 --channel Azs --unit m/s^2 -o run > /dev/null
 
-expect "too few samples" "too few samples" $B psd --profile short.csv -o o.csv
+expect "too few samples" "too few samples" $B psd --profile short.csv -N 256 -o o.csv
+# Issue 16: a profile too short for the fit's band (3 m, 5 m), a ramp that the
+# linear detrend leaves empty, an empty file, and fit on a PSD with too few
+# bins below omega1 are refused.
+expect "5 m too short for the band" "too short for the roughness band" $B psd --profile short.csv -o o.csv
+profile three.csv 61 wave
+expect "3 m too short for the band" "too short for the roughness band" $B psd --profile three.csv -o o.csv
+awk 'BEGIN { print "x_m,z_m"; for (i = 0; i < 2000; i++) printf "%.2f,%.6f\n", 0.05 * i, 0.0005 * i }' > ramp.csv
+expect "ramp, linear detrend" "nothing left after the linear detrend" $B psd --profile ramp.csv --detrend linear -o o.csv
+: > empty.csv
+expect "empty profile" "at least two points" $B psd --profile empty.csv -o o.csv
+$B psd --profile three.csv -N 32 -o three_psd.csv 2> /dev/null
+expect "fit of a 3 m PSD" "too few PSD bins for the fit's band" $B fit three_psd.csv -o o.csv
 expect "NaN in data" "nan.csv:200" $B psd --profile nan.csv -o o.csv
 expect "non-uniform spacing" "irregular.csv:400" $B psd --profile irregular.csv -o o.csv
 expect "zero variance" "zero variance" $B psd --profile flat.csv -o o.csv

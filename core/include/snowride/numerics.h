@@ -59,6 +59,11 @@ sr_status sr_butter_zerophase(int order, double fc, double fs, sr_filter_kind ki
  * low-pass. */
 sr_status sr_butter_filtfilt(int order, double fc, double fs, sr_filter_kind kind,
                              const double *x, size_t n, double *y, sr_error *err);
+/* scipy's convention: the one-pass design at fc forward and backward (the
+ * pair -6 dB at fc), = scipy.signal.sosfiltfilt(butter(order, fc, fs=fs,
+ * output='sos'), x) = filtfilt(butter(order, fc, fs=fs), x) to round-off. */
+sr_status sr_butter_filtfilt_scipy(int order, double fc, double fs, sr_filter_kind kind,
+                                   const double *x, size_t n, double *y, sr_error *err);
 
 /* ---- statistics ---- */
 double sr_mean(const double *x, size_t n);

@@ -26,10 +26,24 @@ void sr_profile_free(sr_profile *p);
 void sr_profile_set_meta(sr_profile *p, const char *key, const char *value);
 const char *sr_profile_get_meta(const sr_profile *p, const char *key);
 
-/* Reads the CSV; x must increase with constant spacing (relative tolerance
- * SR_PROFILE_SPACING_TOL of dx): a non-increasing or irregular x is an
- * SR_E_FORMAT naming the line. */
+/* Reads a profile (profile_read.c, profile_erd.c): CSV, semicolon- or
+ * whitespace-separated text with any comment (# % ; ! //) and header lines
+ * before the data; columns "x z" or "z" alone (spacing from opts->dx or the
+ * header entry spacing_m); units from the column header (x_ft, "z (in)",
+ * [mm]; default m); or an ERD file (ERDFILEV2.00). x must increase on a
+ * uniform grid within half a unit of its last printed digit (floor:
+ * SR_PROFILE_SPACING_TOL of dx); an x off that grid, a non-numeric line, a
+ * NaN or a missing field is an SR_E_FORMAT naming the line. */
 #define SR_PROFILE_SPACING_TOL 1e-6
+typedef struct sr_profile_read_opts {
+    double dx;        /* > 0: the file holds z only at this spacing, m (0: not given) */
+    double x0;        /* first x of a z-only file, m (default 0) */
+    int erd_channel;  /* ERD channel to read, 1-based (default 1) */
+} sr_profile_read_opts;
+void sr_profile_read_opts_default(sr_profile_read_opts *o);
+sr_status sr_profile_read_ex(const char *path, const sr_profile_read_opts *o, sr_profile *p,
+                             sr_error *err);
+/* sr_profile_read_ex with the default options. */
 sr_status sr_profile_read(const char *path, sr_profile *p, sr_error *err);
 sr_status sr_profile_write(const char *path, const sr_profile *p, bool force, sr_error *err);
 /* ERD (UMTRI ERDFILEV2.00, text data, one channel, elevations in mm). */

@@ -42,6 +42,14 @@ const char *sr_average_name(sr_average a);
  * impulse FRF of §4.3.3). */
 void sr_window_fill(sr_window_kind kind, int symmetric, size_t n, double *w);
 
+/* Which filter --highpass F means (issue 16). SR_HP_PAIR_3DB (default, as
+ * before): the forward-backward pair is -3 dB at F (core sr_butter_filtfilt
+ * moves the one-pass design). SR_HP_SCIPY: the one-pass design at F, as
+ * scipy.signal.filtfilt(butter(order, F)) — the pair is -6 dB at F. */
+typedef enum { SR_HP_PAIR_3DB = 0, SR_HP_SCIPY = 1 } sr_highpass_convention;
+const char *sr_highpass_convention_text(sr_highpass_convention c);
+sr_status sr_highpass_convention_parse(const char *name, sr_highpass_convention *c, sr_error *err);
+
 typedef struct sr_welch_opts {
     size_t nperseg;       /* 0: sr_welch_default_nperseg(n) */
     double overlap;       /* fraction of nperseg in [0, 1); default 0.75 */
@@ -53,6 +61,7 @@ typedef struct sr_welch_opts {
                              before segmenting (seed §2.5.1); 0: none (default) */
     int highpass_order;   /* order of that Butterworth (default 2; applied forward
                              and backward, so the magnitude is squared) */
+    sr_highpass_convention hp_convention; /* default SR_HP_PAIR_3DB */
 } sr_welch_opts;
 
 void sr_welch_opts_default(sr_welch_opts *o);
@@ -85,6 +94,7 @@ typedef struct sr_psd {
     sr_average average;
     double highpass;
     int highpass_order;
+    sr_highpass_convention hp_convention;
 } sr_psd;
 void sr_psd_free(sr_psd *p);   /* frees arrays, leaves a zeroed struct; NULL-safe */
 
