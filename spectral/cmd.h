@@ -18,6 +18,7 @@ int sr_spectral_cmd_synth(int argc, char **argv);
 int sr_spectral_cmd_peaks(int argc, char **argv);
 int sr_spectral_cmd_frf(int argc, char **argv);
 int sr_spectral_cmd_comfort(int argc, char **argv);
+int sr_spectral_cmd_iri(int argc, char **argv);
 
 /* Long-option ids shared by the subcommands. */
 enum {
@@ -27,7 +28,7 @@ enum {
     OPT_SPACING, OPT_LENGTH, OPT_SEED, OPT_FMIN, OPT_FMAX, OPT_TIME, OPT_PROMINENCE, OPT_MAX,
     OPT_GAP, OPT_MIN_LISTS, OPT_INPUT, OPT_OUTPUT_CH, OPT_NFFT, OPT_OUT_WINDOW, OPT_WEIGHTING,
     OPT_K, OPT_HOURS, OPT_UNIT, OPT_QUANTITY, OPT_NSAMPLES, OPT_INPUT_RUN, OPT_JSON,
-    OPT_CSV, OPT_DX, OPT_HP_CONVENTION, OPT_ERD_CHANNEL
+    OPT_CSV, OPT_DX, OPT_HP_CONVENTION, OPT_ERD_CHANNEL, OPT_INTERVAL, OPT_SEGMENTS
 };
 
 /* One uniformly sampled record: a run-store channel (time domain, fs in Hz)
