@@ -189,9 +189,12 @@ static sr_status psd_table(const sp_signal *sig, const sr_psd *p, sr_spectrum *s
     sr_spectrum_set_meta(s, "detrend", "%s", sr_detrend_name(p->detrend));
     sr_spectrum_set_meta(s, "average", "%s", sr_average_name(p->average));
     if (p->highpass > 0.0)
-        sr_spectrum_set_meta(s, "highpass", "%.12g, Butterworth order %d, zero-phase, %s",
-                             p->highpass, p->highpass_order, sr_highpass_convention_text(p->hp_convention));
-    else
+    {
+        sr_spectrum_set_meta(s, "highpass", "%.12g, Butterworth order %d, zero-phase", p->highpass,
+                             p->highpass_order);
+        sr_spectrum_set_meta(s, "highpass_convention", "%s",
+                             sr_highpass_convention_text(p->hp_convention));
+    } else
         sr_spectrum_set_meta(s, "highpass", "none");
     sr_spectrum_set_meta(s, "scaling", "one-sided density, 1/(fs*sum(w^2))");
     sr_spectrum_set_meta(s, "variance", "%.12g (sum psd*df)", var);
