@@ -42,15 +42,6 @@ static const sr_program prog = {
     "the w = 2 line to the PSD bins in 0.011..2.83 cycle/m (linear averaging); classes A..H\n"
     "(A < 32e-6 m^3, x4 per class, lower limit inclusive).\n"};
 
-const char *fit_method_text(fit_method m)
-{
-    switch (m) {
-    case FIT_WHITTLE: return "whittle";
-    case FIT_SAE: return "sae";
-    default: return "logls";
-    }
-}
-
 /* argv -> options. Returns -1 to go on, else the exit code. */
 static int fit_parse(int argc, char **argv, fit_options *o)
 {

@@ -10,6 +10,15 @@
 #include "snowride/json.h"
 #include "snowride/plot.h"
 
+const char *fit_method_text(fit_method m)
+{
+    switch (m) {
+    case FIT_WHITTLE: return "whittle";
+    case FIT_SAE: return "sae";
+    default: return "logls";
+    }
+}
+
 static const char *base_name(const char *p)
 {
     const char *b = strrchr(p, '/');
