@@ -42,6 +42,14 @@ const char *sr_average_name(sr_average a);
  * impulse FRF of §4.3.3). */
 void sr_window_fill(sr_window_kind kind, int symmetric, size_t n, double *w);
 
+/* Which filter --highpass F means (issue 16). SR_HP_PAIR_3DB (default, as
+ * before): the forward-backward pair is -3 dB at F (core sr_butter_filtfilt
+ * moves the one-pass design). SR_HP_SCIPY: the one-pass design at F, as
+ * scipy.signal.filtfilt(butter(order, F)) — the pair is -6 dB at F. */
+typedef enum { SR_HP_PAIR_3DB = 0, SR_HP_SCIPY = 1 } sr_highpass_convention;
+const char *sr_highpass_convention_text(sr_highpass_convention c);
+sr_status sr_highpass_convention_parse(const char *name, sr_highpass_convention *c, sr_error *err);
+
 typedef struct sr_welch_opts {
     size_t nperseg;       /* 0: sr_welch_default_nperseg(n) */
     double overlap;       /* fraction of nperseg in [0, 1); default 0.75 */
@@ -53,6 +61,7 @@ typedef struct sr_welch_opts {
                              before segmenting (seed §2.5.1); 0: none (default) */
     int highpass_order;   /* order of that Butterworth (default 2; applied forward
                              and backward, so the magnitude is squared) */
+    sr_highpass_convention hp_convention; /* default SR_HP_PAIR_3DB */
 } sr_welch_opts;
 
 void sr_welch_opts_default(sr_welch_opts *o);
@@ -60,6 +69,15 @@ void sr_welch_opts_default(sr_welch_opts *o);
  * original length of the data"), made explicit: 2048 when n >= 4096 (at least
  * five 75 %-overlapped blocks), else 256. */
 size_t sr_welch_default_nperseg(size_t n);
+/* Segment length for a roughness profile at fs samples per metre (issue 16):
+ * the fit of eq. 2.1 needs SR_ROUGHNESS_LOW_BINS bins below omega1 =
+ * 0.25 cycle/m, so a segment must span LOW_BINS/omega1 = 96 m; the smallest
+ * power of two that long (2048 at the seed's 0.05 m, the seed's own choice
+ * for long records), or the whole record (one Hann segment) when shorter.
+ * Short segments of the seed's 256 samples (12.8 m) leave 3 bins below
+ * omega1 and bias c0 by +150 %. */
+#define SR_ROUGHNESS_LOW_BINS 24
+size_t sr_welch_roughness_nperseg(size_t n, double fs);
 /* noverlap = floor(overlap*nperseg), as scipy takes an integer noverlap. */
 size_t sr_welch_noverlap(size_t nperseg, double overlap);
 
@@ -76,6 +94,7 @@ typedef struct sr_psd {
     sr_average average;
     double highpass;
     int highpass_order;
+    sr_highpass_convention hp_convention;
 } sr_psd;
 void sr_psd_free(sr_psd *p);   /* frees arrays, leaves a zeroed struct; NULL-safe */
 
