@@ -80,7 +80,7 @@ static sr_status ratio_table(FILE *o, const sr_cal_problem *c, sr_error *err)
         fputs("</tr>\n", o);
     }
     fputs("</table>\n<p>Window: each run's calibration window, aligned by time "
-          "(torque replay).</p>\n", o);
+          "(the calibration's drive).</p>\n", o);
     sr_vehicle_free(cal);
     return st;
 }

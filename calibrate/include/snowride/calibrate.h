@@ -203,7 +203,7 @@ sr_status sr_cal_load(const char *dir, const sr_vehicle *base, const char *vehic
                       sr_cal_problem **out, sr_error *err);
 void sr_cal_free(sr_cal_problem *c);
 
-/* Simulate run k of the problem with vehicle v (in-process; torque replay).
+/* Simulate run k of the problem with vehicle v (in-process; opts.drive).
  * out gets the simulated channels. */
 sr_status sr_cal_simulate(const sr_cal_problem *c, size_t k, const sr_vehicle *v,
                           sr_run *out, sr_error *err);
