@@ -222,8 +222,8 @@ static sr_status write_part(const sr_jobplan *p, const sr_jobplan_opts *o, const
     return s;
 }
 
-static sr_status write_slurm_into(const sr_jobplan *p, const char *dir, const sr_jobplan_opts *o,
-                                  sr_error *err)
+sr_status sr_jobplan_write_slurm_into(const sr_jobplan *p, const char *dir, const sr_jobplan_opts *o,
+                                      sr_error *err)
 {
     char sub[PART_PATH];
     snprintf(sub, sizeof sub, "%s/logs", dir);
@@ -281,12 +281,30 @@ sr_status sr_jobplan_write_slurm(const sr_jobplan *p, const char *dir, const sr_
     sr_status s = sr_adir_begin(dir, force, &d, err);
     if (s)
         return s;
-    s = write_slurm_into(p, sr_adir_path(d), o, err);
+    s = sr_jobplan_write_slurm_into(p, sr_adir_path(d), o, err);
     if (s) {
         sr_adir_abort(d);
         return s;
     }
     return sr_adir_commit(d, err);
+}
+
+sr_status sr_jobplan_write_parallel_into(const sr_jobplan *p, const char *dir, sr_error *err)
+{
+    sr_status s = SR_OK;
+    for (int l = 0; !s && l <= max_level(p); l++) {
+        char path[PART_PATH];
+        snprintf(path, sizeof path, "%s/level-%d.txt", dir, l);
+        FILE *f = fopen(path, "w");
+        if (!f)
+            return sr_error_set(err, SR_E_IO, path, -1, -1, "cannot write: %s", strerror(errno));
+        for (size_t i = 0; i < p->n; i++)
+            if (p->u[i].level == l)
+                fprintf(f, "%s\n", p->u[i].command);
+        if (fclose(f) != 0)
+            s = sr_error_set(err, SR_E_IO, path, -1, -1, "write failed");
+    }
+    return s;
 }
 
 sr_status sr_jobplan_write_parallel(const sr_jobplan *p, const char *dir, bool force, sr_error *err)
@@ -295,20 +313,7 @@ sr_status sr_jobplan_write_parallel(const sr_jobplan *p, const char *dir, bool f
     sr_status s = sr_adir_begin(dir, force, &d, err);
     if (s)
         return s;
-    for (int l = 0; !s && l <= max_level(p); l++) {
-        char path[PART_PATH];
-        snprintf(path, sizeof path, "%s/level-%d.txt", sr_adir_path(d), l);
-        FILE *f = fopen(path, "w");
-        if (!f) {
-            s = sr_error_set(err, SR_E_IO, path, -1, -1, "cannot write: %s", strerror(errno));
-            break;
-        }
-        for (size_t i = 0; i < p->n; i++)
-            if (p->u[i].level == l)
-                fprintf(f, "%s\n", p->u[i].command);
-        if (fclose(f) != 0)
-            s = sr_error_set(err, SR_E_IO, path, -1, -1, "write failed");
-    }
+    s = sr_jobplan_write_parallel_into(p, sr_adir_path(d), err);
     if (s) {
         sr_adir_abort(d);
         return s;

@@ -25,6 +25,8 @@ static const sr_program PROG = {
     "  snowride-pipeline OUT [-j N] ...         the embedded test day (generated into OUT/day)\n"
     "  snowride-pipeline --default OUT ...      same\n"
     "  snowride-pipeline DAY OUT --emit-jobs DIR   the unit commands, not run\n"
+    "  snowride-pipeline [DAY] OUT --cluster slurm|parallel DIR   job arrays, not run\n"
+    "  snowride-pipeline collect DIR|OUT        what the cluster's tasks left\n"
     "\n"
     "DAY holds manifest.json and the recordings it lists (docs/formats.md); it is only\n"
     "read. OUT is the pipeline's own folder: a new or empty folder, or one an earlier\n"
@@ -51,6 +53,13 @@ static const sr_program PROG = {
     "                    level, for GNU parallel or a cluster scheduler; its first line\n"
     "                    sets OUT up) and the files the units read (DIR/pipeline.json,\n"
     "                    DIR/geometry/); nothing is written anywhere else\n"
+    "  --cluster K DIR   K = slurm: DIR gets one job-array script and task file per\n"
+    "                    dependency level (level 0 sets OUT up and, for the embedded\n"
+    "                    day, generates it), run-task.sh and submit.sh (docs/cluster.md);\n"
+    "                    K = parallel: DIR/level-K.txt for GNU parallel. Programs are\n"
+    "                    named bare (PATH, or SNOWRIDE_PREFIX at submit time); nothing is\n"
+    "                    written outside DIR. `collect DIR` (or OUT) then reports the\n"
+    "                    units missing or failed with their logs, or the summary\n"
     "  --default         use the embedded test day (snowride-testday OUT/day)\n"
     "  --force           run every unit, even the up-to-date ones\n"
     "  -q                nothing on stdout or stderr but errors\n"
@@ -62,7 +71,7 @@ static const sr_program PROG = {
     "  snowride pipeline out                # embedded day, report in out/report/index.html\n"
     "  snowride pipeline /data/day1 out1    # a real day\n"};
 
-enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE };
+enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE, OPT_CLUSTER };
 
 /* Marker of a folder the pipeline created (or adopted empty). */
 #define OUT_MARKER ".snowride-pipeline"
@@ -116,7 +125,9 @@ static int make_default_day(const char *bindir, const char *dir, bool progress, 
 typedef struct pipe_opts {
     sr_cli cli;
     long jobs;
-    const char *emit;          /* --emit-jobs DIR */
+    const char *emit;          /* --emit-jobs DIR, or the --cluster DIR */
+    const char *cluster;       /* --cluster KIND DIR: slurm or parallel */
+    const char *collect;       /* collect DIR|OUT */
     bool use_default;
     sr_pipe_drive drive;
     const char *day, *out;
@@ -133,6 +144,7 @@ static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
                                          {"emit-jobs", required_argument, 0, OPT_EMIT},
                                          {"default", no_argument, 0, OPT_DEFAULT},
                                          {"drive", required_argument, 0, OPT_DRIVE},
+                                         {"cluster", required_argument, 0, OPT_CLUSTER},
                                          {0, 0, 0, 0}};
     int c, stop;
     while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts,
@@ -147,6 +159,15 @@ static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
                 return sr_cli_usage_error(&o->cli, "--jobs must be 1..256, got %ld", o->jobs);
             break;
         case OPT_EMIT: o->emit = optarg; break;
+        case OPT_CLUSTER: /* --cluster KIND DIR: the folder is the next argument */
+            if (strcmp(optarg, "slurm") && strcmp(optarg, "parallel"))
+                return sr_cli_usage_error(&o->cli, "--cluster '%s': expected slurm or parallel", optarg);
+            if (optind >= argc || argv[optind][0] == '-')
+                return sr_cli_usage_error(&o->cli, "--cluster %s needs the job folder: --cluster %s DIR",
+                                          optarg, optarg);
+            o->cluster = optarg;
+            o->emit = argv[optind++];
+            break;
         case OPT_DEFAULT: o->use_default = true; break;
         case OPT_DRIVE:
             if (strcmp(optarg, "both") == 0)
@@ -164,6 +185,10 @@ static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
     sr_cli_finish(&o->cli);
     int npos = argc - optind;
     o->out = o->cli.output;
+    if (npos == 2 && !strcmp(argv[optind], "collect")) {
+        o->collect = argv[optind + 1];
+        return -1;
+    }
     if (npos == 2 && !o->use_default) {
         o->day = argv[optind];
         o->out = argv[optind + 1];
@@ -211,9 +236,20 @@ static int out_kind(const char *out)
 /* OUT (or the --emit-jobs folder) is safe to write; DAY is readable and not OUT. */
 static int check_pipe_opts(const pipe_opts *o)
 {
+    if (o->collect)
+        return 0;
     const char *target = o->emit ? o->emit : o->out;
     int kind = out_kind(target);
-    if (o->emit) {
+    if (o->cluster) {
+        char mark[PATH_MAX + 32];
+        snprintf(mark, sizeof mark, "%s/out.txt", o->emit);
+        if (kind == 2 && (!o->cli.force || access(mark, F_OK) != 0)) {
+            sr_log_error("%s: exists%s: refusing to write into it; give a new or empty folder", o->emit,
+                         access(mark, F_OK) == 0 ? " (a job folder: --force to write it again)"
+                                                 : " and is not a job folder (no out.txt)");
+            return SR_EXIT_INPUT;
+        }
+    } else if (o->emit) {
         char jobs[PATH_MAX + 32];
         snprintf(jobs, sizeof jobs, "%s/jobs.txt", o->emit);
         if (kind == 2 && access(jobs, F_OK) != 0) {
@@ -272,6 +308,54 @@ static char *abs_path(const char *path, char *buf)
     return buf;
 }
 
+/* The shell line that sets OUT up from the plan's files in the job folder. */
+static void setup_line(const pipe_opts *o, const sr_pipeline *p, char *buf, size_t size)
+{
+    snprintf(buf, size,
+             "mkdir -p '%s' && cp -R '%s/pipeline.json' '%s/geometry' '%s/' && touch "
+             "'%s/" OUT_MARKER "' && mkdir -p '%s'/logs '%s'/runs '%s'/profiles '%s'/roughness "
+             "'%s'/sim '%s'/sim_torque '%s'/sim_lp '%s'/stamps",
+             p->out, o->emit, o->emit, p->out, p->out, p->out, p->out, p->out, p->out, p->out, p->out,
+             p->out, p->out);
+}
+
+/* --cluster KIND DIR: job arrays (or GNU parallel level files) in DIR, whose
+ * setup job also records DIR in OUT/.snowride-jobs for `collect OUT`. */
+static int cluster_jobs(const pipe_opts *o, const sr_pipeline *p, const char *day, const char *emitabs)
+{
+    char setup[4 * PATH_MAX + 16 * 1024], path[PATH_MAX + 32];
+    setup_line(o, p, setup, sizeof setup);
+    size_t n = strlen(setup);
+    snprintf(setup + n, sizeof setup - n, " && echo '%s' > '%s/.snowride-jobs'", emitabs, p->out);
+    sr_error err;
+    sr_error_clear(&err);
+    snprintf(path, sizeof path, "%s/out.txt", o->emit);
+    char text[PATH_MAX + 2];
+    snprintf(text, sizeof text, "%s\n", p->out);
+    sr_status st = sr_write_file_atomic(path, text, strlen(text), true, &err);
+    if (!st)
+        st = sr_pipeline_cluster(p, o->cluster, o->emit, setup, o->use_default ? day : NULL, &err);
+    if (st) {
+        sr_error_print(&err);
+        return sr_status_exit_code(st);
+    }
+    if (!o->cli.quiet)
+        printf("jobs: %s (%zu units and setup; %s)\n", o->emit, p->nunits,
+               strcmp(o->cluster, "slurm") ? "GNU parallel: level-K.txt" : "submit with submit.sh");
+    return 0;
+}
+
+/* collect DIR|OUT: what the job arrays left (pipeline/cluster.c). */
+static int collect_jobs(const pipe_opts *o)
+{
+    sr_error err;
+    sr_error_clear(&err);
+    sr_status st = sr_pipeline_collect(o->collect, o->cli.quiet ? stderr : stdout, &err);
+    if (st)
+        sr_error_print(&err);
+    return sr_status_exit_code(st);
+}
+
 /* --emit-jobs DIR: DIR/jobs.txt, the setup line first. */
 static int emit_jobs(const pipe_opts *o, const sr_pipeline *p, const char *bindir, const char *day)
 {
@@ -282,11 +366,9 @@ static int emit_jobs(const pipe_opts *o, const sr_pipeline *p, const char *bindi
         sr_log_error("%s: %s", path, strerror(errno));
         return SR_EXIT_INPUT;
     }
-    fprintf(f, "# setup: mkdir -p '%s' && cp -R '%s/pipeline.json' '%s/geometry' '%s/' && touch "
-               "'%s/" OUT_MARKER "' && mkdir -p '%s'/logs '%s'/runs '%s'/profiles '%s'/roughness "
-               "'%s'/sim '%s'/sim_torque '%s'/sim_lp '%s'/stamps\n",
-            p->out, o->emit, o->emit, p->out, p->out, p->out, p->out, p->out, p->out, p->out,
-            p->out, p->out, p->out);
+    char setup[4 * PATH_MAX + 16 * 1024];
+    setup_line(o, p, setup, sizeof setup);
+    fprintf(f, "# setup: %s\n", setup);
     if (o->use_default)
         fprintf(f, "# first: %s/snowride-testday -o %s --force\n", bindir, day);
     sr_pipeline_emit(p, f);
@@ -384,7 +466,7 @@ static int run_pipeline(const pipe_opts *o)
     }
     p->force = o->cli.force;
     if (o->emit) {
-        int rc = emit_jobs(o, p, bindir, daybuf);
+        int rc = o->cluster ? cluster_jobs(o, p, daybuf, aux) : emit_jobs(o, p, bindir, daybuf);
         sr_pipeline_free(p);
         return rc;
     }
@@ -404,5 +486,7 @@ int main(int argc, char **argv)
     if (rc >= 0)
         return rc;
     rc = check_pipe_opts(&o);
+    if (!rc && o.collect)
+        return collect_jobs(&o);
     return rc ? rc : run_pipeline(&o);
 }

@@ -69,7 +69,7 @@ static void shell_quote(FILE *f, const char *s)
 }
 
 /* Dependency level of each unit (0: no deps). */
-static void levels(const sr_pipeline *p, int *lev)
+void sr_pipeline_levels(const sr_pipeline *p, int *lev)
 {
     for (size_t i = 0; i < p->nunits; i++) {
         int l = 0;
@@ -82,12 +82,35 @@ static void levels(const sr_pipeline *p, int *lev)
     }
 }
 
+/* One unit as a shell line: the program (by its name alone when bare, for a
+ * cluster whose PATH or SNOWRIDE_PREFIX finds it), its arguments, stdout and
+ * stderr redirected, the stamp touched after success. */
+static void emit_unit(FILE *f, const sr_unit *u, bool bare)
+{
+    for (int a = 0; a < u->argc; a++) {
+        if (a)
+            fputc(' ', f);
+        const char *slash = a == 0 && bare ? strrchr(u->argv[0], '/') : NULL;
+        shell_quote(f, slash ? slash + 1 : u->argv[a]);
+    }
+    if (u->out[0]) {
+        fputs(" > ", f);
+        shell_quote(f, u->out);
+    }
+    fputs(" 2> ", f);
+    shell_quote(f, u->log);
+    if (u->stamp[0]) {
+        fputs(" && touch ", f);
+        shell_quote(f, u->stamp);
+    }
+}
+
 void sr_pipeline_emit(const sr_pipeline *p, FILE *f)
 {
     int *lev = calloc(p->nunits ? p->nunits : 1, sizeof *lev);
     if (!lev)
         return;
-    levels(p, lev);
+    sr_pipeline_levels(p, lev);
     int maxl = 0;
     for (size_t i = 0; i < p->nunits; i++)
         if (lev[i] > maxl)
@@ -100,26 +123,26 @@ void sr_pipeline_emit(const sr_pipeline *p, FILE *f)
         for (size_t i = 0; i < p->nunits; i++) {
             if (lev[i] != l)
                 continue;
-            const sr_unit *u = &p->units[i];
-            for (int a = 0; a < u->argc; a++) {
-                if (a)
-                    fputc(' ', f);
-                shell_quote(f, u->argv[a]);
-            }
-            if (u->out[0]) {
-                fputs(" > ", f);
-                shell_quote(f, u->out);
-            }
-            fputs(" 2> ", f);
-            shell_quote(f, u->log);
-            if (u->stamp[0]) {
-                fputs(" && touch ", f);
-                shell_quote(f, u->stamp);
-            }
+            emit_unit(f, &p->units[i], false);
             fputc('\n', f);
         }
     }
     free(lev);
+}
+
+char *sr_pipeline_unit_command(const sr_unit *u, bool bare)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f)
+        return NULL;
+    emit_unit(f, u, bare);
+    if (fclose(f) != 0) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
 }
 
 static pid_t start(sr_unit *u)

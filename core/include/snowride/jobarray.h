@@ -71,6 +71,11 @@ size_t sr_jobplan_count(const sr_jobplan *p);
 sr_status sr_jobplan_write_slurm(const sr_jobplan *p, const char *dir, const sr_jobplan_opts *o,
                                  bool force, sr_error *err);
 sr_status sr_jobplan_write_parallel(const sr_jobplan *p, const char *dir, bool force, sr_error *err);
+/* The same into an existing folder that the caller fills and commits itself
+ * (a pipeline's job folder also holds its plan). */
+sr_status sr_jobplan_write_slurm_into(const sr_jobplan *p, const char *dir, const sr_jobplan_opts *o,
+                                      sr_error *err);
+sr_status sr_jobplan_write_parallel_into(const sr_jobplan *p, const char *dir, sr_error *err);
 
 /* What the tasks of a Slurm folder left: counts of units ok, failed and not
  * (yet) run; one line per unit not ok to report ("failed (exit 3): ID, log

@@ -89,6 +89,26 @@ void sr_pipeline_free(sr_pipeline *p);
  * the previous one has finished. */
 void sr_pipeline_emit(const sr_pipeline *p, FILE *f);
 
+/* Dependency level of every unit into lev[nunits] (0: needs nothing). */
+void sr_pipeline_levels(const sr_pipeline *p, int *lev);
+/* One unit's shell line (malloc'd; NULL when out of memory); bare: the
+ * program by its name alone (found on PATH), not by the planning machine's path. */
+char *sr_pipeline_unit_command(const sr_unit *u, bool bare);
+
+/* --cluster slurm|parallel DIR (issue 19; pipeline/cluster.c): the plan as
+ * job arrays (core/jobarray.h) in DIR, which holds the plan's own files too
+ * (DIR/plan: pipeline.json, geometry/); level 0 is setup, the shell line that
+ * creates OUT from DIR/plan (and then generates the embedded day when
+ * embedded_day), then every unit by its dependency level. */
+sr_status sr_pipeline_cluster(const sr_pipeline *p, const char *kind, const char *dir,
+                              const char *setup, const char *embedded_day, sr_error *err);
+
+/* `collect`: what the tasks of DIR (or of OUT's job folder, recorded in
+ * OUT/.snowride-jobs by setup) left: units missing or failed with their
+ * logs on report; then, all done, validate's summary and the report's path.
+ * SR_OK when every unit is done. */
+sr_status sr_pipeline_collect(const char *dir_or_out, FILE *report, sr_error *err);
+
 /* Run with at most jobs processes at once; progress on stderr when
  * progress. Returns the number of failed units (blocked ones not counted). */
 int sr_pipeline_run(sr_pipeline *p, int jobs, bool progress);
