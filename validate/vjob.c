@@ -37,6 +37,7 @@ typedef struct report_in {
     cJSON *truth;                     /* pipeline.json truth_vehicle (owned), NULL none */
     cJSON *detect;                    /* sr_detect_json of it, NULL none */
     char names[MAX_RUNS][128];
+    char segs[MAX_RUNS][64];          /* segment of each run ("" unknown) */
     sr_run *measured[MAX_RUNS];
     size_t nprofiles, npsds;
     item profiles[MAX_ITEMS], psds[MAX_ITEMS];
@@ -213,11 +214,15 @@ static sr_status main_page(report_in *r, sr_html *h, sr_error *err)
                    "§4.3.1&ndash;4.3.2 and the ISO/TS 18571 rating (docs/validate.md). Each run's "
                    "figures and tables are on its own page.</p>\n");
     sr_html_raw(h, "<section id=\"summary\"><h2>Summary</h2>\n");
-    const char *names[MAX_RUNS];
-    for (size_t i = 0; i < r->nruns; i++)
+    const char *names[MAX_RUNS], *segs[MAX_RUNS];
+    bool have_segs = false;
+    for (size_t i = 0; i < r->nruns; i++) {
         names[i] = r->names[i];
-    sr_vreport_summary(h, (const sr_cmp *const *)r->cmps, r->comp, names, r->nruns,
-                       r->opts.band_lo, r->opts.band_hi, "runs/");
+        segs[i] = r->segs[i];
+        have_segs |= r->segs[i][0] != '\0';
+    }
+    sr_vreport_summary(h, (const sr_cmp *const *)r->cmps, r->comp, names, have_segs ? segs : NULL,
+                       r->nruns, r->opts.band_lo, r->opts.band_hi, "runs/");
     if (r->nfail) {
         sr_html_raw(h, "<p class=\"flag\">Failed units (the rest went on):</p><ul class=\"flag\">");
         for (size_t i = 0; i < r->nfail; i++) {
@@ -493,23 +498,9 @@ static bool member_path(const cJSON *o, const char *key, const char *base, char 
     return true;
 }
 
-sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out, bool force,
-                      FILE *summary, sr_error *err)
+/* The day's profiles, spectra, fit and truth vehicle from pipeline.json. */
+static void day_inputs(report_in *r, const cJSON *root, const char *pipeout)
 {
-    char index[4096];
-    sr_path_join(index, sizeof index, pipeout, "pipeline.json");
-    cJSON *root = NULL;
-    sr_status st = sr_json_read_file(index, &root, err);
-    if (st != SR_OK)
-        return st;
-    report_in *r = calloc(1, sizeof *r);
-    if (!r) {
-        cJSON_Delete(root);
-        return sr_error_set(err, SR_E_NOMEM, out, -1, -1, "report");
-    }
-    r->opts = *o;
-    snprintf(r->title, sizeof r->title, "snowride validation: test day %s",
-             sr_json_string_or(root, "day_name", pipeout));
     const cJSON *segs = cJSON_GetObjectItemCaseSensitive(root, "segments");
     const cJSON *seg;
     cJSON_ArrayForEach(seg, segs)
@@ -552,6 +543,11 @@ sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out
         snprintf(c2, sizeof c2, "%s", rf->valuestring);
         snprintf(it->name, sizeof it->name, "%s", basename(c2));
     }
+}
+
+/* The pipeline's failed units (logs/units.json) as failures of the report. */
+static void day_failures(report_in *r, const char *pipeout)
+{
     /* the pipeline's failed units (logs/units.json, written before the
      * report starts), with the last line of their logs */
     char upath[4096];
@@ -572,6 +568,27 @@ sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out
         }
         cJSON_Delete(units);
     }
+}
+
+sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out, bool force,
+                      FILE *summary, sr_error *err)
+{
+    char index[4096];
+    sr_path_join(index, sizeof index, pipeout, "pipeline.json");
+    cJSON *root = NULL;
+    sr_status st = sr_json_read_file(index, &root, err);
+    if (st != SR_OK)
+        return st;
+    report_in *r = calloc(1, sizeof *r);
+    if (!r) {
+        cJSON_Delete(root);
+        return sr_error_set(err, SR_E_NOMEM, out, -1, -1, "report");
+    }
+    r->opts = *o;
+    snprintf(r->title, sizeof r->title, "snowride validation: test day %s",
+             sr_json_string_or(root, "day_name", pipeout));
+    day_inputs(r, root, pipeout);
+    day_failures(r, pipeout);
     const cJSON *runs = cJSON_GetObjectItemCaseSensitive(root, "runs");
     const cJSON *run;
     size_t total = 0;
@@ -604,7 +621,10 @@ sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out
             add_failure(r, id, &e);
             continue;
         }
-        if (compare_one(r, id, measured, sims, labels, nsims, o, &e) != SR_OK) {
+        size_t before = r->nruns;
+        if (compare_one(r, id, measured, sims, labels, nsims, o, &e) == SR_OK && r->nruns > before)
+            snprintf(r->segs[before], sizeof r->segs[0], "%s", sr_json_string_or(run, "segment", ""));
+        else {
             char buf[600];
             sr_log_warn("run %s not compared: %s", id, sr_error_format(&e, buf, sizeof buf));
             add_failure(r, id, &e);

@@ -334,8 +334,82 @@ static void summary_row(sr_html *h, const sr_cmp *c, const sr_comparable *k, con
     sr_html_raw(h, "</td><td class=\"l%s\">%zu</td></tr>\n", k->nwarn ? " flag" : "", k->nwarn);
 }
 
+static int cmp_dbl(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Median of the finite values, NaN when none. */
+static double median_of(double *v, size_t n)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++)
+        if (isfinite(v[i]))
+            v[k++] = v[i];
+    if (!k)
+        return NAN;
+    qsort(v, k, sizeof *v, cmp_dbl);
+    return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
+}
+
+/* Per segment: the median over its runs of the summary's ratios. */
+static void segment_table(sr_html *h, const sr_cmp *const *cmps, const sr_comparable *comps,
+                          const char *const *segs, size_t n, double lo, double hi)
+{
+    sr_html_raw(h, "<h3>Per segment (median over its runs)</h3><div class=\"sr-table\"><table><tr>"
+                   "<th class=\"l\">segment</th><th>runs</th><th>speed ratio</th>");
+    for (size_t i = 0; i < sizeof SUMMARY_CH / sizeof *SUMMARY_CH; i++)
+        sr_html_raw(h, "<th>%s RMS</th>", SUMMARY_CH[i]);
+    sr_html_raw(h, "<th>Dcs mean</th><th>Dll mean</th></tr>\n");
+    for (size_t a = 0; a < n; a++) {
+        bool seen = false;
+        for (size_t b = 0; b < a && !seen; b++)
+            seen = strcmp(segs[a], segs[b]) == 0;
+        if (seen)
+            continue;
+        enum { NCOL = 7 };
+        double *col[NCOL];
+        size_t k = 0;
+        for (int c = 0; c < NCOL; c++)
+            col[c] = calloc(n, sizeof(double));
+        bool ok = true;
+        for (int c = 0; c < NCOL; c++)
+            ok &= col[c] != NULL;
+        for (size_t r = a; r < n && ok; r++) {
+            if (strcmp(segs[r], segs[a]) != 0)
+                continue;
+            char note[SR_CMP_NOTE];
+            col[0][k] = comps[r].speed_ratio[1];
+            for (size_t i = 0; i < 4; i++) {
+                const sr_cmp_channel *ch = sr_cmp_find(cmps[r], SUMMARY_CH[i]);
+                col[1 + i][k] = ch ? sr_cmp_ratio(ch, SR_CM_RMS, 1, note, sizeof note) : NAN;
+            }
+            const sr_cmp_channel *dc = sr_cmp_find(cmps[r], "Dcs"), *dl = sr_cmp_find(cmps[r], "Dll");
+            col[5][k] = dc ? sr_cmp_ratio(dc, SR_CM_MEAN, 1, note, sizeof note) : NAN;
+            col[6][k] = dl ? sr_cmp_ratio(dl, SR_CM_MEAN, 1, note, sizeof note) : NAN;
+            k++;
+        }
+        sr_html_raw(h, "<tr><td class=\"l\">");
+        sr_html_text(h, segs[a]);
+        sr_html_raw(h, "</td><td>%zu</td>", k);
+        for (int c = 0; c < NCOL && ok; c++) {
+            double m = median_of(col[c], k);
+            if (c == 0)
+                check_cell(h, m, comps[a].tol);
+            else
+                ratio_cell(h, m, "no value", lo, hi);
+        }
+        sr_html_raw(h, "</tr>\n");
+        for (int c = 0; c < NCOL; c++)
+            free(col[c]);
+    }
+    sr_html_raw(h, "</table></div>\n");
+}
+
 void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const sr_comparable *comps,
-                        const char *const *runs, size_t n, double lo, double hi, const char *href)
+                        const char *const *runs, const char *const *segs, size_t n, double lo,
+                        double hi, const char *href)
 {
     sr_html_raw(h, "<div class=\"sr-table\"><table><tr><th class=\"l\">Run</th>"
                    "<th class=\"l\">series</th><th>speed ratio</th><th>distance covered</th>");
@@ -352,8 +426,15 @@ void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const sr_comparab
                    "flag-to-flag range the simulation covers are green within %.0f %%. The Vxl "
                    "initial slope comes from Sim_torque (the replayed drive torque, §4.3.1). "
                    "ISO/TS 18571 grades of the overall rating: excellent &gt; 0.94, good &gt; "
-                   "0.8, fair &gt; 0.58, poor. Hover a dash for the reason it is empty.</p>\n",
+                   "0.8, fair &gt; 0.58, poor. Sim_LP (marked runs) rides the profile low-pass "
+                   "filtered in time at the run's speed (1 dB at 25 Hz, 45 dB at 40 Hz, §4.3.1): "
+                   "at 7&ndash;22 m/s that removes wavelengths shorter than 0.2&ndash;0.9 m, which "
+                   "the ski bridges anyway (§2.5.1), so Sim_LP staying within a few per cent of "
+                   "the unfiltered simulation says the ride metrics do not come from the "
+                   "profile's shortest wavelengths. Hover a dash for the reason it is empty.</p>\n",
                 lo, hi, 100 * (n ? comps[0].tol : SR_COMPARABLE_TOL));
+    if (segs && n)
+        segment_table(h, cmps, comps, segs, n, lo, hi);
     bool any = false;
     for (size_t r = 0; r < n; r++)
         for (size_t w = 0; w < comps[r].nwarn; w++) {

@@ -142,15 +142,21 @@ void sr_vtable_csv(const sr_cmp *c, const char *run, FILE *f, int header)
     }
 }
 
-void sr_vtable_print(const sr_cmp *c, const char *run, const char *const *channels, size_t nch,
-                     const sr_cmp_metric *metrics, size_t nm, FILE *f)
+/* mm: lengths in mm, as the seed's Table 4.4 (the ratios do not change). The
+ * Ratio column is the first simulation's (Sim_track in the pipeline: it
+ * rides the field run's stretch at its speed, issue 13). */
+static void print_table(const sr_cmp *c, const char *run, const char *const *channels, size_t nch,
+                        const sr_cmp_metric *metrics, size_t nm, bool mm, FILE *f)
 {
     char notes[32][SR_CMP_NOTE];
     size_t nnotes = 0;
     fprintf(f, "Run: %-10s %-22s %-9s", run ? run : c->run_id[0], "", "Series:");
     for (size_t s = 0; s < c->nseries; s++)
         fprintf(f, " %12.12s", c->label[s]);
-    fprintf(f, " %12s\n", c->nseries > 1 ? "Ratio" : "");
+    char rh[80] = "";
+    if (c->nseries > 1)
+        snprintf(rh, sizeof rh, "Ratio(%.40s)", c->label[1]);
+    fprintf(f, " %12s\n", rh);
     size_t rows = channels ? nch : c->nchannels;
     for (size_t i = 0; i < rows; i++) {
         const sr_cmp_channel *ch = channels ? sr_cmp_find(c, channels[i]) : &c->ch[i];
@@ -164,6 +170,11 @@ void sr_vtable_print(const sr_cmp *c, const char *run, const char *const *channe
             const sr_cmp_metric_info *mi = sr_cmp_metric_get(m);
             char unit[64];
             sr_cmp_metric_unit(m, ch->unit, c->align, unit, sizeof unit);
+            double scale = 1.0;
+            if (mm && strcmp(unit, "m") == 0) {
+                snprintf(unit, sizeof unit, "mm");
+                scale = 1000.0;
+            }
             char u2[70];
             snprintf(u2, sizeof u2, "(%s)", unit);
             fprintf(f, "%-8s %-24s %-11s", first ? ch->name : "", mi->label, u2);
@@ -171,7 +182,7 @@ void sr_vtable_print(const sr_cmp *c, const char *run, const char *const *channe
             for (size_t s = 0; s < c->nseries; s++) {
                 char buf[32];
                 const sr_cmp_cell *cell = &ch->cell[m][s];
-                sr_vtable_format(cell->v, buf, sizeof buf);
+                sr_vtable_format(cell->v * scale, buf, sizeof buf);
                 if (!isfinite(cell->v) && cell->note[0] && nnotes < 32) {
                     snprintf(notes[nnotes], SR_CMP_NOTE, "%s", cell->note);
                     nnotes++;
@@ -181,7 +192,7 @@ void sr_vtable_print(const sr_cmp *c, const char *run, const char *const *channe
             }
             if (c->nseries > 1) {
                 char note[SR_CMP_NOTE], buf[32];
-                sr_vtable_format(sr_cmp_mean_ratio(c, ch, m, note, sizeof note), buf, sizeof buf);
+                sr_vtable_format(sr_cmp_ratio(ch, m, 1, note, sizeof note), buf, sizeof buf);
                 fprintf(f, " %12s", buf);
             }
             fputc('\n', f);
@@ -189,6 +200,12 @@ void sr_vtable_print(const sr_cmp *c, const char *run, const char *const *channe
     }
     for (size_t i = 0; i < nnotes; i++)
         fprintf(f, "  [%zu] %s\n", i + 1, notes[i]);
+}
+
+void sr_vtable_print(const sr_cmp *c, const char *run, const char *const *channels, size_t nch,
+                     const sr_cmp_metric *metrics, size_t nm, FILE *f)
+{
+    print_table(c, run, channels, nch, metrics, nm, false, f);
 }
 
 void sr_vtable_print_43(const sr_cmp *c, const char *run, FILE *f)
@@ -199,6 +216,6 @@ void sr_vtable_print_43(const sr_cmp *c, const char *run, FILE *f)
 
 void sr_vtable_print_44(const sr_cmp *c, const char *run, FILE *f)
 {
-    sr_vtable_print(c, run, SR_VTABLE_44_CHANNELS, SR_VTABLE_44_NCHANNELS, SR_VTABLE_44_METRICS,
-                    SR_VTABLE_44_NMETRICS, f);
+    print_table(c, run, SR_VTABLE_44_CHANNELS, SR_VTABLE_44_NCHANNELS, SR_VTABLE_44_METRICS,
+                SR_VTABLE_44_NMETRICS, true, f);
 }

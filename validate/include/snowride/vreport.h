@@ -55,9 +55,11 @@ sr_status sr_vreport_run(sr_html *h, const sr_cmp *c, const char *run, sr_error 
  * distance coverage (comparable.h), its Table 4.3 RMS and Table 4.4 mean
  * ratios coloured against the acceptance band lo..hi, the torque run's Vxl
  * initial slope, the ISO/TS 18571 grade and the warnings; each run links to
- * <href><run>.html. */
+ * <href><run>.html. segs (NULL: none) names each run's segment: a table of
+ * the medians per segment follows. */
 struct sr_comparable;
 void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const struct sr_comparable *comps,
-                        const char *const *runs, size_t n, double lo, double hi, const char *href);
+                        const char *const *runs, const char *const *segs, size_t n, double lo,
+                        double hi, const char *href);
 
 #endif
