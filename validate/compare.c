@@ -66,6 +66,8 @@ void sr_cmp_free(sr_cmp *c)
     }
     free(c->ch);
     free(c->grid);
+    for (size_t s = 0; s < SR_CMP_MAX_SERIES; s++)
+        free(c->tgrid[s]);
     free(c->skipped);
     free(c);
 }
@@ -213,6 +215,13 @@ sr_status sr_cmp_run(const sr_run *const *runs, const char *const *labels, size_
             c->t_lo[s] = c->lo;
             c->t_hi[s] = c->hi;
         }
+        if (!(c->tgrid[s] = malloc(c->ngrid * sizeof(double)))) {
+            st = sr_error_set(err, SR_E_NOMEM, what, -1, -1, "time grid");
+            goto fail;
+        }
+        for (size_t k = 0; k < c->ngrid; k++)
+            c->tgrid[s][k] = o->align == SR_ALIGN_DISTANCE ? sr_track_time_at(&sc[s].tr, c->grid[k])
+                                                           : c->grid[k];
     }
 
     /* channel by channel */

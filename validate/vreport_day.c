@@ -27,11 +27,18 @@ static const double ISO8608_LIMITS[] = {32, 128, 512, 2048, 8192, 32768, 131072}
  * vehicle stands still over it: the run's Vxl (motion rebuild) stays below
  * REST_V (the logger runs before the launch and after the stop, §2.4.2). */
 #define REST_V 0.2 /* m/s */
+/* A range that runs into the end of the record with the vehicle still at
+ * its end: it comes to rest in it (braking, the axle locked, the timing
+ * light blind below 15 rpm) and stays there. */
+#define END_SLACK 0.1 /* s */
 static bool range_is_rest(const sr_run *r, double a, double b)
 {
     const sr_channel *v = sr_run_find(r, "Vxl");
     if (!v || !v->data || v->n < 1)
         return false;
+    double t_end = sr_channel_time(v, v->n - 1);
+    if (b >= t_end - END_SLACK && fabs(v->data[v->n - 1]) < REST_V)
+        return true;
     bool any = false;
     for (int64_t i = 0; i < v->n; i++) {
         double t = sr_channel_time(v, i);
@@ -144,7 +151,9 @@ void sr_vreport_qa(sr_html *h, const sr_run *const *runs, size_t nruns)
     sr_html_raw(h, "</table></div>\n<p class=\"note\">%zu flagged channel(s) listed, %zu of them "
                    "with a failing check (red) that is not a rest; a flat stretch while the "
                    "vehicle stands still (Vxl below %.1f m/s: the logger runs before the launch "
-                   "and after the stop, §2.4.2) reads \"rest\". %zu channel(s) without a flag. "
+                   "and after the stop, §2.4.2), or one that runs into the end of the record "
+                   "with the vehicle stopping into it, reads \"rest\". %zu channel(s) without a "
+                   "flag. "
                    "Flags and thresholds: docs/ingest.md.</p>\n",
                 rows, fails, REST_V, clean);
 }

@@ -74,6 +74,78 @@ static sr_status psd_overlay(sr_html *h, const sr_cmp *c, const sr_cmp_channel *
     return st;
 }
 
+/* One figure against each series' own time: y[s] of channel ch (NULL:
+ * the distance travelled, Fig. 4.5's Xg), or its time derivative. */
+static sr_status time_figure(sr_html *h, const sr_cmp *c, const sr_cmp_channel *ch, bool rate,
+                             const char *fig, const char *run, sr_error *err)
+{
+    char title[160], ylab[120], cap[400];
+    const char *name = ch ? ch->name : "Xg";
+    const char *unit = ch ? (ch->unit[0] ? ch->unit : "-") : "m";
+    snprintf(title, sizeof title, "%s: %s%s vs time", run, rate ? "d/dt " : "", name);
+    snprintf(ylab, sizeof ylab, "%s%s (%s%s)", rate ? "d" : "", name, unit, rate ? "/s" : "");
+    sr_plot *p = sr_plot_new(title, "time (s, each series' clock)", ylab, 0);
+    sr_plot_size(p, OVERLAY_W, OVERLAY_H);
+    double *buf = malloc(c->ngrid * sizeof *buf);
+    for (size_t s = 0; s < c->nseries && buf; s++) {
+        const double *t = c->tgrid[s], *y = ch ? ch->grid[s] : c->grid;
+        if (!t || !y)
+            continue;
+        for (size_t k = 0; k < c->ngrid; k++) {
+            if (!rate) {
+                buf[k] = y[k];
+                continue;
+            }
+            size_t a = k ? k - 1 : k, b = k + 1 < c->ngrid ? k + 1 : k;
+            double dt = t[b] - t[a];
+            buf[k] = dt > 0 ? (y[b] - y[a]) / dt : NAN;
+        }
+        sr_plot_line(p, t, buf, c->ngrid, c->label[s], SR_PLOT_SOLID);
+    }
+    free(buf);
+    snprintf(cap, sizeof cap, "%s (the seed's %s), run %s, over the window: %s against %s, each "
+             "against its own time.", rate ? "suspension velocity" : describe(name), fig, run,
+             c->label[0], c->nseries > 1 ? "the simulations" : "itself");
+    sr_status st = sr_html_figure(h, p, cap, err);
+    sr_plot_free(p);
+    return st;
+}
+
+/* Figs. 4.5 (Xg, Zg, pitch vs time), 4.6 (the CM path, Zg over the
+ * distance travelled) and 4.9 (suspension velocities vs time). */
+static sr_status seed_figures(sr_html *h, const sr_cmp *c, const char *run, sr_error *err)
+{
+    sr_status st = SR_OK;
+    if (c->align != SR_ALIGN_DISTANCE)
+        return SR_OK;
+    sr_html_raw(h, "<h3>The seed's Figs. 4.5, 4.6, 4.9</h3>\n<div class=\"sr-grid\">\n");
+    st = time_figure(h, c, NULL, false, "Fig. 4.5", run, err);
+    const char *f45[] = {"Zg", "phi_c"};
+    for (size_t i = 0; i < 2 && st == SR_OK; i++) {
+        const sr_cmp_channel *ch = sr_cmp_find(c, f45[i]);
+        if (ch)
+            st = time_figure(h, c, ch, false, "Fig. 4.5", run, err);
+    }
+    const sr_cmp_channel *zg = sr_cmp_find(c, "Zg");
+    if (st == SR_OK && zg) {
+        sr_plot *p = sr_plot_new("CM path", "distance travelled (m)", "Zg (m)", 0);
+        sr_plot_size(p, OVERLAY_W, OVERLAY_H);
+        for (size_t s = 0; s < c->nseries; s++)
+            sr_plot_line(p, c->grid, zg->grid[s], c->ngrid, c->label[s], SR_PLOT_SOLID);
+        st = sr_html_figure(h, p, "The frame CM's path, Zg over the distance travelled (the seed's "
+                                  "Fig. 4.6).", err);
+        sr_plot_free(p);
+    }
+    const char *f49[] = {"Dcs", "Dll", "Dlr", "Dp"};
+    for (size_t i = 0; i < 4 && st == SR_OK; i++) {
+        const sr_cmp_channel *ch = sr_cmp_find(c, f49[i]);
+        if (ch)
+            st = time_figure(h, c, ch, true, "Fig. 4.9", run, err);
+    }
+    sr_html_raw(h, "</div>\n");
+    return st;
+}
+
 static sr_status histogram(sr_html *h, const sr_cmp *c, const sr_cmp_channel *ch,
                            const char *run, sr_error *err)
 {
@@ -275,7 +347,10 @@ sr_status sr_vreport_run(sr_html *h, const sr_cmp *c, const char *run, sr_error 
     sr_html_raw(h, "<h3>Time histories</h3>\n<div class=\"sr-grid\">\n");
     for (size_t i = 0; i < c->nchannels && st == SR_OK; i++)
         st = overlay(h, c, &c->ch[i], run, err);
-    sr_html_raw(h, "</div>\n<h3>Spectra and suspension velocities</h3>\n<div class=\"sr-grid\">\n");
+    sr_html_raw(h, "</div>\n");
+    if (st == SR_OK)
+        st = seed_figures(h, c, run, err);
+    sr_html_raw(h, "<h3>Spectra and suspension velocities</h3>\n<div class=\"sr-grid\">\n");
     for (size_t i = 0; i < c->nchannels && st == SR_OK; i++)
         if (c->ch[i].applies[SR_CM_PSD_PEAK] && c->ch[i].psd[0])
             st = psd_overlay(h, c, &c->ch[i], run, err);

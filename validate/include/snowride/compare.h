@@ -123,6 +123,8 @@ typedef struct sr_cmp {
     char window_how[320];
     size_t ngrid;
     double *grid;              /* abscissa, ngrid values */
+    double *tgrid[SR_CMP_MAX_SERIES]; /* s, each series' time at each grid point (its own
+                                         clock; = grid when aligned by time) */
     size_t nchannels;
     sr_cmp_channel *ch;
     size_t nskipped;
