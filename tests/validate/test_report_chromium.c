@@ -51,7 +51,9 @@ int main(void)
     r = chromium_check_report(html, &figs, why, sizeof why);
     SR_CHECK(r == 0, "run page renders in Chromium: %s", why);
     /* 6 channels compared -> 6 overlays, 2 PSDs (Azl, Axl), 2 velocity
-     * histograms (Dcs, Dp), 1 ratio chart */
-    SR_CHECK(figs == 11, "11 figures expected, %zu rendered", figs);
+     * histograms (Dcs, Dp), 1 ratio chart, and the seed's Fig. 4.5 distance
+     * against time and Fig. 4.9 velocities of Dcs and Dp (no Zg, phi_c,
+     * Dll or Dlr in these runs: no further Fig. 4.5/4.6/4.9 panels) */
+    SR_CHECK(figs == 14, "14 figures expected, %zu rendered", figs);
     return sr_test_end();
 }
