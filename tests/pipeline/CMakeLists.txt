@@ -12,7 +12,9 @@ foreach(p dispatch ingest reconstruct spectral sim validate pipeline testday)
     add_dependencies(test_pipeline_testday prog-${p})
   endif()
 endforeach()
-snowride_cli_test(pipeline_testday COMMAND $<TARGET_FILE:test_pipeline_testday> TIMEOUT 600)
+# Two pipeline runs, a damaged day and 13 report pages in Chromium: 3-4 min on
+# a loaded 2-core machine (9 min seen with ~7 builds running), hence 1200 s.
+snowride_cli_test(pipeline_testday COMMAND $<TARGET_FILE:test_pipeline_testday> TIMEOUT 1200)
 snowride_unit_test(pipeline_engine test_pipeline_engine.c LIBS snowride-pipeline)
 # The null test (issue 13): the truth vehicle replaying its own logged torque
 # reproduces every truth pass over the validation window.

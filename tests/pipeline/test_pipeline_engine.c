@@ -102,5 +102,15 @@ int main(void)
     SR_CHECK(p->units[3].state == SR_UNIT_DONE, "a touched input re-runs its unit (state %d)",
              p->units[3].state);
     sr_pipeline_free(p);
+
+    /* --force (issue 13): every unit runs, up to date or not */
+    p = plan(dir);
+    p->force = true;
+    sr_pipeline_run(p, 2, false);
+    SR_CHECK(p->units[0].state == SR_UNIT_DONE && p->units[3].state == SR_UNIT_DONE &&
+                 p->units[4].state == SR_UNIT_DONE,
+             "with force the up-to-date units run again (states %d %d %d)", p->units[0].state,
+             p->units[3].state, p->units[4].state);
+    sr_pipeline_free(p);
     return sr_test_end();
 }

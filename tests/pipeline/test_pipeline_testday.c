@@ -10,7 +10,7 @@
  *   - no ratio of those is 1 (the pipeline must find the differences);
  *   - the report renders in headless Chromium with every figure (skip that
  *     part with a message when Chromium is absent);
- *   - a second run finds every unit up to date; --force re-runs them all;
+ *   - a second run finds every unit up to date (--force: unit.pipeline_engine);
  *     --emit-jobs DIR lists them into DIR only;
  *   - the data-loss case of issue 13: `snowride pipeline DIR` on a folder of
  *     recordings is refused (exit 1), the folder unchanged;
@@ -319,11 +319,8 @@ int main(void)
              "a folder of the user's data as OUT: refused, exit 1, nothing changed: %s", log ? log : "");
     free(log);
     /* and an existing pipeline output is reused; --force re-runs every unit */
-    snprintf(cmd, sizeof cmd, "%s/snowride-pipeline %s --force -j 2 --progress 2>&1; echo rc=$?", bin, out);
-    rc = sr_test_run(cmd, &log);
-    SR_CHECK(log && strstr(log, "rc=0") && !strstr(log, "up to date") && count(log, " ok (") >= 50,
-             "--force re-runs every unit (%zu ran)", count(log, " ok ("));
-    free(log);
+    /* --force re-running every unit: unit.pipeline_engine (a whole re-run here
+     * would double this test's time) */
     snprintf(cmd, sizeof cmd, "%s/snowride-pipeline %s -q --progress 2>&1; echo rc=$?", bin, out);
     rc = sr_test_run(cmd, &log);
     SR_CHECK(log && strcmp(log, "rc=0\n") == 0, "-q: nothing on stdout or stderr ('%.200s')",
