@@ -51,7 +51,11 @@ typedef struct result {
     size_t nwarn;         /* drift report warnings */
 } result;
 
-static int run_case(const scen *sc, sr_drift_mode mode, result *res)
+/* One recording of the scenario, rebuilt ncase times: mode[c], with the
+ * station flags' events when flags[c] (the recording is simulated with them
+ * when sc->station_step > 0; without, they are left out of the run). */
+static int run_cases(const scen *sc, size_t ncase, const sr_drift_mode *mode, const bool *flags,
+                     result *res)
 {
     sr_profile ground, truth, prof;
     sr_error err;
@@ -99,39 +103,51 @@ static int run_case(const scen *sc, sr_drift_mode mode, result *res)
         if (isfinite(sv.length))
             sv.length *= 1.0 + sc->length_error;
     }
-    sr_run *run = NULL;
-    st = sr_profiling_to_run(&rec, "test", &run, &err);
-    sr_trail_opts o;
-    sr_trail_opts_default(&o);
-    o.drift = mode;
-    o.bridging = !sc->bridged_survey;
-    sr_drift_report rep;
-    if (!st)
-        st = sr_trail_rebuild(run, "test", &ski, &sv, "survey", &o, &prof, &rep, &err);
-    int rc = SR_CHECK(st == SR_OK, "rebuild: %s", err.what) ? 0 : -1;
-    if (!rc) {
-        res->rms_truth = rt_rms_error(&prof, &truth);
-        double s = 0, datum = sr_profile_z_at(&ground, 0.0);
-        for (size_t i = 0; i < prof.n; i++) {
-            double x = prof.x0 + (double)i * prof.dx;
-            double d = prof.z[i] - (sr_profile_z_at(&ground, x) - datum);
-            s += d * d;
+    int rc = 0;
+    size_t nst = rec.nstation;
+    for (size_t c = 0; c < ncase && !rc; c++) {
+        sr_run *run = NULL;
+        rec.nstation = flags[c] ? nst : 0;
+        st = sr_profiling_to_run(&rec, "test", &run, &err);
+        rec.nstation = nst;
+        sr_trail_opts o;
+        sr_trail_opts_default(&o);
+        o.drift = mode[c];
+        o.bridging = !sc->bridged_survey;
+        sr_drift_report rep;
+        if (!st)
+            st = sr_trail_rebuild(run, "test", &ski, &sv, "survey", &o, &prof, &rep, &err);
+        rc = SR_CHECK(st == SR_OK, "rebuild: %s", err.what) ? 0 : -1;
+        if (!rc) {
+            res[c].rms_truth = rt_rms_error(&prof, &truth);
+            double s2 = 0, datum = sr_profile_z_at(&ground, 0.0);
+            for (size_t i = 0; i < prof.n; i++) {
+                double x = prof.x0 + (double)i * prof.dx;
+                double d = prof.z[i] - (sr_profile_z_at(&ground, x) - datum);
+                s2 += d * d;
+            }
+            res[c].rms_ground = sqrt(s2 / (double)prof.n);
+            res[c].survey_rms = rep.rms_after;
+            res[c].nwarn = rep.nwarn;
+            SR_CHECK(fabs(prof.dx - 0.05) < 1e-12 &&
+                         fabs(sr_profile_x_end(&prof) - sr_survey_length(&sv)) < 0.05,
+                     "resampled at 0.05 m over the segment (%zu points)", prof.n);
+            sr_drift_report_free(&rep);
+            sr_profile_free(&prof);
         }
-        res->rms_ground = sqrt(s / (double)prof.n);
-        res->survey_rms = rep.rms_after;
-        res->nwarn = rep.nwarn;
-        SR_CHECK(fabs(prof.dx - 0.05) < 1e-12 &&
-                     fabs(sr_profile_x_end(&prof) - sr_survey_length(&sv)) < 0.05,
-                 "resampled at 0.05 m over the segment (%zu points)", prof.n);
-        sr_drift_report_free(&rep);
-        sr_profile_free(&prof);
+        sr_run_free(run);
     }
     sr_profile_free(&truth);
     sr_profile_free(&ground);
     sr_survey_free(&sv);
-    sr_run_free(run);
     sr_profiling_recording_free(&rec);
     return rc;
+}
+
+static int run_case(const scen *sc, sr_drift_mode mode, result *res)
+{
+    bool fl = sc->station_step > 0;
+    return run_cases(sc, 1, &mode, &fl, res);
 }
 
 static int cmpd(const void *a, const void *b)
@@ -170,13 +186,16 @@ int main(void)
     double sv_g[NSEEDS], ep_g[NSEEDS], fl_t[NSEEDS];
     size_t n = 0;
     for (uint64_t seed = 31; seed < 31 + NSEEDS; seed++) {
-        scen s = {130.0, RT_C0_MEAN, -0.01, 6.0 / 3.6, true, false, seed, 0.0, 0.0};
-        result re, rs, rf;
-        if (run_case(&s, SR_DRIFT_ENDPOINTS, &re) || run_case(&s, SR_DRIFT_SURVEY, &rs))
+        /* one recording with the station flags pressed; the no-flag cases
+         * rebuild it without their events */
+        scen s = {130.0, RT_C0_MEAN, -0.01, 6.0 / 3.6, true, false, seed, 10.0, 0.0};
+        static const sr_drift_mode modes[3] = {SR_DRIFT_ENDPOINTS, SR_DRIFT_SURVEY,
+                                               SR_DRIFT_SURVEY};
+        static const bool fl[3] = {false, false, true};
+        result r3[3];
+        if (run_cases(&s, 3, modes, fl, r3))
             continue;
-        s.station_step = 10.0;
-        if (run_case(&s, SR_DRIFT_SURVEY, &rf))
-            continue;
+        result re = r3[0], rs = r3[1], rf = r3[2];
         printf("seed %llu: vs ground endpoints %.2f mm, survey %.2f mm; with station flags "
                "%.2f mm vs bridged truth\n",
                (unsigned long long)seed, re.rms_ground * 1e3, rs.rms_ground * 1e3,
