@@ -93,8 +93,9 @@ sr_status sr_strapdown_run(const double *ax, const double *az, const double *ome
                            const char *const chan_names[3], sr_strapdown *out, sr_error *err);
 void sr_strapdown_free(sr_strapdown *s);
 
-/* Samples at rest at the start and at the end (threshold detector on the
- * rate and the accelerometers against their first/last 0.1 s). */
+/* Samples at rest at the start and at the end: the 0.5 s centred moving
+ * average of each channel against its mean over the first (last) 0.5 s,
+ * within 0.15 m/s^2 and 0.004 rad/s, less a 0.5 s margin (strapdown.c). */
 void sr_strapdown_detect_rest(const double *ax, const double *az, const double *omega, size_t n,
                               double fs, size_t *rest_start, size_t *rest_end);
 

@@ -9,8 +9,12 @@
  * pivot; the profile is the running surface below it,
  * G = P - ref_height * e_z(theta), i.e. the trail as the ski bridges it
  * (seed §2.5.1: the bridging smooths bumps shorter than the ski).
+ * The gyro bias is one constant from the rests and the protractor closure
+ * (strapdown.h), then pulled by the segment length (the rebuilt distance
+ * between the limits must be the surveyed one within 1 % + 0.2 m) and,
+ * optionally, by the survey's slopes (issue 15; docs/reconstruct.md).
  * Output: the profile at constant spacing from x = 0 (first limit) to the
- * segment length, and the drift report. */
+ * segment length, and the drift report with its warnings. */
 #ifndef SNOWRIDE_TRAIL_REBUILD_H
 #define SNOWRIDE_TRAIL_REBUILD_H
 
