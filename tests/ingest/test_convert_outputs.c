@@ -8,6 +8,8 @@
  *   - a failed --mat export (channels a.b and a_b collide once made
  *     MATLAB-safe) exits 1 and leaves nothing: no run store, no qa.json;
  *     the message names the requested folder, not the staging one;
+ *   - the two-test file cut at a block boundary inside test 1 (test 0
+ *     closed by the writer's empty blocks): exit 1, "truncated";
  *   - SoMat unit spellings (Second, knots, Meters, Degrees, logic). */
 #include <stdio.h>
 #include <stdlib.h>
@@ -107,6 +109,48 @@ static void multi_test(void)
     free(o);
     SR_CHECK(rc == 0 && samples(out, "a") == 500 && samples(out, "b") == 200,
              "--test 1: test 1 alone at RUNDIR");
+
+    /* cut at a block boundary inside test 1: test 0's groups are closed by
+     * empty blocks, so test 1's open group proves the truncation */
+    {
+        char *d = NULL;
+        size_t n = 0, off = 0, cut = 0;
+        sr_read_file(path, &d, &n, NULL);
+        const unsigned char *u = (const unsigned char *)d;
+        bool closed_seen = false;
+        while (d && off + 20 <= n && !cut) {
+            size_t size = (size_t)u[off] << 24 | (size_t)u[off + 1] << 16 |
+                          (size_t)u[off + 2] << 8 | u[off + 3];
+            unsigned grp = (unsigned)u[off + 4] << 24 | (unsigned)u[off + 5] << 16 |
+                           (unsigned)u[off + 6] << 8 | u[off + 7];
+            if (size < 20)
+                break;
+            if (grp >= 2 && size == 20)
+                closed_seen = true;
+            else if (closed_seen && grp >= 2)
+                cut = off + size; /* after test 1's first data block */
+            off += size;
+        }
+        char cp[800];
+        snprintf(cp, sizeof cp, "%s/RN_cut.sie", tmp);
+        FILE *f = fopen(cp, "wb");
+        if (f && cut) {
+            fwrite(d, 1, cut, f);
+        }
+        if (f)
+            fclose(f);
+        free(d);
+        snprintf(out, sizeof out, "%s/cut", tmp);
+        snprintf(args, sizeof args, "convert '%s' -o '%s' -q", cp, out);
+        rc = run_cmd(args, &o);
+        char place[900];
+        snprintf(place, sizeof place, "%s:%zu:", cp, cut);
+        SR_CHECK(cut && rc == 1 && o && strstr(o, place) && strstr(o, "truncated") &&
+                     !sr_path_exists(out),
+                 "cut at a block boundary inside test 1: exit 1 at the file's end (%s), nothing "
+                 "written (%d: %s)", place, rc, o ? o : "");
+        free(o);
+    }
 
     snprintf(out, sizeof out, "%s/none", tmp);
     snprintf(args, sizeof args, "convert '%s' -o '%s' -q --test 5", path, out);
