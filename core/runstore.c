@@ -223,16 +223,21 @@ static sr_status write_rate_file(const sr_run *run, double rate, const char *dir
     SF_INFO info = {0};
     info.samplerate = wav_rate(rate);
     info.channels = (int)ncol;
-    info.format = SF_FORMAT_RF64 | SF_FORMAT_DOUBLE;
+    /* Plain WAV while the data fits its 32-bit sizes, RF64 beyond. Not RF64
+     * with SFC_RF64_AUTO_DOWNGRADE: libsndfile 1.2.0 (Debian 12) then keeps
+     * the PEAK chunk whatever SFC_SET_ADD_PEAK_CHUNK says, and its time stamp
+     * made two writes of the same run differ (found by tests/cluster). */
+    const double data_bytes = (double)frames * (double)ncol * (double)sizeof(double);
+    const bool rf64 = data_bytes > 4.0e9;
+    info.format = (rf64 ? SF_FORMAT_RF64 : SF_FORMAT_WAV) | SF_FORMAT_DOUBLE;
     SNDFILE *sf = sf_open(path, SFM_WRITE, &info);
     sr_status s = SR_OK;
     if (!sf) {
         s = sr_error_set(err, SR_E_IO, path, -1, -1, "cannot create sample file: %s", sf_strerror(NULL));
         goto done;
     }
-    /* RF64 becomes plain WAV when small; no PEAK chunk (it holds a time
-     * stamp, which would break byte-identical outputs); values unscaled. */
-    sf_command(sf, SFC_RF64_AUTO_DOWNGRADE, NULL, SF_TRUE);
+    /* No PEAK chunk (it holds a time stamp, which would break byte-identical
+     * outputs; honoured for WAV, see above); values unscaled. */
     sf_command(sf, SFC_SET_ADD_PEAK_CHUNK, NULL, SF_FALSE);
     sf_command(sf, SFC_SET_NORM_DOUBLE, NULL, SF_FALSE);
     for (int64_t f0 = 0; f0 < frames && s == SR_OK; f0 += CHUNK_FRAMES) {

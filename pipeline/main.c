@@ -442,10 +442,20 @@ static int run_pipeline(const pipe_opts *o)
     }
     char daybuf[PATH_MAX + 8];
     double t_start = now();
+    char plan_day[PATH_MAX + 16] = "", plan_manifest[PATH_MAX + 32] = "";
     if (o->use_default) {
         snprintf(daybuf, sizeof daybuf, "%s/day", outabs);
         if (!o->emit) {
             int rc = make_default_day(bindir, daybuf, progress, o->cli.force);
+            if (rc)
+                return rc;
+        } else {
+            /* The setup job generates OUT/day on the cluster; the plan needs its
+             * manifest now: a copy generated inside the job folder (the generator
+             * is deterministic), removed once planned. */
+            snprintf(plan_day, sizeof plan_day, "%s/plan-day", aux);
+            snprintf(plan_manifest, sizeof plan_manifest, "%s/manifest.json", plan_day);
+            int rc = make_default_day(bindir, plan_day, false, true);
             if (rc)
                 return rc;
         }
@@ -458,8 +468,11 @@ static int run_pipeline(const pipe_opts *o)
     po.bindir = bindir;
     po.aux = aux;
     po.drive = o->drive;
+    po.manifest_from = plan_manifest[0] ? plan_manifest : NULL;
     sr_pipeline *p = NULL;
     sr_status st = sr_pipeline_plan(&po, &p, &err);
+    if (plan_day[0])
+        sr_remove_tree(plan_day);
     if (st != SR_OK) {
         sr_error_print(&err);
         return sr_status_exit_code(st);

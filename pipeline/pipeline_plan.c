@@ -639,7 +639,7 @@ sr_status sr_pipeline_plan(const sr_pipeline_opts *o, sr_pipeline **pp, sr_error
     pl->o = o;
     pl->out = o->out;
     sr_path_join(pl->mpath, sizeof pl->mpath, o->day, "manifest.json");
-    sr_status st = sr_json_read_file(pl->mpath, &pl->m, err);
+    sr_status st = sr_json_read_file(o->manifest_from ? o->manifest_from : pl->mpath, &pl->m, err);
     if (st == SR_OK && !(pl->p = pipeline_new(o)))
         st = sr_error_set(err, SR_E_NOMEM, pl->mpath, -1, -1, "pipeline");
     if (st == SR_OK) {

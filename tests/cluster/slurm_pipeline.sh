@@ -35,7 +35,7 @@ mv "$O" "$tmp/ref"
 
 "$bin/snowride" pipeline --default "$O" --cluster slurm "$tmp/jobs" -q; rc=$?
 check "--cluster slurm exits 0 (got $rc)" "[ $rc -eq 0 ]"
-check "nothing written outside the job folder" "[ ! -e '$O' ] && [ \$(ls '$tmp' | sort | paste -sd' ' -) = 'cluster jobs ref' ]"
+check "nothing written outside the job folder" "[ ! -e '$O' ] && [ \"\$(ls '$tmp' | sort | paste -sd, -)\" = 'cluster,jobs,ref' ]"
 check "no path of the emitting build in the tasks" "! grep -q '$bin' '$tmp/jobs'/*.tasks"
 
 # A prefix that lacks snowride-spectral, as a node image might.

@@ -75,6 +75,10 @@ typedef struct sr_pipeline_opts {
                                         into aux only and nothing else is written
                                         (--emit-jobs DIR) */
     sr_pipe_drive drive;
+    const char *manifest_from;       /* NULL: DAY/manifest.json; else where to read it now,
+                                        the units still naming DAY/manifest.json (a job
+                                        folder plans the embedded day from a copy generated
+                                        in it, before its setup job generates DAY) */
 } sr_pipeline_opts;
 void sr_pipeline_opts_init(sr_pipeline_opts *o);
 
