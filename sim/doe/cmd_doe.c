@@ -97,37 +97,106 @@ static bool parse_count(const sr_cli *cli, const char *opt, const char *arg, lon
     return true;
 }
 
-int sr_sim_cmd_doe(int argc, char **argv)
-{
+/* Options of one `doe` call (GMT module shape: parse, check, run). */
+typedef struct doe_cmd {
     sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
-    const char *action = "run";
+    const char *action;      /* run, collect, descent, design */
+    sr_doe_study_opts o;
+    const char **sets;
+    bool emit, smooth;
+    double spike;
+    const char *collect_dir;
+} doe_cmd;
+
+/* One option of the study (not the common ones). Returns false on a usage
+ * error already reported, or sets *rc to an exit code (input error). */
+static bool doe_option(doe_cmd *d, int c, int *rc)
+{
+    sr_cli *cli = &d->cli;
+    sr_doe_study_opts *o = &d->o;
+    sr_error e;
+    sr_error_clear(&e);
+    long lv;
+    bool ok = true;
+    switch (c) {
+    case O_FACTOR:
+        if (sr_doe_factor_parse(&o->fs, optarg, &e))
+            *rc = fail(&e);
+        break;
+    case O_DESIGN: snprintf(o->design, sizeof o->design, "%s", optarg); break;
+    case O_FRACTION: ok = parse_count(cli, "--fraction", optarg, 0, &lv); o->fraction = (int)lv; break;
+    case O_GENERATORS: o->generators = optarg; break;
+    case O_ALPHA: ok = sr_cli_parse_double(cli, "--alpha", optarg, &o->alpha); break;
+    case O_CENTRE: ok = parse_count(cli, "--centre", optarg, 0, &o->centre); break;
+    case O_RUNS: ok = parse_count(cli, "--runs", optarg, 2, &lv); o->runs = (size_t)lv; break;
+    case O_LEVELS: ok = parse_count(cli, "--levels", optarg, 2, &lv); o->levels = (size_t)lv; break;
+    case O_SEED: ok = parse_count(cli, "--seed", optarg, 0, &lv); o->seed = (unsigned long)lv; break;
+    case O_MODEL:
+        if (sr_doe_model_parse(optarg, &o->model, &e))
+            *rc = sr_cli_usage_error(cli, "%s", e.what);
+        break;
+    case O_MAXRUNS: ok = parse_count(cli, "--max-runs", optarg, 1, &lv); o->max_runs = (size_t)lv; break;
+    case O_CONTOUR: o->contour_spec = optarg; break;
+    case O_RESPONSE:
+        if (sr_doe_response_parse(optarg, &o->response, &e))
+            *rc = fail(&e);
+        o->response_given = true;
+        break;
+    case O_SMOOTH: d->smooth = true; break;
+    case O_SPIKE: ok = sr_cli_parse_double(cli, "--spike-threshold", optarg, &d->spike); break;
+    case O_VEHICLE: o->vehicle_path = optarg; break;
+    case O_SET: d->sets[o->nsets++] = optarg; break;
+    case O_PROFILE: o->protocol.profile_path = optarg; break;
+    case O_TRAIL:
+        if (!strcmp(optarg, "lower")) o->protocol.trail_bound = 0;
+        else if (!strcmp(optarg, "mean")) o->protocol.trail_bound = 1;
+        else if (!strcmp(optarg, "upper")) o->protocol.trail_bound = 2;
+        else {
+            sr_cli_usage_error(cli, "--trail: lower, mean or upper (got '%s')", optarg);
+            ok = false;
+        }
+        break;
+    case O_TRAILSEED: ok = parse_count(cli, "--trail-seed", optarg, 0, &lv); o->protocol.trail_seed = (unsigned long)lv; break;
+    case O_TRAILLEN: ok = sr_cli_parse_double(cli, "--trail-length", optarg, &o->protocol.trail_length); break;
+    case O_SPEED: ok = sr_cli_parse_double(cli, "--speed", optarg, &o->protocol.speed); break;
+    case O_DISTANCE: ok = sr_cli_parse_double(cli, "--distance", optarg, &o->protocol.distance); break;
+    case O_RATE: ok = sr_cli_parse_double(cli, "--rate", optarg, &o->protocol.rate); break;
+    case O_KP: ok = sr_cli_parse_double(cli, "--kp", optarg, &o->protocol.kp); break;
+    case 'j': ok = parse_count(cli, "--jobs", optarg, 1, &lv); o->threads = (int)lv; break;
+    case O_EMIT: d->emit = true; break;
+    case O_PROGRAM: o->program = optarg; break;
+    case O_SEQ: ok = parse_count(cli, "--sequences", optarg, 1, &lv); o->sequences = (int)lv; break;
+    case O_STEPS: ok = parse_count(cli, "--max-steps", optarg, 1, &lv); o->max_steps = (int)lv; break;
+    default: *rc = sr_cli_usage_error(cli, NULL); break;
+    }
+    return ok;
+}
+
+/* argv -> options; usage errors exit 2. -1 to go on. */
+static int doe_parse(doe_cmd *d, int argc, char **argv)
+{
+    memset(d, 0, sizeof *d);
+    sr_cli_init(&d->cli, &prog, argc, argv);
+    d->action = "run";
     if (argc > 1 && argv[1][0] != '-') {
-        action = argv[1];
-        if (strcmp(action, "run") && strcmp(action, "collect") && strcmp(action, "descent") &&
-            strcmp(action, "design"))
-            return sr_cli_usage_error(&cli, "unknown action '%s' (run, collect, descent, design)",
-                                      action);
+        d->action = argv[1];
+        if (strcmp(d->action, "run") && strcmp(d->action, "collect") && strcmp(d->action, "descent") &&
+            strcmp(d->action, "design"))
+            return sr_cli_usage_error(&d->cli, "unknown action '%s' (run, collect, descent, design)", d->action);
         argv++;
         argc--;
     }
-    sr_doe_study_opts o;
-    sr_doe_study_opts_default(&o);
+    sr_doe_study_opts_default(&d->o);
     /* Job lines name this executable, so they run without PATH set up. */
     static char self[4096];
     ssize_t nself = readlink("/proc/self/exe", self, sizeof self - 1);
     if (nself > 0) {
         self[nself] = '\0';
-        o.program = self;
+        d->o.program = self;
     }
-    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    if (!sets)
+    if (!(d->sets = calloc((size_t)argc + 1, sizeof *d->sets)))
         return SR_EXIT_INTERNAL;
-    const char *contour = NULL;
-    bool emit = false, smooth = false;
-    double spike = SR_DOE_SPIKE_THRESHOLD_DEFAULT;
-    sr_error e;
-    sr_error_clear(&e);
+    d->spike = SR_DOE_SPIKE_THRESHOLD_DEFAULT;
     static struct option opts[] = {
         SR_CLI_COMMON_LONGOPTS,
         {"factor", 1, 0, O_FACTOR}, {"design", 1, 0, O_DESIGN}, {"fraction", 1, 0, O_FRACTION},
@@ -142,118 +211,72 @@ int sr_sim_cmd_doe(int argc, char **argv)
         {"kp", 1, 0, O_KP}, {"jobs", 1, 0, 'j'}, {"emit-jobs", 0, 0, O_EMIT},
         {"sequences", 1, 0, O_SEQ}, {"max-steps", 1, 0, O_STEPS},
         {"program", 1, 0, O_PROGRAM}, {0, 0, 0, 0}};
-    int c, stop;
-    long lv;
+    int c, rc = -1;
     optind = 1;
-    while ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts,
-                                   &stop)) != SR_CLI_END) {
-        if (c == SR_CLI_STOP) {
-            free(sets);
-            return stop;
-        }
-        bool ok = true;
-        switch (c) {
-        case O_FACTOR:
-            if (sr_doe_factor_parse(&o.fs, optarg, &e)) {
-                free(sets);
-                return fail(&e);
-            }
+    while (rc < 0 && (c = sr_cli_next_option(&d->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts, &rc)) !=
+                         SR_CLI_END) {
+        if (c == SR_CLI_STOP)
             break;
-        case O_DESIGN: snprintf(o.design, sizeof o.design, "%s", optarg); break;
-        case O_FRACTION: ok = parse_count(&cli, "--fraction", optarg, 0, &lv); o.fraction = (int)lv; break;
-        case O_GENERATORS: o.generators = optarg; break;
-        case O_ALPHA: ok = sr_cli_parse_double(&cli, "--alpha", optarg, &o.alpha); break;
-        case O_CENTRE: ok = parse_count(&cli, "--centre", optarg, 0, &o.centre); break;
-        case O_RUNS: ok = parse_count(&cli, "--runs", optarg, 2, &lv); o.runs = (size_t)lv; break;
-        case O_LEVELS: ok = parse_count(&cli, "--levels", optarg, 2, &lv); o.levels = (size_t)lv; break;
-        case O_SEED: ok = parse_count(&cli, "--seed", optarg, 0, &lv); o.seed = (unsigned long)lv; break;
-        case O_MODEL:
-            if (sr_doe_model_parse(optarg, &o.model, &e)) {
-                free(sets);
-                return sr_cli_usage_error(&cli, "%s", e.what);
-            }
-            break;
-        case O_MAXRUNS: ok = parse_count(&cli, "--max-runs", optarg, 1, &lv); o.max_runs = (size_t)lv; break;
-        case O_CONTOUR: contour = optarg; break;
-        case O_RESPONSE:
-            if (sr_doe_response_parse(optarg, &o.response, &e)) {
-                free(sets);
-                return fail(&e);
-            }
-            o.response_given = true;
-            break;
-        case O_SMOOTH: smooth = true; break;
-        case O_SPIKE: ok = sr_cli_parse_double(&cli, "--spike-threshold", optarg, &spike); break;
-        case O_VEHICLE: o.vehicle_path = optarg; break;
-        case O_SET: sets[o.nsets++] = optarg; break;
-        case O_PROFILE: o.protocol.profile_path = optarg; break;
-        case O_TRAIL:
-            if (!strcmp(optarg, "lower")) o.protocol.trail_bound = 0;
-            else if (!strcmp(optarg, "mean")) o.protocol.trail_bound = 1;
-            else if (!strcmp(optarg, "upper")) o.protocol.trail_bound = 2;
-            else {
-                sr_cli_usage_error(&cli, "--trail: lower, mean or upper (got '%s')", optarg);
-                ok = false;
-            }
-            break;
-        case O_TRAILSEED: ok = parse_count(&cli, "--trail-seed", optarg, 0, &lv); o.protocol.trail_seed = (unsigned long)lv; break;
-        case O_TRAILLEN: ok = sr_cli_parse_double(&cli, "--trail-length", optarg, &o.protocol.trail_length); break;
-        case O_SPEED: ok = sr_cli_parse_double(&cli, "--speed", optarg, &o.protocol.speed); break;
-        case O_DISTANCE: ok = sr_cli_parse_double(&cli, "--distance", optarg, &o.protocol.distance); break;
-        case O_RATE: ok = sr_cli_parse_double(&cli, "--rate", optarg, &o.protocol.rate); break;
-        case O_KP: ok = sr_cli_parse_double(&cli, "--kp", optarg, &o.protocol.kp); break;
-        case 'j': ok = parse_count(&cli, "--jobs", optarg, 1, &lv); o.threads = (int)lv; break;
-        case O_EMIT: emit = true; break;
-        case O_PROGRAM: o.program = optarg; break;
-        case O_SEQ: ok = parse_count(&cli, "--sequences", optarg, 1, &lv); o.sequences = (int)lv; break;
-        case O_STEPS: ok = parse_count(&cli, "--max-steps", optarg, 1, &lv); o.max_steps = (int)lv; break;
-        default:
-            free(sets);
-            return sr_cli_usage_error(&cli, NULL);
-        }
-        if (!ok) {
-            free(sets);
-            return SR_EXIT_USAGE;
-        }
+        if (!doe_option(d, c, &rc) && rc < 0)
+            rc = SR_EXIT_USAGE;
     }
-    sr_cli_finish(&cli);
-    o.sets = sets;
-    o.force = cli.force;
-    o.outdir = cli.output;
-    o.response.smooth_spikes = smooth;
-    o.response.spike_threshold = spike;
-    if (o.protocol.speed <= 0 || o.protocol.distance <= 0 || o.protocol.rate <= 0 ||
-        o.protocol.trail_length < 0) {
-        free(sets);
-        return sr_cli_usage_error(&cli, "--speed, --distance, --rate and --trail-length must be "
-                                        "positive");
+    if (rc >= 0)
+        return rc;
+    sr_cli_finish(&d->cli);
+    if (!strcmp(d->action, "collect")) {
+        if (optind != argc - 1)
+            return sr_cli_usage_error(&d->cli, "collect needs the study folder DIR");
+        d->collect_dir = argv[optind];
+    } else if (optind != argc) {
+        return sr_cli_usage_error(&d->cli, "unexpected argument '%s'", argv[optind]);
     }
-    o.contour_spec = contour;
+    return -1;
+}
+
+/* Values consistent; -o where the action writes a folder. */
+static int doe_check(doe_cmd *d)
+{
+    sr_doe_study_opts *o = &d->o;
+    o->sets = d->sets;
+    o->force = d->cli.force;
+    o->outdir = d->cli.output;
+    o->quiet = d->cli.quiet;
+    o->response.smooth_spikes = d->smooth;
+    o->response.spike_threshold = d->spike;
+    if (o->protocol.speed <= 0 || o->protocol.distance <= 0 || o->protocol.rate <= 0 ||
+        o->protocol.trail_length < 0)
+        return sr_cli_usage_error(&d->cli, "--speed, --distance, --rate and --trail-length must be positive");
+    if (strcmp(d->action, "collect") && !o->outdir)
+        return sr_cli_usage_error(&d->cli, "-o DIR is required");
+    return -1;
+}
+
+static int doe_run(doe_cmd *d)
+{
+    sr_error e;
+    sr_error_clear(&e);
     sr_status s;
-    if (!strcmp(action, "collect")) {
-        if (optind != argc - 1) {
-            free(sets);
-            return sr_cli_usage_error(&cli, "collect needs the study folder DIR");
-        }
-        s = sr_doe_study_collect(argv[optind], &o, &e);
-    } else {
-        if (optind != argc) {
-            free(sets);
-            return sr_cli_usage_error(&cli, "unexpected argument '%s'", argv[optind]);
-        }
-        if (!o.outdir) {
-            free(sets);
-            return sr_cli_usage_error(&cli, "-o DIR is required");
-        }
-        if (!strcmp(action, "descent"))
-            s = sr_doe_study_descent(&o, &e);
-        else if (!strcmp(action, "design"))
-            s = sr_doe_design_only(&o, &e);
-        else if (emit)
-            s = sr_doe_emit_jobs(&o, &e);
-        else
-            s = sr_doe_study_run(&o, &e);
-    }
-    free(sets);
+    if (!strcmp(d->action, "collect"))
+        s = sr_doe_study_collect(d->collect_dir, &d->o, &e);
+    else if (!strcmp(d->action, "descent"))
+        s = sr_doe_study_descent(&d->o, &e);
+    else if (!strcmp(d->action, "design"))
+        s = sr_doe_design_only(&d->o, &e);
+    else if (d->emit)
+        s = sr_doe_emit_jobs(&d->o, &e);
+    else
+        s = sr_doe_study_run(&d->o, &e);
     return s ? fail(&e) : SR_EXIT_OK;
+}
+
+int sr_sim_cmd_doe(int argc, char **argv)
+{
+    doe_cmd d;
+    int rc = doe_parse(&d, argc, argv);
+    if (rc < 0)
+        rc = doe_check(&d);
+    if (rc < 0)
+        rc = doe_run(&d);
+    free(d.sets);
+    return rc;
 }

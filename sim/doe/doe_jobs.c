@@ -136,7 +136,7 @@ sr_status sr_doe_emit_jobs(const sr_doe_study_opts *o, sr_error *err)
         s = sr_adir_commit(dir, err);
     else
         sr_adir_abort(dir);
-    if (!s)
+    if (!s && !o->quiet)
         printf("%zu jobs in %s/jobs.txt (e.g. parallel -j N < %s/jobs.txt; then snowride-sim doe "
                "collect %s)\n",
                d.n, final_dir, final_dir, final_dir);
@@ -162,9 +162,11 @@ sr_status sr_doe_design_only(const sr_doe_study_opts *o, sr_error *err)
         char g[256];
         sr_doe_alias_compute(d.k, (size_t)d.p, d.gen, &al, NULL);
         sr_doe_generators_text(&d, g, sizeof g);
-        printf("%s: %zu runs, generators %s, resolution %d\n", d.name, d.n, g, al.resolution);
+        if (!o->quiet)
+            printf("%s: %zu runs, generators %s, resolution %d\n", d.name, d.n, g, al.resolution);
     } else if (!s) {
-        printf("%s: %zu runs\n", d.name, d.n);
+        if (!o->quiet)
+            printf("%s: %zu runs\n", d.name, d.n);
     }
     sr_doe_design_free(&d);
     sr_doe_free_vehicle(v);

@@ -79,7 +79,7 @@ sr_status sr_doe_study_descent(const sr_doe_study_opts *o, sr_error *err)
     if (!s)
         s = sr_doe_descent_run_feasible(&fs, sr_doe_sim_eval, &ctx, sr_doe_sim_feasible, &ctx, o->threads,
                                         o->sequences, o->max_steps, &r, err);
-    for (int q = 0; !s && q < r.nseq; q++) {
+    for (int q = 0; !s && !o->quiet && q < r.nseq; q++) {
         printf("sequence %d: key %s, best response %.6g at step %d:", q + 1,
                fs.f[r.seq[q].key].name, r.seq[q].best, r.seq[q].best_step);
         for (size_t j = 0; j < fs.k; j++)

@@ -348,7 +348,7 @@ sr_status sr_doe_write_study(const char *dir, const sr_doe_study_opts *o,
         if (!s)
             s = sr_doe_report_write(sr_path_join(path, sizeof path, dir, "report.html"), &a,
                                     "snowride-sim doe: response-surface study", notes, true, err);
-        if (!s)
+        if (!s && !o->quiet)
             sr_doe_print_ranking(&a, stdout);
         sr_doe_analysis_free(&a);
     }

@@ -107,10 +107,48 @@ static sr_plot *frf_plot(const char *title, const sr_impulse_result *rb,
     return p;
 }
 
-int sr_sim_cmd_impulse(int argc, char **argv)
-{
+/* Options of one `impulse` call (GMT module shape: parse, check, run). */
+typedef struct impulse_opts {
     sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
+    sr_modal_args ma;
+    sr_full_opts fo;
+    sr_impulse_opts io;
+    const char *amps_text;
+    /* filled by impulse_check */
+    double *amps;
+    size_t namps;
+    sr_modal_target tg;
+} impulse_opts;
+
+static bool impulse_option(impulse_opts *o, int c, int *rc)
+{
+    long lv;
+    sr_cli *cli = &o->cli;
+    switch (c) {
+    case OPT_DAMPED: o->fo.damped = true; return true;
+    case OPT_AMPS: o->amps_text = optarg; return true;
+    case OPT_STUDY: o->amps_text = "0.2,0.5,1,2,5,10,20,40,55"; return true;
+    case OPT_WIDTH: return sr_cli_parse_double(cli, "--width", optarg, &o->io.width);
+    case OPT_T0: return sr_cli_parse_double(cli, "--t0", optarg, &o->io.t0);
+    case OPT_DURATION: return sr_cli_parse_double(cli, "--duration", optarg, &o->io.duration);
+    case OPT_RATE: return sr_cli_parse_double(cli, "--rate", optarg, &o->io.rate);
+    case OPT_NFFT:
+        if (!sr_cli_parse_long(cli, "--nfft", optarg, &lv))
+            return false;
+        if (lv < 16 || lv > (1L << 24))
+            *rc = sr_cli_usage_error(cli, "--nfft %ld outside 16 .. 16777216", lv);
+        o->io.nfft = (size_t)lv;
+        return true;
+    case OPT_BAND: return sr_cli_parse_pair(cli, "--band", optarg, &o->io.fmin, &o->io.fmax);
+    default: *rc = sr_cli_usage_error(cli, NULL); return true;
+    }
+}
+
+/* argv -> options; usage errors exit 2. -1 to go on. */
+static int impulse_parse(impulse_opts *o, int argc, char **argv)
+{
+    memset(o, 0, sizeof *o);
+    sr_cli_init(&o->cli, &prog, argc, argv);
     struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
                             SR_MODAL_LONGOPTS,
                             {"damped", no_argument, 0, OPT_DAMPED},
@@ -123,185 +161,200 @@ int sr_sim_cmd_impulse(int argc, char **argv)
                             {"nfft", required_argument, 0, OPT_NFFT},
                             {"band", required_argument, 0, OPT_BAND},
                             {0, 0, 0, 0}};
-    const char *amps_text = "10";
-    sr_full_opts fo;
-    sr_full_opts_default(&fo);
-    sr_impulse_opts io;
-    sr_impulse_opts_default(&io);
-    sr_modal_args ma;
-    if (!sr_modal_args_init(&ma, argc))
+    o->amps_text = "10";
+    sr_full_opts_default(&o->fo);
+    sr_impulse_opts_default(&o->io);
+    if (!sr_modal_args_init(&o->ma, argc))
         return SR_EXIT_INTERNAL;
     int c, rc = -1;
-    long lv;
-    while (rc < 0 && (c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts,
-                                             &rc)) != SR_CLI_END) {
+    while (rc < 0 && (c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &rc)) !=
+                         SR_CLI_END) {
         if (c == SR_CLI_STOP)
             break;
-        if (sr_modal_args_option(&cli, c, optarg, &ma, &fo, &rc))
+        if (sr_modal_args_option(&o->cli, c, optarg, &o->ma, &o->fo, &rc))
             continue;
-        bool ok = true;
-        switch (c) {
-        case OPT_DAMPED: fo.damped = true; break;
-        case OPT_AMPS: amps_text = optarg; break;
-        case OPT_STUDY: amps_text = "0.2,0.5,1,2,5,10,20,40,55"; break;
-        case OPT_WIDTH: ok = sr_cli_parse_double(&cli, "--width", optarg, &io.width); break;
-        case OPT_T0: ok = sr_cli_parse_double(&cli, "--t0", optarg, &io.t0); break;
-        case OPT_DURATION: ok = sr_cli_parse_double(&cli, "--duration", optarg, &io.duration); break;
-        case OPT_RATE: ok = sr_cli_parse_double(&cli, "--rate", optarg, &io.rate); break;
-        case OPT_NFFT:
-            ok = sr_cli_parse_long(&cli, "--nfft", optarg, &lv);
-            if (ok && (lv < 16 || lv > (1L << 24)))
-                rc = sr_cli_usage_error(&cli, "--nfft %ld outside 16 .. 16777216", lv);
-            io.nfft = (size_t)lv;
-            break;
-        case OPT_BAND: ok = sr_cli_parse_pair(&cli, "--band", optarg, &io.fmin, &io.fmax); break;
-        default: rc = sr_cli_usage_error(&cli, NULL); break;
-        }
-        if (!ok)
+        if (!impulse_option(o, c, &rc))
             rc = SR_EXIT_USAGE;
     }
-    if (rc >= 0) {
-        sr_modal_args_free(&ma);
+    if (rc >= 0)
         return rc;
-    }
-    sr_cli_finish(&cli);
-    if (ma.linear && optind < argc) {
-        sr_modal_args_free(&ma);
-        return sr_cli_usage_error(&cli, "--linear takes no vehicle file ('%s')", argv[optind]);
-    }
-    if (optind + 1 < argc) {
-        sr_modal_args_free(&ma);
-        return sr_cli_usage_error(&cli, "one vehicle file at most");
-    }
-    fo.vehicle = optind < argc ? argv[optind] : NULL;
+    sr_cli_finish(&o->cli);
+    if (o->ma.linear && optind < argc)
+        return sr_cli_usage_error(&o->cli, "--linear takes no vehicle file ('%s')", argv[optind]);
+    if (optind + 1 < argc)
+        return sr_cli_usage_error(&o->cli, "one vehicle file at most");
+    o->fo.vehicle = optind < argc ? argv[optind] : NULL;
+    return -1;
+}
 
-    sr_error err;
-    sr_error_clear(&err);
-    double *amps = NULL;
-    size_t namps = 0;
-    sr_modal_target tg;
-    memset(&tg, 0, sizeof tg);
-    sr_impulse_result *rb = NULL, *rp = NULL;
+/* Values consistent (amplitudes, pulse, record, FFT) and the model opens. */
+static sr_status impulse_check(impulse_opts *o, sr_error *err)
+{
+    sr_status s = sr_modal_parse_amplitudes(o->amps_text, &o->amps, &o->namps, err);
+    if (s == SR_OK)
+        s = sr_impulse_opts_check(&o->io, err);
+    if (s == SR_OK)
+        s = sr_modal_target_open(&o->tg, o->ma.linear, o->ma.config, o->ma.sets, o->ma.nsets, &o->fo, err);
+    return s;
+}
+
+/* The summary table beside the linear theory or Table 4.7 (stdout). */
+static void impulse_print(const impulse_opts *o, const sr_impulse_result *rb, const sr_impulse_result *rp)
+{
+    const sr_impulse_opts *io = &o->io;
+    printf("impulse FRFs (seed section 4.3.3): %s\n", o->tg.title);
+    printf("  pulse %g s at t0 = %g s, record %g s at %g Hz, padded to %zu, band %g..%g Hz\n", io->width, io->t0,
+           io->duration, io->rate, rb[0].nfreq * 2 - 2, io->fmin, io->fmax);
+    printf("  %8s %11s %12s %11s %12s %10s %11s\n", "amp mm", "bounce Hz", "shape m/rad", "pitch Hz",
+           "shape m/rad", "peak Zc mm", "peak phi rad");
+    for (size_t k = 0; k < o->namps; k++) {
+        char sb[32], sp[32];
+        sr_modal_shape_str(rb[k].peak_kind, rb[k].peak_shape, 4, sb, sizeof sb);
+        sr_modal_shape_str(rp[k].peak_kind, rp[k].peak_shape, 4, sp, sizeof sp);
+        printf("  %8g %11.4f %12s %11.4f %12s %10.4g %11.3g\n", o->amps[k] * 1e3, rb[k].peak_freq, sb,
+               rp[k].peak_freq, sp, fmax(rb[k].peak_zc, rp[k].peak_zc) * 1e3,
+               fmax(rb[k].peak_phic, rp[k].peak_phic));
+    }
+    if (o->tg.linear) {
+        const sr_pb2_modes *m = &o->tg.pb2_modes;
+        char s1[32], s2[32];
+        printf("  linear theory: bounce %.4f Hz shape %s; pitch %.4f Hz shape %s\n", m->mode[0].freq,
+               sr_modal_shape_str(m->mode[0].kind, m->mode[0].shape, 4, s1, sizeof s1), m->mode[1].freq,
+               sr_modal_shape_str(m->mode[1].kind, m->mode[1].shape, 4, s2, sizeof s2));
+        printf("  deviation (first amplitude): bounce %+.2f %%, pitch %+.2f %% (the seed's "
+               "procedure: -2.5 %% on average, Table 4.8)\n",
+               100 * (rb[0].peak_freq / m->mode[0].freq - 1), 100 * (rp[0].peak_freq / m->mode[1].freq - 1));
+    } else {
+        printf("  seed Table 4.7: bounce %.3f Hz shape %.4g; pitch %.3f Hz shape %.4g\n", seed_t47_freq[0],
+               seed_t47_shape[0], seed_t47_freq[1], seed_t47_shape[1]);
+        printf("  deviation (first amplitude): bounce %+.2f %%, pitch %+.2f %%\n",
+               100 * (rb[0].peak_freq / seed_t47_freq[0] - 1), 100 * (rp[0].peak_freq / seed_t47_freq[1] - 1));
+    }
+}
+
+static sr_status write_amplitudes_csv(const impulse_opts *o, const sr_impulse_result *rb,
+                                      const sr_impulse_result *rp, const char *d, sr_error *err)
+{
+    sr_modal_text t;
+    sr_status s = sr_modal_text_open(&t, err);
+    if (s)
+        return s;
+    fprintf(t.f, "# impulse amplitude study (seed Fig. 4.14): %s\n"
+                 "amplitude_mm,bounce_freq_hz,bounce_shape_m_per_rad,pitch_freq_hz,"
+                 "pitch_shape_m_per_rad,peak_zc_m,peak_phic_rad\n",
+            o->tg.title);
+    for (size_t k = 0; k < o->namps; k++) {
+        char sb[32], sp[32];
+        sr_modal_shape_str(rb[k].peak_kind, rb[k].peak_shape, 8, sb, sizeof sb);
+        sr_modal_shape_str(rp[k].peak_kind, rp[k].peak_shape, 8, sp, sizeof sp);
+        fprintf(t.f, "%g,%.8g,%s,%.8g,%s,%.6g,%.6g\n", o->amps[k] * 1e3, rb[k].peak_freq, sb, rp[k].peak_freq,
+                sp, fmax(rb[k].peak_zc, rp[k].peak_zc), fmax(rb[k].peak_phic, rp[k].peak_phic));
+    }
+    return sr_modal_text_commit(&t, d, "amplitudes.csv", err);
+}
+
+static sr_status amplitudes_plot(const impulse_opts *o, const sr_impulse_result *rb, const sr_impulse_result *rp,
+                                 const char *d, sr_error *err)
+{
+    size_t n = o->namps;
+    double *y = malloc(2 * n * sizeof *y), *x = malloc(n * sizeof *x);
+    sr_plot *p = y && x ? sr_plot_new("Effect of the pulse amplitude (Fig. 4.14)", "peak pulse height (mm)",
+                                      "natural frequency (Hz)", SR_PLOT_LOGX)
+                        : NULL;
+    sr_status s;
+    if (p) {
+        for (size_t k = 0; k < n; k++) {
+            x[k] = o->amps[k] * 1e3;
+            y[k] = rb[k].peak_freq;
+            y[n + k] = rp[k].peak_freq;
+        }
+        sr_plot_line(p, x, y, n, "bounce mode", SR_PLOT_POINTS);
+        sr_plot_line(p, x, y + n, n, "pitch mode", SR_PLOT_POINTS);
+        s = sr_modal_plot_commit(p, d, "amplitudes.svg", err);
+    } else {
+        s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "plot");
+    }
+    free(x);
+    free(y);
+    return s;
+}
+
+/* The output folder: amplitudes.csv, frf_<mm>mm.csv, frf.svg, amplitudes.svg. */
+static sr_status impulse_write(const impulse_opts *o, const sr_impulse_result *rb, const sr_impulse_result *rp,
+                               sr_adir *dir, sr_error *err)
+{
+    const char *d = sr_adir_path(dir);
+    sr_status s = write_amplitudes_csv(o, rb, rp, d, err);
+    for (size_t k = 0; s == SR_OK && k < o->namps; k++)
+        s = write_frf_csv(d, o->amps[k], &rb[k], &rp[k], 20.0, err);
+    if (s == SR_OK) {
+        char title[400];
+        snprintf(title, sizeof title, "Impulse FRFs, %g mm: %s", o->amps[0] * 1e3, o->tg.title);
+        sr_plot *p = frf_plot(title, &rb[0], &rp[0], o->io.fmax);
+        s = p ? sr_modal_plot_commit(p, d, "frf.svg", err) : sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "plot");
+    }
+    if (s == SR_OK)
+        s = amplitudes_plot(o, rb, rp, d, err);
+    return s;
+}
+
+/* The bounce and pitch impulses at every amplitude, the summary (unless
+ * -q) and the output folder. */
+static sr_status impulse_run(impulse_opts *o, sr_error *err)
+{
     sr_adir *dir = NULL;
-    sr_status s = sr_modal_parse_amplitudes(amps_text, &amps, &namps, &err);
-    if (s == SR_OK)
-        s = sr_impulse_opts_check(&io, &err);
-    if (s == SR_OK)
-        s = sr_modal_target_open(&tg, ma.linear, ma.config, ma.sets, ma.nsets, &fo, &err);
-    if (s == SR_OK && cli.output)
-        s = sr_adir_begin(cli.output, cli.force, &dir, &err);
-    if (s == SR_OK) {
-        rb = calloc(namps, sizeof *rb);
-        rp = calloc(namps, sizeof *rp);
-        if (!rb || !rp)
-            s = sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
-    }
-    for (size_t k = 0; s == SR_OK && k < namps; k++) {
-        sr_progress("impulse", (double)k, (double)namps);
-        s = sr_impulse_run(&tg.sys, &io, amps[k], +1.0, &rb[k], &err);
+    sr_status s = SR_OK;
+    if (o->cli.output)
+        s = sr_adir_begin(o->cli.output, o->cli.force, &dir, err);
+    sr_impulse_result *rb = calloc(o->namps, sizeof *rb), *rp = calloc(o->namps, sizeof *rp);
+    if (s == SR_OK && (!rb || !rp))
+        s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
+    for (size_t k = 0; s == SR_OK && k < o->namps; k++) {
+        if (!o->cli.quiet)
+            sr_progress("impulse", (double)k, (double)o->namps);
+        s = sr_impulse_run(&o->tg.sys, &o->io, o->amps[k], +1.0, &rb[k], err);
         if (s == SR_OK)
-            s = sr_impulse_run(&tg.sys, &io, amps[k], -1.0, &rp[k], &err);
+            s = sr_impulse_run(&o->tg.sys, &o->io, o->amps[k], -1.0, &rp[k], err);
     }
-    sr_progress_done();
-    if (s == SR_OK) {
-        printf("impulse FRFs (seed section 4.3.3): %s\n", tg.title);
-        printf("  pulse %g s at t0 = %g s, record %g s at %g Hz, padded to %zu, band %g..%g Hz\n",
-               io.width, io.t0, io.duration, io.rate, rb[0].nfreq * 2 - 2, io.fmin, io.fmax);
-        printf("  %8s %11s %12s %11s %12s %10s %11s\n", "amp mm", "bounce Hz", "shape m/rad",
-               "pitch Hz", "shape m/rad", "peak Zc mm", "peak phi rad");
-        for (size_t k = 0; k < namps; k++) {
-            char sb[32], sp[32];
-            sr_modal_shape_str(rb[k].peak_kind, rb[k].peak_shape, 4, sb, sizeof sb);
-            sr_modal_shape_str(rp[k].peak_kind, rp[k].peak_shape, 4, sp, sizeof sp);
-            printf("  %8g %11.4f %12s %11.4f %12s %10.4g %11.3g\n", amps[k] * 1e3,
-                   rb[k].peak_freq, sb, rp[k].peak_freq, sp,
-                   fmax(rb[k].peak_zc, rp[k].peak_zc) * 1e3, fmax(rb[k].peak_phic, rp[k].peak_phic));
-        }
-        if (tg.linear) {
-            const sr_pb2_modes *m = &tg.pb2_modes;
-            char s1[32], s2[32];
-            printf("  linear theory: bounce %.4f Hz shape %s; pitch %.4f Hz shape %s\n",
-                   m->mode[0].freq, sr_modal_shape_str(m->mode[0].kind, m->mode[0].shape, 4, s1, sizeof s1),
-                   m->mode[1].freq, sr_modal_shape_str(m->mode[1].kind, m->mode[1].shape, 4, s2, sizeof s2));
-            printf("  deviation (first amplitude): bounce %+.2f %%, pitch %+.2f %% (the seed's "
-                   "procedure: -2.5 %% on average, Table 4.8)\n",
-                   100 * (rb[0].peak_freq / m->mode[0].freq - 1),
-                   100 * (rp[0].peak_freq / m->mode[1].freq - 1));
-        } else {
-            printf("  seed Table 4.7: bounce %.3f Hz shape %.4g; pitch %.3f Hz shape %.4g\n",
-                   seed_t47_freq[0], seed_t47_shape[0], seed_t47_freq[1], seed_t47_shape[1]);
-            printf("  deviation (first amplitude): bounce %+.2f %%, pitch %+.2f %%\n",
-                   100 * (rb[0].peak_freq / seed_t47_freq[0] - 1),
-                   100 * (rp[0].peak_freq / seed_t47_freq[1] - 1));
-        }
-    }
+    if (!o->cli.quiet)
+        sr_progress_done();
+    if (s == SR_OK && !o->cli.quiet)
+        impulse_print(o, rb, rp);
     if (s == SR_OK && dir) {
-        const char *d = sr_adir_path(dir);
-        sr_modal_text t;
-        s = sr_modal_text_open(&t, &err);
+        s = impulse_write(o, rb, rp, dir, err);
         if (s == SR_OK) {
-            fprintf(t.f, "# impulse amplitude study (seed Fig. 4.14): %s\n"
-                         "amplitude_mm,bounce_freq_hz,bounce_shape_m_per_rad,pitch_freq_hz,"
-                         "pitch_shape_m_per_rad,peak_zc_m,peak_phic_rad\n", tg.title);
-            for (size_t k = 0; k < namps; k++) {
-                char sb[32], sp[32];
-                sr_modal_shape_str(rb[k].peak_kind, rb[k].peak_shape, 8, sb, sizeof sb);
-                sr_modal_shape_str(rp[k].peak_kind, rp[k].peak_shape, 8, sp, sizeof sp);
-                fprintf(t.f, "%g,%.8g,%s,%.8g,%s,%.6g,%.6g\n", amps[k] * 1e3, rb[k].peak_freq,
-                        sb, rp[k].peak_freq, sp, fmax(rb[k].peak_zc, rp[k].peak_zc),
-                        fmax(rb[k].peak_phic, rp[k].peak_phic));
-            }
-            s = sr_modal_text_commit(&t, d, "amplitudes.csv", &err);
-        }
-        for (size_t k = 0; s == SR_OK && k < namps; k++)
-            s = write_frf_csv(d, amps[k], &rb[k], &rp[k], 20.0, &err);
-        if (s == SR_OK) {
-            char title[400];
-            snprintf(title, sizeof title, "Impulse FRFs, %g mm: %s", amps[0] * 1e3, tg.title);
-            sr_plot *p = frf_plot(title, &rb[0], &rp[0], io.fmax);
-            s = p ? sr_modal_plot_commit(p, d, "frf.svg", &err)
-                  : sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "plot");
-        }
-        if (s == SR_OK) {
-            double *y = malloc(2 * namps * sizeof *y);
-            sr_plot *p = y ? sr_plot_new("Effect of the pulse amplitude (Fig. 4.14)",
-                                         "peak pulse height (mm)", "natural frequency (Hz)",
-                                         SR_PLOT_LOGX)
-                           : NULL;
-            if (p) {
-                double *x = malloc(namps * sizeof *x);
-                for (size_t k = 0; x && k < namps; k++) {
-                    x[k] = amps[k] * 1e3;
-                    y[k] = rb[k].peak_freq;
-                    y[namps + k] = rp[k].peak_freq;
-                }
-                if (x) {
-                    sr_plot_line(p, x, y, namps, "bounce mode", SR_PLOT_POINTS);
-                    sr_plot_line(p, x, y + namps, namps, "pitch mode", SR_PLOT_POINTS);
-                }
-                free(x);
-                s = sr_modal_plot_commit(p, d, "amplitudes.svg", &err);
-            } else {
-                s = sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "plot");
-            }
-            free(y);
-        }
-        if (s == SR_OK) {
-            s = sr_adir_commit(dir, &err);
+            s = sr_adir_commit(dir, err);
             dir = NULL;
         }
     }
     if (dir)
         sr_adir_abort(dir);
-    for (size_t k = 0; rb && rp && k < namps; k++) {
+    for (size_t k = 0; rb && rp && k < o->namps; k++) {
         sr_impulse_result_free(&rb[k]);
         sr_impulse_result_free(&rp[k]);
     }
     free(rb);
     free(rp);
-    free(amps);
-    sr_modal_args_free(&ma);
-    sr_modal_target_close(&tg);
+    return s;
+}
+
+int sr_sim_cmd_impulse(int argc, char **argv)
+{
+    impulse_opts o;
+    int rc = impulse_parse(&o, argc, argv);
+    sr_error err;
+    sr_error_clear(&err);
+    sr_status s = SR_OK;
+    if (rc < 0) {
+        s = impulse_check(&o, &err);
+        if (s == SR_OK)
+            s = impulse_run(&o, &err);
+    }
+    free(o.amps);
+    sr_modal_args_free(&o.ma);
+    sr_modal_target_close(&o.tg);
+    if (rc >= 0)
+        return rc;
     if (s != SR_OK) {
         sr_error_print(&err);
         return sr_modal_exit_code(s);

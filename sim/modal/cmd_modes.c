@@ -65,15 +65,22 @@ static const seed_row seed_tab48[] = {
 static const double seed_tab46_omega[2] = {8.782, 12.47};
 static const double seed_tab46_centre[2] = {-1.759, 0.0828};
 
+/* The human summary on stdout, silenced by -q. */
+#define SAY(...)               \
+    do {                       \
+        if (!quiet)            \
+            printf(__VA_ARGS__); \
+    } while (0)
+
 static void print_linear(const char *config, int index, const sr_pb2_params *p,
-                         const sr_pb2_modes *m, bool compare, FILE *csv)
+                         const sr_pb2_modes *m, bool compare, FILE *csv, bool quiet)
 {
-    printf("2-DOF pitch-bounce model (eq. 4.1), configuration '%s'\n", config);
-    printf("  Kf %.6g N/m  Kr %.6g N/m  d %.6g m  a %.6g m  m %.6g kg  I %.6g kg m^2\n", p->kf,
+    SAY("2-DOF pitch-bounce model (eq. 4.1), configuration '%s'\n", config);
+    SAY("  Kf %.6g N/m  Kr %.6g N/m  d %.6g m  a %.6g m  m %.6g kg  I %.6g kg m^2\n", p->kf,
            p->kr, p->d, p->a, p->m, p->i);
-    printf("  k^2/(ab) = %.4f   static coupling (aKf-bKr)/sqrt(K11 K22) = %.4g%s\n", m->k2ab,
+    SAY("  k^2/(ab) = %.4f   static coupling (aKf-bKr)/sqrt(K11 K22) = %.4g%s\n", m->k2ab,
            m->coupling, fabs(m->coupling) < SR_PB2_UNCOUPLED_TOL ? " (uncoupled)" : "");
-    printf("  %-4s %-8s %10s %9s %12s %22s\n", "mode", "dominant", "omega rad/s", "freq Hz",
+    SAY("  %-4s %-8s %10s %9s %12s %22s\n", "mode", "dominant", "omega rad/s", "freq Hz",
            "shape m/rad", "pitch centre");
     for (int j = 0; j < 2; j++) {
         const sr_pb2_mode *md = &m->mode[j];
@@ -88,7 +95,7 @@ static void print_linear(const char *config, int index, const sr_pb2_params *p,
         else
             snprintf(pc, sizeof pc, "%.5g m %s", fabs(md->pitch_centre),
                      md->pitch_centre >= 0 ? "ahead" : "behind");
-        printf("  %-4d %-8s %10.4f %9.4f %12s %22s\n", j + 1,
+        SAY("  %-4d %-8s %10.4f %9.4f %12s %22s\n", j + 1,
                md->bounce_dominant ? "bounce" : "pitch", md->omega, md->freq, sb, pc);
         if (csv)
             fprintf(csv, "%s,%d,%s,%.10g,%.10g,%s,%.10g,%.10g\n", config, j + 1,
@@ -98,22 +105,22 @@ static void print_linear(const char *config, int index, const sr_pb2_params *p,
     if (!compare || index < 0)
         return;
     const seed_row *r = &seed_tab48[index];
-    printf("  seed (Table 4.8 linear theory%s):\n", index == 0 ? ", Table 4.6" : "");
+    SAY("  seed (Table 4.8 linear theory%s):\n", index == 0 ? ", Table 4.6" : "");
     for (int j = 0; j < 2; j++) {
         const sr_pb2_mode *md = &m->mode[j];
-        printf("    mode %d: %.5g Hz (ours %.5g, %+.3f %%), shape %s m/rad", j + 1, r->freq[j],
+        SAY("    mode %d: %.5g Hz (ours %.5g, %+.3f %%), shape %s m/rad", j + 1, r->freq[j],
                md->freq, 100.0 * (md->freq - r->freq[j]) / r->freq[j], r->shape[j]);
         if (index == 0)
-            printf(", %.4g rad/s (ours %.5g), pitch centre printed %.4g", seed_tab46_omega[j],
+            SAY(", %.4g rad/s (ours %.5g), pitch centre printed %.4g", seed_tab46_omega[j],
                    md->omega, seed_tab46_centre[j]);
-        printf("\n");
+        SAY("\n");
     }
     if (index == 0)
-        printf("    note: the seed's printed pitch centres are 0.642 x its mode shapes; the "
+        SAY("    note: the seed's printed pitch centres are 0.642 x its mode shapes; the "
                "geometric\n    centre of a mode Z/phi is -Z/phi (eq. 4.1), which is what we print "
                "(docs/sim/modal.md)\n");
     if (index == 3)
-        printf("    note: a double eigenvalue makes every combination a mode; the seed's "
+        SAY("    note: a double eigenvalue makes every combination a mode; the seed's "
                "shapes for\n    this row are one arbitrary eigenvector pair\n");
 }
 
@@ -170,9 +177,9 @@ static int run_linear(const sr_cli *cli, const char *config, bool all, char **se
             rc = sr_status_exit_code(s);
             break;
         }
-        if (k > first)
+        if (k > first && !cli->quiet)
             printf("\n");
-        print_linear(names[k], k, &p, &m, nsets == 0, csv.f);
+        print_linear(names[k], k, &p, &m, nsets == 0, csv.f, cli->quiet);
         if (dir && k == first) {
             char title[128];
             snprintf(title, sizeof title, "2-DOF pitch-bounce modes (eq. 4.1), %s", names[k]);
@@ -227,6 +234,7 @@ static int full_modes(const sr_cli *cli, const char *vehicle, bool locked, bool 
     fo.nsets = (size_t)nsets;
     fo.driver_locked = locked;
     fo.damped = damped;
+    bool quiet = cli->quiet;
     sr_error err;
     sr_error_clear(&err);
     sr_full_model *fm = NULL;
@@ -246,40 +254,40 @@ static int full_modes(const sr_cli *cli, const char *vehicle, bool locked, bool 
     if (sr_full_model_stops_engaged(fm, engaged, sizeof engaged))
         sr_log_warn("stop engaged at the static equilibrium (%s): its stiffness is part of these modes",
                     engaged);
-    printf("full model linearised about static equilibrium: %s\n", sr_full_model_name(fm));
-    printf("  free coordinates:");
+    SAY("full model linearised about static equilibrium: %s\n", sr_full_model_name(fm));
+    SAY("  free coordinates:");
     for (size_t i = 0; i < m.nfree; i++)
-        printf(" %s", dof_label(m.free_dof[i]));
-    printf("  (angles weighted by the sprung radius of gyration %.3f m in the shares)\n",
+        SAY(" %s", dof_label(m.free_dof[i]));
+    SAY("  (angles weighted by the sprung radius of gyration %.3f m in the shares)\n",
            m.k_gyration);
-    printf("  %-4s %10s %9s %8s  %s\n", "mode", "omega rad/s", "freq Hz", "zeta",
+    SAY("  %-4s %10s %9s %8s  %s\n", "mode", "omega rad/s", "freq Hz", "zeta",
            "dominant coordinates (share)");
     for (size_t j = 0; j < m.n; j++) {
         const sr_full_mode *md = &m.mode[j];
-        printf("  %-4zu %10.4f %9.4f %8.4f ", j + 1, md->omega_n, md->freq,
+        SAY("  %-4zu %10.4f %9.4f %8.4f ", j + 1, md->omega_n, md->freq,
                fabs(md->zeta) < 5e-5 ? 0.0 : md->zeta);
         for (int r = 0; r < 3 && md->dominant[r] >= 0; r++)
-            printf(" %s %.0f%%", dof_label(md->dominant[r]), 100 * md->share[md->dominant[r]]);
+            SAY(" %s %.0f%%", dof_label(md->dominant[r]), 100 * md->share[md->dominant[r]]);
         if ((int)j == m.bounce)
-            printf("   <- bounce");
+            SAY("   <- bounce");
         if ((int)j == m.pitch)
-            printf("   <- pitch");
+            SAY("   <- pitch");
         if (!md->oscillatory)
-            printf("   (not oscillatory)");
-        printf("\n");
+            SAY("   (not oscillatory)");
+        SAY("\n");
     }
-    printf("  Table 4.7 form:\n");
-    printf("  %-6s %12s %10s %12s %16s   seed: %s\n", "mode", "omega rad/s", "freq Hz",
+    SAY("  Table 4.7 form:\n");
+    SAY("  %-6s %12s %10s %12s %16s   seed: %s\n", "mode", "omega rad/s", "freq Hz",
            "shape m/rad", "pitch centre m", "rad/s [Hz], shape, centre; deviation of Hz");
     for (int r = 0; r < 2; r++) {
         int j = r == 0 ? m.bounce : m.pitch;
         if (j < 0) {
-            printf("  %-6s not found\n", r == 0 ? "bounce" : "pitch");
+            SAY("  %-6s not found\n", r == 0 ? "bounce" : "pitch");
             continue;
         }
         const sr_full_mode *md = &m.mode[j];
         double shape = r == 0 ? m.shape_bounce : m.shape_pitch;
-        printf("  %-6s %12.4f %10.4f %12.4g %16.4g   %.4g [%.4g], %.4g, %.4g; %+.1f %%\n",
+        SAY("  %-6s %12.4f %10.4f %12.4g %16.4g   %.4g [%.4g], %.4g, %.4g; %+.1f %%\n",
                r == 0 ? "bounce" : "pitch", md->omega_n, md->freq, shape, -shape,
                seed_t47_omega[r], seed_t47_freq[r], seed_t47_shape[r], seed_t47_centre[r],
                100.0 * (md->freq / seed_t47_freq[r] - 1.0));

@@ -70,10 +70,67 @@ static void print_peaks(const char *what, const double *f, const double *h, size
     printf("\n");
 }
 
-int sr_sim_cmd_sine(int argc, char **argv)
-{
+/* Options of one `sine` call (GMT module shape: parse, check, run). */
+typedef struct sine_opts {
     sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
+    sr_modal_args ma;
+    sr_full_opts fo;
+    sr_sine_opts so;
+    const char *amps_text, *freqs_text;
+    double f0, f1;
+    long count;
+    /* filled by sine_check */
+    double *amps, *freqs;
+    size_t namps, nf;
+    sr_modal_target tg;
+} sine_opts;
+
+static void sine_free(sine_opts *o)
+{
+    free(o->amps);
+    free(o->freqs);
+    sr_modal_args_free(&o->ma);
+    sr_modal_target_close(&o->tg);
+}
+
+static bool sine_option(sine_opts *o, int c, int *rc)
+{
+    long lv;
+    sr_cli *cli = &o->cli;
+    switch (c) {
+    case OPT_SPEED: return sr_cli_parse_double(cli, "--speed", optarg, &o->fo.speed);
+    case OPT_KP: return sr_cli_parse_double(cli, "--kp", optarg, &o->fo.kp);
+    case OPT_KD: return sr_cli_parse_double(cli, "--kd", optarg, &o->fo.kd);
+    case OPT_AMPS: o->amps_text = optarg; return true;
+    case OPT_FREQS: o->freqs_text = optarg; return true;
+    case OPT_RANGE: return sr_cli_parse_pair(cli, "--range", optarg, &o->f0, &o->f1);
+    case OPT_COUNT: return sr_cli_parse_long(cli, "--count", optarg, &o->count);
+    case OPT_RATE: return sr_cli_parse_double(cli, "--rate", optarg, &o->so.rate);
+    case OPT_SETTLE: return sr_cli_parse_double(cli, "--settle", optarg, &o->so.settle);
+    case OPT_SETTLE_CYCLES:
+        if (!sr_cli_parse_long(cli, "--settle-cycles", optarg, &lv))
+            return false;
+        o->so.settle_cycles = (int)(lv < 0 ? -1 : lv > 10000 ? 10000 : lv);
+        return true;
+    case OPT_CYCLES:
+        if (!sr_cli_parse_long(cli, "--cycles", optarg, &lv))
+            return false;
+        o->so.cycles = (int)(lv < 0 ? 0 : lv > 10000 ? 10000 : lv);
+        return true;
+    case OPT_JOBS:
+        if (!sr_cli_parse_long(cli, "--jobs", optarg, &lv))
+            return false;
+        o->so.jobs = (int)(lv < 0 ? 0 : lv > 256 ? 256 : lv);
+        return true;
+    default: *rc = sr_cli_usage_error(cli, NULL); return true;
+    }
+}
+
+/* argv -> options; usage errors exit 2. -1 to go on. */
+static int sine_parse(sine_opts *o, int argc, char **argv)
+{
+    memset(o, 0, sizeof *o);
+    sr_cli_init(&o->cli, &prog, argc, argv);
     struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
                             SR_MODAL_LONGOPTS,
                             {"speed", required_argument, 0, OPT_SPEED},
@@ -89,213 +146,214 @@ int sr_sim_cmd_sine(int argc, char **argv)
                             {"cycles", required_argument, 0, OPT_CYCLES},
                             {"jobs", required_argument, 0, OPT_JOBS},
                             {0, 0, 0, 0}};
-    const char *amps_text = "0.5,10", *freqs_text = NULL;
-    double f0 = 0.1, f1 = 20.0;
-    long count = 40, lv;
-    sr_full_opts fo;
-    sr_full_opts_default(&fo);
-    fo.driver_locked = false;
-    fo.damped = true;
-    fo.speed = 4.0;     /* §4.3.4 */
-    sr_sine_opts so;
-    sr_sine_opts_default(&so);
-    sr_modal_args ma;
-    if (!sr_modal_args_init(&ma, argc))
+    o->amps_text = "0.5,10";
+    o->f0 = 0.1;
+    o->f1 = 20.0;
+    o->count = 40;
+    sr_full_opts_default(&o->fo);
+    o->fo.driver_locked = false;
+    o->fo.damped = true;
+    o->fo.speed = 4.0; /* §4.3.4 */
+    sr_sine_opts_default(&o->so);
+    if (!sr_modal_args_init(&o->ma, argc))
         return SR_EXIT_INTERNAL;
     int c, rc = -1;
-    while (rc < 0 && (c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts,
-                                             &rc)) != SR_CLI_END) {
+    while (rc < 0 && (c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &rc)) !=
+                         SR_CLI_END) {
         if (c == SR_CLI_STOP)
             break;
-        if (sr_modal_args_option(&cli, c, optarg, &ma, &fo, &rc))
+        if (sr_modal_args_option(&o->cli, c, optarg, &o->ma, &o->fo, &rc))
             continue;
-        bool ok = true;
-        switch (c) {
-        case OPT_SPEED: ok = sr_cli_parse_double(&cli, "--speed", optarg, &fo.speed); break;
-        case OPT_KP: ok = sr_cli_parse_double(&cli, "--kp", optarg, &fo.kp); break;
-        case OPT_KD: ok = sr_cli_parse_double(&cli, "--kd", optarg, &fo.kd); break;
-        case OPT_AMPS: amps_text = optarg; break;
-        case OPT_FREQS: freqs_text = optarg; break;
-        case OPT_RANGE: ok = sr_cli_parse_pair(&cli, "--range", optarg, &f0, &f1); break;
-        case OPT_COUNT: ok = sr_cli_parse_long(&cli, "--count", optarg, &count); break;
-        case OPT_RATE: ok = sr_cli_parse_double(&cli, "--rate", optarg, &so.rate); break;
-        case OPT_SETTLE: ok = sr_cli_parse_double(&cli, "--settle", optarg, &so.settle); break;
-        case OPT_SETTLE_CYCLES:
-            ok = sr_cli_parse_long(&cli, "--settle-cycles", optarg, &lv);
-            so.settle_cycles = (int)(lv < 0 ? -1 : lv > 10000 ? 10000 : lv);
-            break;
-        case OPT_CYCLES:
-            ok = sr_cli_parse_long(&cli, "--cycles", optarg, &lv);
-            so.cycles = (int)(lv < 0 ? 0 : lv > 10000 ? 10000 : lv);
-            break;
-        case OPT_JOBS:
-            ok = sr_cli_parse_long(&cli, "--jobs", optarg, &lv);
-            so.jobs = (int)(lv < 0 ? 0 : lv > 256 ? 256 : lv);
-            break;
-        default: rc = sr_cli_usage_error(&cli, NULL); break;
-        }
-        if (!ok)
+        if (!sine_option(o, c, &rc))
             rc = SR_EXIT_USAGE;
     }
-    if (rc >= 0) {
-        sr_modal_args_free(&ma);
+    if (rc >= 0)
         return rc;
-    }
-    sr_cli_finish(&cli);
-    if (optind + 1 < argc || (ma.linear && optind < argc)) {
-        sr_modal_args_free(&ma);
-        return sr_cli_usage_error(&cli, "at most one vehicle file, none with --linear");
-    }
-    fo.vehicle = optind < argc ? argv[optind] : NULL;
+    sr_cli_finish(&o->cli);
+    if (optind + 1 < argc || (o->ma.linear && optind < argc))
+        return sr_cli_usage_error(&o->cli, "at most one vehicle file, none with --linear");
+    o->fo.vehicle = optind < argc ? argv[optind] : NULL;
+    return -1;
+}
 
-    sr_error err;
-    sr_error_clear(&err);
-    double *amps = NULL, *freqs = NULL;
-    size_t namps = 0, nf = 0;
-    sr_sine_point *pts = NULL;
-    sr_modal_target tg;
-    memset(&tg, 0, sizeof tg);
-    sr_adir *dir = NULL;
-    sr_status s = sr_modal_parse_amplitudes(amps_text, &amps, &namps, &err);
+/* Values consistent (amplitudes, frequencies, rate), the model opens, and a
+ * 2-DOF model has damping. */
+static sr_status sine_check(sine_opts *o, sr_error *err)
+{
+    sr_status s = sr_modal_parse_amplitudes(o->amps_text, &o->amps, &o->namps, err);
     if (s == SR_OK) {
-        if (freqs_text) {
-            s = sr_modal_parse_list("--freqs", freqs_text, 1.0, &freqs, &nf, &err);
-        } else if (count < 1 || count > 100000 || !(f0 > 0) || !(f1 >= f0)) {
-            s = sr_error_set(&err, SR_E_RANGE, NULL, -1, -1,
-                             "--range %g,%g / --count %ld: need 0 < F0 <= F1 and 1 <= N", f0, f1,
-                             count);
+        if (o->freqs_text) {
+            s = sr_modal_parse_list("--freqs", o->freqs_text, 1.0, &o->freqs, &o->nf, err);
+        } else if (o->count < 1 || o->count > 100000 || !(o->f0 > 0) || !(o->f1 >= o->f0)) {
+            s = sr_error_set(err, SR_E_RANGE, NULL, -1, -1,
+                             "--range %g,%g / --count %ld: need 0 < F0 <= F1 and 1 <= N", o->f0, o->f1, o->count);
         } else {
-            nf = (size_t)count;
-            freqs = malloc(nf * sizeof *freqs);
-            if (!freqs)
-                s = sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
+            o->nf = (size_t)o->count;
+            if (!(o->freqs = malloc(o->nf * sizeof *o->freqs)))
+                s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
             else
-                sr_sine_logspace(f0, f1, nf, freqs);
+                sr_sine_logspace(o->f0, o->f1, o->nf, o->freqs);
         }
     }
     if (s == SR_OK) {
-        so.amplitude = amps[0];
-        s = sr_sine_check(freqs, nf, &so, &err);
+        o->so.amplitude = o->amps[0];
+        s = sr_sine_check(o->freqs, o->nf, &o->so, err);
     }
     if (s == SR_OK)
-        s = sr_modal_target_open(&tg, ma.linear, ma.config, ma.sets, ma.nsets, &fo, &err);
-    if (s == SR_OK && tg.linear && tg.pb2.cf == 0 && tg.pb2.cr == 0)
-        s = sr_error_set(&err, SR_E_RANGE, NULL, -1, -1,
+        s = sr_modal_target_open(&o->tg, o->ma.linear, o->ma.config, o->ma.sets, o->ma.nsets, &o->fo, err);
+    if (s == SR_OK && o->tg.linear && o->tg.pb2.cf == 0 && o->tg.pb2.cr == 0)
+        s = sr_error_set(err, SR_E_RANGE, NULL, -1, -1,
                          "the undamped 2-DOF model has no steady state under a sinusoid: give "
                          "damping with --set cf=VALUE --set cr=VALUE (N s/m)");
-    if (s == SR_OK && cli.output)
-        s = sr_adir_begin(cli.output, cli.force, &dir, &err);
-    if (s == SR_OK && !(pts = calloc(namps * nf, sizeof *pts)))
-        s = sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
+    return s;
+}
+
+/* The table of one amplitude and its peaks (stdout, the human summary). */
+static void sine_print_amplitude(const sine_opts *o, double amp, const sr_sine_point *p)
+{
+    size_t nf = o->nf;
+    printf("  amplitude %g mm\n", amp * 1e3);
+    printf("    %9s %10s %12s %14s%s\n", "freq Hz", "H_b", "H_Zc m/m", "H_phic rad/m",
+           o->tg.linear ? "   analytic H_Zc  H_phic" : "");
+    double *hb = malloc(3 * nf * sizeof *hb);
+    for (size_t k = 0; k < nf; k++) {
+        char b[32];
+        if (isnan(p[k].hb))
+            snprintf(b, sizeof b, "n/a");
+        else
+            snprintf(b, sizeof b, "%.4g", p[k].hb);
+        printf("    %9.4g %10s %12.4g %14.4g", p[k].freq, b, p[k].hzc, p[k].hphic);
+        if (o->tg.linear) {
+            double complex hz, hp;
+            sr_pb2_frf(&o->tg.pb2, p[k].freq, 1.0, &hz, &hp);
+            printf("   %13.4g %7.4g", cabs(hz), cabs(hp));
+        }
+        printf("\n");
+        if (hb) {
+            hb[k] = p[k].hb;
+            hb[nf + k] = p[k].hzc;
+            hb[2 * nf + k] = p[k].hphic;
+        }
+    }
+    if (hb) {
+        if (o->tg.sys.has_driver)
+            print_peaks("H_b", o->freqs, hb, nf);
+        print_peaks("H_Zc", o->freqs, hb + nf, nf);
+        print_peaks("H_phic", o->freqs, hb + 2 * nf, nf);
+    }
+    free(hb);
+}
+
+static sr_status sine_write_csv(const sine_opts *o, const sr_sine_point *pts, const char *d, sr_error *err)
+{
+    sr_modal_text t;
+    sr_status s = sr_modal_text_open(&t, err);
+    if (s)
+        return s;
+    fprintf(t.f, "# sine-sweep transmissibility (seed eq. 4.3): %s\n"
+                 "amplitude_mm,freq_hz,h_b,h_zc_m_per_m,h_phic_rad_per_m,t_measure_s\n",
+            o->tg.title);
+    for (size_t a = 0; a < o->namps; a++)
+        for (size_t k = 0; k < o->nf; k++) {
+            const sr_sine_point *p = pts + a * o->nf + k;
+            fprintf(t.f, "%g,%.8g,", o->amps[a] * 1e3, p->freq);
+            if (isnan(p->hb))
+                fprintf(t.f, ",");
+            else
+                fprintf(t.f, "%.8g,", p->hb);
+            fprintf(t.f, "%.8g,%.8g,%.6g\n", p->hzc, p->hphic, p->t_measure);
+        }
+    return sr_modal_text_commit(&t, d, "sine.csv", err);
+}
+
+static sr_status sine_write_plot(const sine_opts *o, const sr_sine_point *pts, const char *d, sr_error *err)
+{
+    char title[400];
+    snprintf(title, sizeof title, "Transmissibility (Fig. 4.15): %s", o->tg.title);
+    sr_plot *p = sr_plot_new(title, "frequency (Hz)", "H_b, H_Zc (m/m), H_phic (rad/m)",
+                             SR_PLOT_LOGX | SR_PLOT_LOGY);
+    double *y = malloc(o->nf * sizeof *y);
+    sr_status s;
+    if (p && y) {
+        for (size_t a = 0; a < o->namps; a++) {
+            const sr_sine_point *pp = pts + a * o->nf;
+            char label[96];
+            for (int q = 0; q < 3; q++) {
+                if (q == 0 && !o->tg.sys.has_driver)
+                    continue;
+                for (size_t k = 0; k < o->nf; k++)
+                    y[k] = q == 0 ? pp[k].hb : q == 1 ? pp[k].hzc : pp[k].hphic;
+                snprintf(label, sizeof label, "%s, %g mm", q == 0 ? "H_b" : q == 1 ? "H_Zc" : "H_phic",
+                         o->amps[a] * 1e3);
+                sr_plot_line(p, o->freqs, y, o->nf, label, a == 0 ? SR_PLOT_SOLID : SR_PLOT_DASHED);
+            }
+        }
+        s = sr_modal_plot_commit(p, d, "sine.svg", err);
+    } else {
+        sr_plot_free(p);
+        s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "plot");
+    }
+    free(y);
+    return s;
+}
+
+/* The sweep, the summary (unless -q) and the output folder. */
+static sr_status sine_run(sine_opts *o, sr_error *err)
+{
+    sr_adir *dir = NULL;
+    sr_sine_point *pts = NULL;
+    sr_status s = SR_OK;
+    if (o->cli.output)
+        s = sr_adir_begin(o->cli.output, o->cli.force, &dir, err);
+    if (s == SR_OK && !(pts = calloc(o->namps * o->nf, sizeof *pts)))
+        s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
     double t_start = wall_now();
-    for (size_t a = 0; s == SR_OK && a < namps; a++) {
-        so.amplitude = amps[a];
-        s = sr_sine_sweep(&tg.sys, freqs, nf, &so, pts + a * nf, &err);
+    for (size_t a = 0; s == SR_OK && a < o->namps; a++) {
+        o->so.amplitude = o->amps[a];
+        s = sr_sine_sweep(&o->tg.sys, o->freqs, o->nf, &o->so, pts + a * o->nf, err);
     }
     double wall = wall_now() - t_start;
-    if (s == SR_OK) {
-        printf("sine-sweep transmissibility (seed section 4.3.4, eq. 4.3): %s\n", tg.title);
-        if (!tg.linear)
-            printf("  flat ground, speed held at %g m/s by the PD controller (kp %g, kd %g)\n",
-                   fo.speed, fo.kp, fo.kd);
+    if (s == SR_OK && !o->cli.quiet) {
+        printf("sine-sweep transmissibility (seed section 4.3.4, eq. 4.3): %s\n", o->tg.title);
+        if (!o->tg.linear)
+            printf("  flat ground, speed held at %g m/s by the PD controller (kp %g, kd %g)\n", o->fo.speed,
+                   o->fo.kp, o->fo.kd);
         printf("  %zu frequencies %.3g..%.3g Hz x %zu amplitudes; settle >= %g s / %d cycles, "
                "%d cycles measured; %.3g s wall (%.3g s per frequency, %d threads)\n",
-               nf, freqs[0], freqs[nf - 1], namps, so.settle, so.settle_cycles, so.cycles, wall,
-               wall / (double)(nf * namps), so.jobs);
-        for (size_t a = 0; a < namps; a++) {
-            const sr_sine_point *p = pts + a * nf;
-            printf("  amplitude %g mm\n", amps[a] * 1e3);
-            printf("    %9s %10s %12s %14s%s\n", "freq Hz", "H_b", "H_Zc m/m", "H_phic rad/m",
-                   tg.linear ? "   analytic H_Zc  H_phic" : "");
-            double *hb = malloc(3 * nf * sizeof *hb);
-            for (size_t k = 0; k < nf; k++) {
-                char b[32];
-                if (isnan(p[k].hb))
-                    snprintf(b, sizeof b, "n/a");
-                else
-                    snprintf(b, sizeof b, "%.4g", p[k].hb);
-                printf("    %9.4g %10s %12.4g %14.4g", p[k].freq, b, p[k].hzc, p[k].hphic);
-                if (tg.linear) {
-                    double complex hz, hp;
-                    sr_pb2_frf(&tg.pb2, p[k].freq, 1.0, &hz, &hp);
-                    printf("   %13.4g %7.4g", cabs(hz), cabs(hp));
-                }
-                printf("\n");
-                if (hb) {
-                    hb[k] = p[k].hb;
-                    hb[nf + k] = p[k].hzc;
-                    hb[2 * nf + k] = p[k].hphic;
-                }
-            }
-            if (hb) {
-                if (tg.sys.has_driver)
-                    print_peaks("H_b", freqs, hb, nf);
-                print_peaks("H_Zc", freqs, hb + nf, nf);
-                print_peaks("H_phic", freqs, hb + 2 * nf, nf);
-            }
-            free(hb);
-        }
+               o->nf, o->freqs[0], o->freqs[o->nf - 1], o->namps, o->so.settle, o->so.settle_cycles,
+               o->so.cycles, wall, wall / (double)(o->nf * o->namps), o->so.jobs);
+        for (size_t a = 0; a < o->namps; a++)
+            sine_print_amplitude(o, o->amps[a], pts + a * o->nf);
     }
     if (s == SR_OK && dir) {
-        const char *d = sr_adir_path(dir);
-        sr_modal_text t;
-        s = sr_modal_text_open(&t, &err);
+        s = sine_write_csv(o, pts, sr_adir_path(dir), err);
+        if (s == SR_OK)
+            s = sine_write_plot(o, pts, sr_adir_path(dir), err);
         if (s == SR_OK) {
-            fprintf(t.f, "# sine-sweep transmissibility (seed eq. 4.3): %s\n"
-                         "amplitude_mm,freq_hz,h_b,h_zc_m_per_m,h_phic_rad_per_m,t_measure_s\n",
-                    tg.title);
-            for (size_t a = 0; a < namps; a++)
-                for (size_t k = 0; k < nf; k++) {
-                    const sr_sine_point *p = pts + a * nf + k;
-                    fprintf(t.f, "%g,%.8g,", amps[a] * 1e3, p->freq);
-                    if (isnan(p->hb))
-                        fprintf(t.f, ",");
-                    else
-                        fprintf(t.f, "%.8g,", p->hb);
-                    fprintf(t.f, "%.8g,%.8g,%.6g\n", p->hzc, p->hphic, p->t_measure);
-                }
-            s = sr_modal_text_commit(&t, d, "sine.csv", &err);
-        }
-        if (s == SR_OK) {
-            char title[400];
-            snprintf(title, sizeof title, "Transmissibility (Fig. 4.15): %s", tg.title);
-            sr_plot *p = sr_plot_new(title, "frequency (Hz)", "H_b, H_Zc (m/m), H_phic (rad/m)",
-                                     SR_PLOT_LOGX | SR_PLOT_LOGY);
-            double *y = malloc(nf * sizeof *y);
-            if (p && y) {
-                for (size_t a = 0; a < namps; a++) {
-                    const sr_sine_point *pp = pts + a * nf;
-                    char label[96];
-                    for (int q = 0; q < 3; q++) {
-                        if (q == 0 && !tg.sys.has_driver)
-                            continue;
-                        for (size_t k = 0; k < nf; k++)
-                            y[k] = q == 0 ? pp[k].hb : q == 1 ? pp[k].hzc : pp[k].hphic;
-                        snprintf(label, sizeof label, "%s, %g mm",
-                                 q == 0 ? "H_b" : q == 1 ? "H_Zc" : "H_phic", amps[a] * 1e3);
-                        sr_plot_line(p, freqs, y, nf, label,
-                                     a == 0 ? SR_PLOT_SOLID : SR_PLOT_DASHED);
-                    }
-                }
-                s = sr_modal_plot_commit(p, d, "sine.svg", &err);
-            } else {
-                sr_plot_free(p);
-                s = sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "plot");
-            }
-            free(y);
-        }
-        if (s == SR_OK) {
-            s = sr_adir_commit(dir, &err);
+            s = sr_adir_commit(dir, err);
             dir = NULL;
         }
     }
     if (dir)
         sr_adir_abort(dir);
     free(pts);
-    free(amps);
-    free(freqs);
-    sr_modal_args_free(&ma);
-    sr_modal_target_close(&tg);
+    return s;
+}
+
+int sr_sim_cmd_sine(int argc, char **argv)
+{
+    sine_opts o;
+    int rc = sine_parse(&o, argc, argv);
+    if (rc >= 0) {
+        sine_free(&o);
+        return rc;
+    }
+    sr_error err;
+    sr_error_clear(&err);
+    sr_status s = sine_check(&o, &err);
+    if (s == SR_OK)
+        s = sine_run(&o, &err);
+    sine_free(&o);
     if (s != SR_OK) {
         sr_error_print(&err);
         return sr_modal_exit_code(s);

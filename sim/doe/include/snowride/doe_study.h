@@ -46,6 +46,7 @@ typedef struct sr_doe_study_opts {
     size_t max_runs;                   /* refuse bigger designs */
     sr_doe_response response;
     bool response_given;               /* collect: override the emitted study's response */
+    bool quiet;                        /* -q: no human summary on stdout */
     sr_doe_protocol protocol;
     int threads;
     const char *emit_jobs;             /* write the job list instead of running */
