@@ -224,6 +224,63 @@ static const char *dof_label(int i)
     return i >= 0 && i < SR_FULL_MAX_DOF ? names[i] : "-";
 }
 
+/* The output folder of the full model's modes: modes.csv, modes.svg. */
+static sr_status write_full_modes(const sr_full_model *fm, const sr_full_modes *mm, sr_adir *dir,
+                                  sr_error *errp)
+{
+    const char *d = sr_adir_path(dir);
+    sr_modal_text t;
+    sr_status s = sr_modal_text_open(&t, errp);
+    if (s == SR_OK) {
+        fprintf(t.f, "# full model linearised about static equilibrium: %s\n"
+                     "mode,omega_rad_s,freq_hz,zeta,oscillatory,role,dominant1,share1,"
+                     "dominant2,share2,dominant3,share3,shape_m_per_rad\n",
+                sr_full_model_name(fm));
+        for (size_t j = 0; j < mm->n; j++) {
+            const sr_full_mode *md = &mm->mode[j];
+            const char *role = (int)j == mm->bounce ? "bounce" : (int)j == mm->pitch ? "pitch" : "";
+            fprintf(t.f, "%zu,%.8g,%.8g,%.6g,%d,%s", j + 1, md->omega_n, md->freq, md->zeta,
+                    md->oscillatory, role);
+            for (int r = 0; r < 3; r++)
+                fprintf(t.f, ",%s,%.4f", dof_label(md->dominant[r]),
+                        md->dominant[r] >= 0 ? md->share[md->dominant[r]] : 0.0);
+            if ((int)j == mm->bounce)
+                fprintf(t.f, ",%.8g\n", mm->shape_bounce);
+            else if ((int)j == mm->pitch)
+                fprintf(t.f, ",%.8g\n", mm->shape_pitch);
+            else
+                fprintf(t.f, ",\n");
+        }
+        s = sr_modal_text_commit(&t, d, "modes.csv", errp);
+    }
+    if (s == SR_OK && mm->bounce >= 0 && mm->pitch >= 0) {
+        /* Frame line of the two modes, as for the 2-DOF figure; the
+         * frame length from the 2-DOF defaults (Table 4.5 a, d). */
+        sr_pb2_modes pm;
+        memset(&pm, 0, sizeof pm);
+        for (int r = 0; r < 2; r++) {
+            const sr_full_mode *md = &mm->mode[r == 0 ? mm->bounce : mm->pitch];
+            pm.mode[r].omega = md->omega_n;
+            pm.mode[r].freq = md->freq;
+            pm.mode[r].kind = SR_SHAPE_FINITE;
+            pm.mode[r].shape = r == 0 ? mm->shape_bounce : mm->shape_pitch;
+            pm.mode[r].bounce_dominant = r == 0;
+        }
+        sr_pb2_params dp;
+        sr_pb2_default(&dp);
+        char title[400];
+        snprintf(title, sizeof title, "Bounce and pitch modes: %s", sr_full_model_name(fm));
+        sr_plot *p = sr_modal_shape_plot(title, dp.a, dp.d - dp.a, &pm);
+        s = p ? sr_modal_plot_commit(p, d, "modes.svg", errp)
+              : sr_error_set(errp, SR_E_NOMEM, NULL, -1, -1, "plot");
+    }
+    if (s == SR_OK)
+        s = sr_adir_commit(dir, errp);
+    else
+        sr_adir_abort(dir);
+    return s;
+}
+
 static int full_modes(const sr_cli *cli, const char *vehicle, bool locked, bool damped,
                       const char *const *sets, int nsets)
 {
@@ -292,58 +349,8 @@ static int full_modes(const sr_cli *cli, const char *vehicle, bool locked, bool 
                seed_t47_omega[r], seed_t47_freq[r], seed_t47_shape[r], seed_t47_centre[r],
                100.0 * (md->freq / seed_t47_freq[r] - 1.0));
     }
-    if (dir) {
-        const char *d = sr_adir_path(dir);
-        sr_modal_text t;
-        s = sr_modal_text_open(&t, &err);
-        if (s == SR_OK) {
-            fprintf(t.f, "# full model linearised about static equilibrium: %s\n"
-                         "mode,omega_rad_s,freq_hz,zeta,oscillatory,role,dominant1,share1,"
-                         "dominant2,share2,dominant3,share3,shape_m_per_rad\n",
-                    sr_full_model_name(fm));
-            for (size_t j = 0; j < m.n; j++) {
-                const sr_full_mode *md = &m.mode[j];
-                const char *role = (int)j == m.bounce ? "bounce" : (int)j == m.pitch ? "pitch" : "";
-                fprintf(t.f, "%zu,%.8g,%.8g,%.6g,%d,%s", j + 1, md->omega_n, md->freq, md->zeta,
-                        md->oscillatory, role);
-                for (int r = 0; r < 3; r++)
-                    fprintf(t.f, ",%s,%.4f", dof_label(md->dominant[r]),
-                            md->dominant[r] >= 0 ? md->share[md->dominant[r]] : 0.0);
-                if ((int)j == m.bounce)
-                    fprintf(t.f, ",%.8g\n", m.shape_bounce);
-                else if ((int)j == m.pitch)
-                    fprintf(t.f, ",%.8g\n", m.shape_pitch);
-                else
-                    fprintf(t.f, ",\n");
-            }
-            s = sr_modal_text_commit(&t, d, "modes.csv", &err);
-        }
-        if (s == SR_OK && m.bounce >= 0 && m.pitch >= 0) {
-            /* Frame line of the two modes, as for the 2-DOF figure; the
-             * frame length from the 2-DOF defaults (Table 4.5 a, d). */
-            sr_pb2_modes pm;
-            memset(&pm, 0, sizeof pm);
-            for (int r = 0; r < 2; r++) {
-                const sr_full_mode *md = &m.mode[r == 0 ? m.bounce : m.pitch];
-                pm.mode[r].omega = md->omega_n;
-                pm.mode[r].freq = md->freq;
-                pm.mode[r].kind = SR_SHAPE_FINITE;
-                pm.mode[r].shape = r == 0 ? m.shape_bounce : m.shape_pitch;
-                pm.mode[r].bounce_dominant = r == 0;
-            }
-            sr_pb2_params dp;
-            sr_pb2_default(&dp);
-            char title[400];
-            snprintf(title, sizeof title, "Bounce and pitch modes: %s", sr_full_model_name(fm));
-            sr_plot *p = sr_modal_shape_plot(title, dp.a, dp.d - dp.a, &pm);
-            s = p ? sr_modal_plot_commit(p, d, "modes.svg", &err)
-                  : sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "plot");
-        }
-        if (s == SR_OK)
-            s = sr_adir_commit(dir, &err);
-        else
-            sr_adir_abort(dir);
-    }
+    if (dir)
+        s = write_full_modes(fm, &m, dir, &err);
     sr_full_model_free(fm);
     if (s != SR_OK) {
         sr_error_print(&err);
