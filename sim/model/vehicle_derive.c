@@ -60,6 +60,102 @@ static sr_status add_contact(sr_derived *d, const sr_pdef *at, double k, double 
     return SR_OK;
 }
 
+/* Contact points (§3.3) on the ski and the rail, given the frame CM rf in
+ * reference coordinates and the track's running-surface offset off. */
+static sr_status derive_contacts(const sr_vparams *p, sr_derived *d, const double rf[2], double off,
+                                 sr_error *err)
+{
+    double zb = p->front_z - p->front_r - off;
+    /* Contact points (§3.3). Stiffness per point from the static sinkage
+     * under the reference load, shared by tributary length; the curved ski
+     * tip and the rail's curved front and rear carry extra points that only
+     * touch on bumps. */
+    double xs_[32], ws_[32], e = p->contact_exp;
+    int ns = (int)p->ski_points, nr = (int)p->rail_points;
+    cosine_points(p->ski_x_rear, p->ski_x_front, ns, xs_, ws_);
+    double Ls = p->ski_x_front - p->ski_x_rear;
+    double ks = p->ski_ref_load / pow(p->ski_sinkage, e) / Ls, cs = p->ski_cmax / Ls;
+    sr_pdef pt;
+    sr_status st;
+    for (int i = 0; i < ns; i++) {
+        set_body_point(&pt, 0, 0, SR_Q_DL, d->e_leg, SR_Q_PHI_S, xs_[i], p->ski_bottom_z, rf);
+        if ((st = add_contact(d, &pt, ks * ws_[i], cs * ws_[i], p->ski_dmax, SR_GROUND_SKI, err)))
+            return st;
+    }
+    double wt = 0.5 * (p->ski_tip_x - p->ski_x_front);
+    double tipx[2] = {0.5 * (p->ski_x_front + p->ski_tip_x), p->ski_tip_x};
+    double tipz[2] = {p->ski_bottom_z + 0.25 * (p->ski_tip_z - p->ski_bottom_z), p->ski_tip_z};
+    for (int i = 0; i < 2; i++) {
+        set_body_point(&pt, 0, 0, SR_Q_DL, d->e_leg, SR_Q_PHI_S, tipx[i], tipz[i], rf);
+        if ((st = add_contact(d, &pt, ks * wt, cs * wt, p->ski_dmax, SR_GROUND_SKI, err)))
+            return st;
+    }
+    d->nski = d->ncontact;
+    cosine_points(p->rail_x_rear, p->rail_x_front, nr, xs_, ws_);
+    double Lr = p->rail_x_front - p->rail_x_rear;
+    double kr = p->rail_ref_load / pow(p->rail_sinkage, e) / Lr, cr = p->rail_cmax / Lr;
+    for (int i = 0; i < nr; i++) {
+        set_body_point(&pt, p->rail_cm_x, p->rail_cm_z, SR_Q_DR, d->e_rail, SR_Q_PHI_R, xs_[i], zb, rf);
+        if ((st = add_contact(d, &pt, kr * ws_[i], cr * ws_[i], p->rail_dmax, SR_GROUND_RAIL, err)))
+            return st;
+    }
+    /* Curved front (two points at 30 and 60 degrees) and wheel 4 (45 degrees). */
+    double Rf = p->front_r + off, R4 = p->w4_r + off;
+    double ang[3] = {M_PI / 6, M_PI / 3, M_PI / 4};
+    for (int i = 0; i < 3; i++) {
+        double x, z, w;
+        if (i < 2) {
+            x = p->front_x + Rf * sin(ang[i]);
+            z = p->front_z - Rf * cos(ang[i]);
+            w = Rf * M_PI / 6;
+        } else {
+            x = p->w4_x - R4 * sin(ang[i]);
+            z = p->w4_z - R4 * cos(ang[i]);
+            w = R4 * M_PI / 4;
+        }
+        set_body_point(&pt, p->rail_cm_x, p->rail_cm_z, SR_Q_DR, d->e_rail, SR_Q_PHI_R, x, z, rf);
+        if ((st = add_contact(d, &pt, kr * w, cr * w, p->rail_dmax, SR_GROUND_RAIL, err)))
+            return st;
+    }
+    return SR_OK;
+}
+
+/* The track polygon's corners (Fig. 3.3), its design length and the
+ * equivalent drive inertia of eq. 3.4. */
+static sr_status derive_track(const sr_vparams *p, sr_derived *d, const double rf[2], sr_error *err)
+{
+    /* Track corners (Fig. 3.3): radii of the belt centre line. */
+    double th2 = 0.5 * p->track_thickness;
+    set_frame_point(&d->corner[0], p->axle_x, p->axle_z, rf);
+    set_body_point(&d->corner[1], p->rail_cm_x, p->rail_cm_z, SR_Q_DR, d->e_rail, SR_Q_PHI_R, p->front_x,
+                   p->front_z, rf);
+    set_body_point(&d->corner[2], p->rail_cm_x, p->rail_cm_z, SR_Q_DR, d->e_rail, SR_Q_PHI_R, p->w4_x,
+                   p->w4_z, rf);
+    set_frame_point(&d->corner[3], p->w5_x, p->w5_z, rf);
+    d->corner_r[0] = p->axle_r + th2;
+    d->corner_r[1] = p->front_r + th2;
+    d->corner_r[2] = p->w4_r + th2;
+    d->corner_r[3] = p->w5_r + th2;
+    {
+        double c[4][2] = {{p->axle_x, p->axle_z}, {p->front_x, p->front_z}, {p->w4_x, p->w4_z},
+                          {p->w5_x, p->w5_z}};
+        sr_track_geo tg;
+        if (!sr_track_geometry(c, d->corner_r, &tg))
+            return sr_error_set(err, SR_E_RANGE, NULL, -1, -1,
+                                "track: the corner wheels overlap (no belt polygon)");
+        d->belt_length_design = tg.length;
+    }
+    d->r_eff = p->axle_r + th2;
+    /* eq. 3.4 denominator: axle, belt, wheels 4 and 5, rail wheels */
+    d->I_drive = p->axle_inertia + p->track_density * d->r_eff * d->r_eff * p->track_length +
+                 p->w4_inertia * pow(p->axle_r / p->w4_r, 2) + p->w5_inertia * pow(p->axle_r / p->w5_r, 2) +
+                 p->railw_inertia * pow(p->axle_r / p->railw_r, 2);
+    if (d->I_drive <= 0)
+        return sr_error_set(err, SR_E_RANGE, NULL, -1, -1, "drive inertia (eq. 3.4) must be > 0");
+
+    return SR_OK;
+}
+
 sr_status sr_vehicle_derive(sr_vehicle *v, sr_error *err)
 {
     const sr_vparams *p = &v->p;
@@ -155,35 +251,9 @@ sr_status sr_vehicle_derive(sr_vehicle *v, sr_error *err)
     d->arm_r[0] = p->arm_rear_x - p->rail_cm_x;
     d->arm_r[1] = p->arm_rear_z - p->rail_cm_z;
 
-    /* Track corners (Fig. 3.3): radii of the belt centre line. */
-    double th2 = 0.5 * p->track_thickness;
-    set_frame_point(&d->corner[0], p->axle_x, p->axle_z, rf);
-    set_body_point(&d->corner[1], p->rail_cm_x, p->rail_cm_z, SR_Q_DR, d->e_rail, SR_Q_PHI_R, p->front_x,
-                   p->front_z, rf);
-    set_body_point(&d->corner[2], p->rail_cm_x, p->rail_cm_z, SR_Q_DR, d->e_rail, SR_Q_PHI_R, p->w4_x,
-                   p->w4_z, rf);
-    set_frame_point(&d->corner[3], p->w5_x, p->w5_z, rf);
-    d->corner_r[0] = p->axle_r + th2;
-    d->corner_r[1] = p->front_r + th2;
-    d->corner_r[2] = p->w4_r + th2;
-    d->corner_r[3] = p->w5_r + th2;
-    {
-        double c[4][2] = {{p->axle_x, p->axle_z}, {p->front_x, p->front_z}, {p->w4_x, p->w4_z},
-                          {p->w5_x, p->w5_z}};
-        sr_track_geo tg;
-        if (!sr_track_geometry(c, d->corner_r, &tg))
-            return sr_error_set(err, SR_E_RANGE, NULL, -1, -1,
-                                "track: the corner wheels overlap (no belt polygon)");
-        d->belt_length_design = tg.length;
-    }
-    d->r_eff = p->axle_r + th2;
-    /* eq. 3.4 denominator: axle, belt, wheels 4 and 5, rail wheels */
-    d->I_drive = p->axle_inertia + p->track_density * d->r_eff * d->r_eff * p->track_length +
-                 p->w4_inertia * pow(p->axle_r / p->w4_r, 2) + p->w5_inertia * pow(p->axle_r / p->w5_r, 2) +
-                 p->railw_inertia * pow(p->axle_r / p->railw_r, 2);
-    if (d->I_drive <= 0)
-        return sr_error_set(err, SR_E_RANGE, NULL, -1, -1, "drive inertia (eq. 3.4) must be > 0");
-
+    sr_status ts = derive_track(p, d, rf, err);
+    if (ts)
+        return ts;
     set_frame_point(&d->seat_pt, p->seat_x, p->seat_z, rf);
     set_frame_point(&d->aero_pt, p->aero_x, p->aero_z, rf);
     /* Track running surface: under the belt and its lugs. */
@@ -197,58 +267,7 @@ sr_status sr_vehicle_derive(sr_vehicle *v, sr_error *err)
     set_body_point(&d->cell_rear, p->rail_cm_x, p->rail_cm_z, SR_Q_DR, d->e_rail, SR_Q_PHI_R,
                    p->cell_rear_x, zb, rf);
 
-    /* Contact points (§3.3). Stiffness per point from the static sinkage
-     * under the reference load, shared by tributary length; the curved ski
-     * tip and the rail's curved front and rear carry extra points that only
-     * touch on bumps. */
-    double xs_[32], ws_[32], e = p->contact_exp;
-    int ns = (int)p->ski_points, nr = (int)p->rail_points;
-    cosine_points(p->ski_x_rear, p->ski_x_front, ns, xs_, ws_);
-    double Ls = p->ski_x_front - p->ski_x_rear;
-    double ks = p->ski_ref_load / pow(p->ski_sinkage, e) / Ls, cs = p->ski_cmax / Ls;
-    sr_pdef pt;
-    sr_status st;
-    for (int i = 0; i < ns; i++) {
-        set_body_point(&pt, 0, 0, SR_Q_DL, d->e_leg, SR_Q_PHI_S, xs_[i], p->ski_bottom_z, rf);
-        if ((st = add_contact(d, &pt, ks * ws_[i], cs * ws_[i], p->ski_dmax, SR_GROUND_SKI, err)))
-            return st;
-    }
-    double wt = 0.5 * (p->ski_tip_x - p->ski_x_front);
-    double tipx[2] = {0.5 * (p->ski_x_front + p->ski_tip_x), p->ski_tip_x};
-    double tipz[2] = {p->ski_bottom_z + 0.25 * (p->ski_tip_z - p->ski_bottom_z), p->ski_tip_z};
-    for (int i = 0; i < 2; i++) {
-        set_body_point(&pt, 0, 0, SR_Q_DL, d->e_leg, SR_Q_PHI_S, tipx[i], tipz[i], rf);
-        if ((st = add_contact(d, &pt, ks * wt, cs * wt, p->ski_dmax, SR_GROUND_SKI, err)))
-            return st;
-    }
-    d->nski = d->ncontact;
-    cosine_points(p->rail_x_rear, p->rail_x_front, nr, xs_, ws_);
-    double Lr = p->rail_x_front - p->rail_x_rear;
-    double kr = p->rail_ref_load / pow(p->rail_sinkage, e) / Lr, cr = p->rail_cmax / Lr;
-    for (int i = 0; i < nr; i++) {
-        set_body_point(&pt, p->rail_cm_x, p->rail_cm_z, SR_Q_DR, d->e_rail, SR_Q_PHI_R, xs_[i], zb, rf);
-        if ((st = add_contact(d, &pt, kr * ws_[i], cr * ws_[i], p->rail_dmax, SR_GROUND_RAIL, err)))
-            return st;
-    }
-    /* Curved front (two points at 30 and 60 degrees) and wheel 4 (45 degrees). */
-    double Rf = p->front_r + off, R4 = p->w4_r + off;
-    double ang[3] = {M_PI / 6, M_PI / 3, M_PI / 4};
-    for (int i = 0; i < 3; i++) {
-        double x, z, w;
-        if (i < 2) {
-            x = p->front_x + Rf * sin(ang[i]);
-            z = p->front_z - Rf * cos(ang[i]);
-            w = Rf * M_PI / 6;
-        } else {
-            x = p->w4_x - R4 * sin(ang[i]);
-            z = p->w4_z - R4 * cos(ang[i]);
-            w = R4 * M_PI / 4;
-        }
-        set_body_point(&pt, p->rail_cm_x, p->rail_cm_z, SR_Q_DR, d->e_rail, SR_Q_PHI_R, x, z, rf);
-        if ((st = add_contact(d, &pt, kr * w, cr * w, p->rail_dmax, SR_GROUND_RAIL, err)))
-            return st;
-    }
-    return SR_OK;
+    return derive_contacts(p, d, rf, off, err);
 }
 
 void sr_vehicle_summarise(const sr_vehicle *v, sr_vehicle_summary *s)
