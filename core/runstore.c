@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sndfile.h>
 #include "lazy_sndfile.h" /* libsndfile loaded on first use */
 
@@ -591,6 +592,27 @@ sr_status sr_run_read(const char *dir, bool with_data, sr_run **out, sr_error *e
     return SR_OK;
 }
 
+/* A sample buffer for a whole channel. From 4 MB up: 2 MB-aligned and
+ * advised to transparent huge pages, so that filling 10^7 doubles costs
+ * ~40 page faults instead of ~20,000 (about half of `snowride-spectral psd`'s
+ * time on such a channel, issue 16). Freed with free(); where huge pages are
+ * off, madvise is a no-op and this is an ordinary allocation. */
+#define BIG_SAMPLES_BYTES ((size_t)4 << 20)
+#define HUGE_PAGE_BYTES ((size_t)2 << 20)
+static double *alloc_samples(size_t count)
+{
+    size_t bytes = (count ? count : 1) * sizeof(double);
+    if (bytes < BIG_SAMPLES_BYTES)
+        return malloc(bytes);
+    size_t rounded = (bytes + HUGE_PAGE_BYTES - 1) / HUGE_PAGE_BYTES * HUGE_PAGE_BYTES;
+    void *p = aligned_alloc(HUGE_PAGE_BYTES, rounded);
+#ifdef MADV_HUGEPAGE
+    if (p)
+        (void)madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+    return p;
+}
+
 sr_status sr_run_read_range(const char *dir, const char *name, double t_from, double t_to, double **data,
                             int64_t *n, double *t_first, sr_error *err)
 {
@@ -621,13 +643,16 @@ sr_status sr_run_read_range(const char *dir, const char *name, double t_from, do
     s = open_rate_file(dir, run, c->file, &sf, &info, err);
     double *out = NULL, *buf = NULL;
     if (s == SR_OK) {
-        out = malloc((size_t)(count > 0 ? count : 1) * sizeof(double));
+        out = alloc_samples((size_t)(count > 0 ? count : 1));
         buf = malloc((size_t)CHUNK_FRAMES * (size_t)info.channels * sizeof(double));
         if (!out || !buf)
             s = sr_error_set(err, SR_E_NOMEM, dir, -1, -1, "out of memory");
         else if (count > 0 && sf_seek(sf, i0, SEEK_SET) < 0)
             s = sr_error_set(err, SR_E_IO, c->file, -1, -1, "cannot seek to sample %lld", (long long)i0);
-        for (int64_t f0 = 0; f0 < count && s == SR_OK; f0 += CHUNK_FRAMES) {
+        /* One column: read straight into the result, no interleave copy. */
+        if (s == SR_OK && info.channels == 1 && count > 0 && sf_readf_double(sf, out, count) != count)
+            s = sr_error_set(err, SR_E_TRUNCATED, c->file, -1, -1, "sample file ends early");
+        for (int64_t f0 = 0; info.channels != 1 && f0 < count && s == SR_OK; f0 += CHUNK_FRAMES) {
             int64_t nf = count - f0 < CHUNK_FRAMES ? count - f0 : CHUNK_FRAMES;
             if (sf_readf_double(sf, buf, nf) != nf) {
                 s = sr_error_set(err, SR_E_TRUNCATED, c->file, -1, -1, "sample file ends early");

@@ -24,6 +24,8 @@ struct sr_welch {
     fftw_complex *out;   /* nfreq */
     double *in2;
     fftw_complex *out2;
+    fftw_complex *wft;   /* FFT of the window: the constant detrend as X - mean*W */
+    double *side;        /* one-sided factor of each bin */
     fftw_plan plan;
 };
 
@@ -95,6 +97,8 @@ void sr_csd_free(sr_csd *c)
     memset(c, 0, sizeof *c);
 }
 
+static double side_factor(size_t k, size_t n);
+
 sr_status sr_welch_new(size_t nperseg, sr_window_kind window, sr_welch **out, sr_error *err)
 {
     *out = NULL;
@@ -123,10 +127,16 @@ sr_status sr_welch_new(size_t nperseg, sr_window_kind window, sr_welch **out, sr
     for (size_t i = 0; i < nperseg; i++)
         w->sumsq += w->win[i] * w->win[i];
     w->plan = fftw_plan_dft_r2c_1d((int)nperseg, w->in, w->out, FFTW_ESTIMATE);
-    if (!w->plan) {
+    w->wft = fftw_malloc(w->nfreq * sizeof *w->wft);
+    w->side = malloc(w->nfreq * sizeof *w->side);
+    if (!w->plan || !w->wft || !w->side) {
         sr_welch_free(w);
         return sr_error_set(err, SR_E_INTERNAL, NULL, -1, -1, "FFTW plan for %zu points", nperseg);
     }
+    memcpy(w->in, w->win, nperseg * sizeof *w->in);
+    fftw_execute_dft_r2c(w->plan, w->in, w->wft);
+    for (size_t k = 0; k < w->nfreq; k++)
+        w->side[k] = side_factor(k, nperseg);
     *out = w;
     return SR_OK;
 }
@@ -141,6 +151,8 @@ void sr_welch_free(sr_welch *w)
     fftw_free(w->out);
     fftw_free(w->in2);
     fftw_free(w->out2);
+    fftw_free(w->wft);
+    free(w->side);
     free(w->win);
     free(w);
 }
@@ -205,6 +217,26 @@ static void prepare(const sr_welch *w, const double *x, sr_detrend d, double *bu
     detrend(buf, w->n, d);
     for (size_t i = 0; i < w->n; i++)
         buf[i] *= w->win[i];
+}
+
+/* buf = x*w; returns the sum of x (for the constant detrend). */
+static double window_sum(const sr_welch *w, const double *restrict x, double *restrict buf)
+{
+    const double *restrict win = w->win;
+    size_t n = w->n, i = 0;
+    for (size_t k = 0; k < n; k++)
+        buf[k] = x[k] * win[k];
+    /* Four partial sums: a reduction the compiler can keep in registers. */
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (; i + 4 <= n; i += 4) {
+        s0 += x[i];
+        s1 += x[i + 1];
+        s2 += x[i + 2];
+        s3 += x[i + 3];
+    }
+    for (; i < n; i++)
+        s0 += x[i];
+    return (s0 + s1) + (s2 + s3);
 }
 
 /* One-sided density factor of bin k: 2 except DC and (even n) Nyquist. */
@@ -316,16 +348,28 @@ sr_status sr_welch_run(sr_welch *w, const double *x, size_t n, double fs,
         return sr_error_set(err, SR_E_NOMEM, name ? name : "", -1, -1, "Welch accumulators");
     }
     double scale = 1.0 / (fs * w->sumsq);
+    bool constant = o->detrend == SR_DETREND_CONSTANT;
     for (size_t j = 0; j < nseg; j++) {
-        prepare(w, data + j * step, o->detrend, w->in);
+        /* Constant detrend: FFT((x - mean) w) = FFT(x w) - mean FFT(w), one
+         * pass over the segment instead of four (issue 16 speed target). */
+        double mean = 0.0;
+        if (constant)
+            mean = window_sum(w, data + j * step, w->in) / (double)w->n;
+        else
+            prepare(w, data + j * step, o->detrend, w->in);
         fftw_execute_dft_r2c(w->plan, w->in, w->out);
-        for (size_t k = 0; k < nf; k++) {
-            double p = (w->out[k][0] * w->out[k][0] + w->out[k][1] * w->out[k][1]) * scale *
-                       side_factor(k, w->n);
-            if (median)
-                all[k * nseg + j] = p;
-            else
-                acc[k] += p;
+        const fftw_complex *X = w->out, *W = w->wft;
+        const double *side = w->side;
+        if (median) {
+            for (size_t k = 0; k < nf; k++) {
+                double re = X[k][0] - mean * W[k][0], im = X[k][1] - mean * W[k][1];
+                all[k * nseg + j] = (re * re + im * im) * scale * side[k];
+            }
+        } else {
+            for (size_t k = 0; k < nf; k++) {
+                double re = X[k][0] - mean * W[k][0], im = X[k][1] - mean * W[k][1];
+                acc[k] += (re * re + im * im) * scale * side[k];
+            }
         }
     }
     if (median) {
