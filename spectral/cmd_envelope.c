@@ -37,30 +37,83 @@ static bool same_grid(const sr_spectrum *a, const sr_spectrum *b)
     return true;
 }
 
-int sr_spectral_cmd_envelope(int argc, char **argv)
-{
+typedef struct envelope_options {
     sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
+    const char *column, *svg;
+    char **files;
+    size_t m;
+} envelope_options;
+
+/* argv -> options. Returns -1 to go on, else the exit code. */
+static int envelope_parse(int argc, char **argv, envelope_options *o)
+{
+    memset(o, 0, sizeof *o);
+    sr_cli_init(&o->cli, &prog, argc, argv);
     struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
                             {"column", required_argument, 0, OPT_COLUMN},
                             {"svg", required_argument, 0, OPT_SVG},
                             {0, 0, 0, 0}};
-    const char *column = "psd", *svg = NULL;
+    o->column = "psd";
     int c, stop;
-    while ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts,
+    while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts,
                                    &stop)) != SR_CLI_END) {
         if (c == SR_CLI_STOP)
             return stop;
         switch (c) {
-        case OPT_COLUMN: column = optarg; break;
-        case OPT_SVG: svg = optarg; break;
-        default: return sr_cli_usage_error(&cli, NULL);
+        case OPT_COLUMN: o->column = optarg; break;
+        case OPT_SVG: o->svg = optarg; break;
+        default: return sr_cli_usage_error(&o->cli, NULL);
         }
     }
-    sr_cli_finish(&cli);
-    size_t m = (size_t)(argc - optind);
-    if (m < 2)
-        return sr_cli_usage_error(&cli, "need at least two PSD files (got %zu)", m);
+    sr_cli_finish(&o->cli);
+    o->files = argv + optind;
+    o->m = (size_t)(argc - optind);
+    if (o->m < 2)
+        return sr_cli_usage_error(&o->cli, "need at least two PSD files (got %zu)", o->m);
+    return -1;
+}
+
+/* Header lines of the envelope: the inputs' units and names, the grid. */
+static void envelope_meta(sr_spectrum *out, const sr_spectrum *in, const envelope_options *o,
+                          bool regrid)
+{
+    sr_spectrum_set_meta(out, "snowride-spectral", "envelope %s", SR_VERSION);
+    for (size_t k = 0; k < in[0].nmeta; k++)
+        if (!strcmp(in[0].meta_key[k], "domain") || !strcmp(in[0].meta_key[k], "unit_freq") ||
+            !strcmp(in[0].meta_key[k], "unit_psd") || !strcmp(in[0].meta_key[k], "quantity"))
+            sr_spectrum_set_meta(out, in[0].meta_key[k], "%s", in[0].meta_value[k]);
+    sr_spectrum_set_meta(out, "inputs", "%zu", o->m);
+    for (size_t j = 0; j < o->m; j++) {
+        char key[32];
+        snprintf(key, sizeof key, "input_%zu", j + 1);
+        sr_spectrum_set_meta(out, key, "%s", o->files[j]);
+    }
+    sr_spectrum_set_meta(out, "grid", "%s", regrid ? "log-spaced, log-log interpolation"
+                                                    : "common bins of the inputs");
+    sr_spectrum_set_meta(out, "columns", "lower = min, mean = arithmetic mean, upper = max "
+                                         "per bin; psd = mean");
+}
+
+static sr_status envelope_svg(const envelope_options *o, const sr_spectrum *out, sr_error *err)
+{
+    const char *uf = sr_spectrum_get_meta(out, "unit_freq"), *up = sr_spectrum_get_meta(out, "unit_psd");
+    char xl[64], yl[96];
+    snprintf(xl, sizeof xl, "frequency (%s)", uf ? uf : "?");
+    snprintf(yl, sizeof yl, "PSD (%s)", up ? up : "?");
+    sr_plot *pl = sr_plot_new("PSD envelope", xl, yl, SR_PLOT_LOGX | SR_PLOT_LOGY);
+    size_t n = out->n, s0 = out->col[0][0] > 0.0 ? 0 : 1;
+    sr_plot_line(pl, out->col[0] + s0, out->col[2] + s0, n - s0, "lower", SR_PLOT_DASHED);
+    sr_plot_line(pl, out->col[0] + s0, out->col[3] + s0, n - s0, "mean", SR_PLOT_SOLID);
+    sr_plot_line(pl, out->col[0] + s0, out->col[4] + s0, n - s0, "upper", SR_PLOT_DASHED);
+    sr_status st = sr_plot_write_svg(pl, o->svg, o->cli.force, err);
+    sr_plot_free(pl);
+    return st;
+}
+
+static int envelope_run(const envelope_options *o)
+{
+    size_t m = o->m;
+    const char *column = o->column;
     sr_error err;
     sr_error_clear(&err);
     sr_spectrum *in = calloc(m, sizeof *in);
@@ -76,7 +129,7 @@ int sr_spectral_cmd_envelope(int argc, char **argv)
     }
     bool regrid = false;
     for (size_t j = 0; j < m && !code; j++) {
-        const char *path = argv[optind + (int)j];
+        const char *path = o->files[j];
         if (sr_spectrum_read(path, &in[j], &err) != SR_OK) {
             code = sp_fail(&err);
             break;
@@ -89,7 +142,7 @@ int sr_spectral_cmd_envelope(int argc, char **argv)
         const char *u0 = sr_spectrum_get_meta(&in[0], "unit_psd"), *u = sr_spectrum_get_meta(&in[j], "unit_psd");
         if (u0 && u && strcmp(u0, u) != 0) {
             sr_error_set(&err, SR_E_MISMATCH, path, -1, -1, "PSD unit '%s' differs from '%s' of %s",
-                         u, u0, argv[optind]);
+                         u, u0, o->files[0]);
             code = sp_fail(&err);
             break;
         }
@@ -114,7 +167,7 @@ int sr_spectral_cmd_envelope(int argc, char **argv)
                 n = in[j].n > n ? in[j].n : n;
             }
             if (!(hi > lo)) {
-                sr_error_set(&err, SR_E_MISMATCH, argv[optind], -1, -1,
+                sr_error_set(&err, SR_E_MISMATCH, o->files[0], -1, -1,
                              "the spectra share no frequency range (common %g..%g)", lo, hi);
                 code = sp_fail(&err);
             } else {
@@ -137,35 +190,10 @@ int sr_spectral_cmd_envelope(int argc, char **argv)
         memcpy(out.col[0], grid, n * sizeof *grid);
         sr_envelope((const double *const *)cols, m, n, out.col[2], out.col[3], out.col[4], &err);
         memcpy(out.col[1], out.col[3], n * sizeof(double));
-        sr_spectrum_set_meta(&out, "snowride-spectral", "envelope %s", SR_VERSION);
-        for (size_t k = 0; k < in[0].nmeta; k++)
-            if (!strcmp(in[0].meta_key[k], "domain") || !strcmp(in[0].meta_key[k], "unit_freq") ||
-                !strcmp(in[0].meta_key[k], "unit_psd") || !strcmp(in[0].meta_key[k], "quantity"))
-                sr_spectrum_set_meta(&out, in[0].meta_key[k], "%s", in[0].meta_value[k]);
-        sr_spectrum_set_meta(&out, "inputs", "%zu", m);
-        for (size_t j = 0; j < m; j++) {
-            char key[32];
-            snprintf(key, sizeof key, "input_%zu", j + 1);
-            sr_spectrum_set_meta(&out, key, "%s", argv[optind + (int)j]);
-        }
-        sr_spectrum_set_meta(&out, "grid", "%s", regrid ? "log-spaced, log-log interpolation"
-                                                         : "common bins of the inputs");
-        sr_spectrum_set_meta(&out, "columns", "lower = min, mean = arithmetic mean, upper = max "
-                                              "per bin; psd = mean");
-        sr_status st = sr_spectrum_write(cli.output ? cli.output : "-", &out, cli.force, &err);
-        if (st == SR_OK && svg) {
-            const char *uf = sr_spectrum_get_meta(&out, "unit_freq"), *up = sr_spectrum_get_meta(&out, "unit_psd");
-            char xl[64], yl[96];
-            snprintf(xl, sizeof xl, "frequency (%s)", uf ? uf : "?");
-            snprintf(yl, sizeof yl, "PSD (%s)", up ? up : "?");
-            sr_plot *pl = sr_plot_new("PSD envelope", xl, yl, SR_PLOT_LOGX | SR_PLOT_LOGY);
-            size_t s0 = out.col[0][0] > 0.0 ? 0 : 1;
-            sr_plot_line(pl, out.col[0] + s0, out.col[2] + s0, n - s0, "lower", SR_PLOT_DASHED);
-            sr_plot_line(pl, out.col[0] + s0, out.col[3] + s0, n - s0, "mean", SR_PLOT_SOLID);
-            sr_plot_line(pl, out.col[0] + s0, out.col[4] + s0, n - s0, "upper", SR_PLOT_DASHED);
-            st = sr_plot_write_svg(pl, svg, cli.force, &err);
-            sr_plot_free(pl);
-        }
+        envelope_meta(&out, in, o, regrid);
+        sr_status st = sr_spectrum_write(o->cli.output ? o->cli.output : "-", &out, o->cli.force, &err);
+        if (st == SR_OK && o->svg)
+            st = envelope_svg(o, &out, &err);
         if (st != SR_OK)
             code = sp_fail(&err);
     }
@@ -179,4 +207,11 @@ int sr_spectral_cmd_envelope(int argc, char **argv)
     free(cols);
     free(in);
     return code;
+}
+
+int sr_spectral_cmd_envelope(int argc, char **argv)
+{
+    envelope_options o;
+    int code = envelope_parse(argc, argv, &o);
+    return code < 0 ? envelope_run(&o) : code;
 }

@@ -39,10 +39,20 @@ static const sr_program prog = {
     "Harmonic k = 1..n/2 at k/(n*D) gets amplitude sqrt(2*S*df) and a uniform random phase;\n"
     "the variance equals sum S*df (discrete Parseval).\n"};
 
-int sr_spectral_cmd_synth(int argc, char **argv)
-{
+typedef struct synth_options {
     sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
+    const char *lawname, *table, *chname, *unit, *quantity;
+    double c0, s1, s2, omega1, d, length;
+    long nsamp, seed;
+    bool time_domain;
+    sr_synth_opts so;
+} synth_options;
+
+/* argv -> options. Returns -1 to go on, else the exit code. */
+static int synth_parse(int argc, char **argv, synth_options *o)
+{
+    memset(o, 0, sizeof *o);
+    sr_cli_init(&o->cli, &prog, argc, argv);
     struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
                             {"law", required_argument, 0, OPT_LAW},
                             {"c0", required_argument, 0, OPT_C0},
@@ -61,151 +71,194 @@ int sr_spectral_cmd_synth(int argc, char **argv)
                             {"unit", required_argument, 0, OPT_UNIT},
                             {"quantity", required_argument, 0, OPT_QUANTITY},
                             {0, 0, 0, 0}};
-    const char *lawname = NULL, *table = NULL, *chname = "x", *unit = "m", *quantity = "displacement";
-    double c0 = NAN, s1 = NAN, s2 = NAN, omega1 = SR_POWERLAW_OMEGA1, d = 0.05, length = NAN;
-    long nsamp = -1, seed = 1;
-    bool time_domain = false;
-    sr_synth_opts so;
-    sr_synth_opts_default(&so);
-    sr_error err;
-    sr_error_clear(&err);
+    o->chname = "x";
+    o->unit = "m";
+    o->quantity = "displacement";
+    o->c0 = o->s1 = o->s2 = o->length = NAN;
+    o->omega1 = SR_POWERLAW_OMEGA1;
+    o->d = 0.05;
+    o->nsamp = -1;
+    o->seed = 1;
+    sr_synth_opts_default(&o->so);
+    sr_cli *cli = &o->cli;
     int c, stop;
-    while ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "n:", opts,
-                                   &stop)) != SR_CLI_END) {
+    while ((c = sr_cli_next_option(cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "n:", opts, &stop)) !=
+           SR_CLI_END) {
         if (c == SR_CLI_STOP)
             return stop;
         bool ok = true;
         switch (c) {
-        case OPT_LAW: lawname = optarg; break;
-        case OPT_TABLE: table = optarg; break;
-        case OPT_TIME: time_domain = true; break;
-        case OPT_CHANNEL: chname = optarg; break;
-        case OPT_UNIT: unit = optarg; break;
-        case OPT_QUANTITY: quantity = optarg; break;
-        case OPT_C0: ok = sr_cli_parse_double(&cli, "--c0", optarg, &c0); break;
-        case OPT_S1: ok = sr_cli_parse_double(&cli, "--s1", optarg, &s1); break;
-        case OPT_S2: ok = sr_cli_parse_double(&cli, "--s2", optarg, &s2); break;
-        case OPT_OMEGA1: ok = sr_cli_parse_double(&cli, "--omega1", optarg, &omega1); break;
-        case OPT_FMIN: ok = sr_cli_parse_double(&cli, "--fmin", optarg, &so.fmin); break;
-        case OPT_FMAX: ok = sr_cli_parse_double(&cli, "--fmax", optarg, &so.fmax); break;
-        case OPT_SPACING: ok = sr_cli_parse_double(&cli, "--spacing", optarg, &d); break;
-        case OPT_LENGTH: ok = sr_cli_parse_double(&cli, "--length", optarg, &length); break;
-        case 'n': ok = sr_cli_parse_long(&cli, "--samples", optarg, &nsamp); break;
-        case OPT_SEED: ok = sr_cli_parse_long(&cli, "--seed", optarg, &seed); break;
-        default: return sr_cli_usage_error(&cli, NULL);
+        case OPT_LAW: o->lawname = optarg; break;
+        case OPT_TABLE: o->table = optarg; break;
+        case OPT_TIME: o->time_domain = true; break;
+        case OPT_CHANNEL: o->chname = optarg; break;
+        case OPT_UNIT: o->unit = optarg; break;
+        case OPT_QUANTITY: o->quantity = optarg; break;
+        case OPT_C0: ok = sr_cli_parse_double(cli, "--c0", optarg, &o->c0); break;
+        case OPT_S1: ok = sr_cli_parse_double(cli, "--s1", optarg, &o->s1); break;
+        case OPT_S2: ok = sr_cli_parse_double(cli, "--s2", optarg, &o->s2); break;
+        case OPT_OMEGA1: ok = sr_cli_parse_double(cli, "--omega1", optarg, &o->omega1); break;
+        case OPT_FMIN: ok = sr_cli_parse_double(cli, "--fmin", optarg, &o->so.fmin); break;
+        case OPT_FMAX: ok = sr_cli_parse_double(cli, "--fmax", optarg, &o->so.fmax); break;
+        case OPT_SPACING: ok = sr_cli_parse_double(cli, "--spacing", optarg, &o->d); break;
+        case OPT_LENGTH: ok = sr_cli_parse_double(cli, "--length", optarg, &o->length); break;
+        case 'n': ok = sr_cli_parse_long(cli, "--samples", optarg, &o->nsamp); break;
+        case OPT_SEED: ok = sr_cli_parse_long(cli, "--seed", optarg, &o->seed); break;
+        default: return sr_cli_usage_error(cli, NULL);
         }
         if (!ok)
             return 2;
     }
-    sr_cli_finish(&cli);
+    sr_cli_finish(cli);
     if (optind < argc)
-        return sr_cli_usage_error(&cli, "unexpected argument '%s'", argv[optind]);
-    int nsrc = (lawname != NULL) + (table != NULL) + (!isnan(c0) || !isnan(s1) || !isnan(s2));
+        return sr_cli_usage_error(cli, "unexpected argument '%s'", argv[optind]);
+    return -1;
+}
+
+/* Values consistent; sets nsamp from --length. Returns -1 to go on, else the exit code. */
+static int synth_check(synth_options *o)
+{
+    sr_error err;
+    sr_error_clear(&err);
+    int nsrc = (o->lawname != NULL) + (o->table != NULL) +
+               (!isnan(o->c0) || !isnan(o->s1) || !isnan(o->s2));
     if (nsrc != 1)
-        return sr_cli_usage_error(&cli, "give exactly one PSD: --law, --c0/--s1/--s2, or --table");
-    if (!cli.output)
-        return sr_cli_usage_error(&cli, "-o OUT is required");
-    if (!(d > 0.0)) {
-        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--spacing %g must be > 0", d);
+        return sr_cli_usage_error(&o->cli, "give exactly one PSD: --law, --c0/--s1/--s2, or --table");
+    if (!o->cli.output)
+        return sr_cli_usage_error(&o->cli, "-o OUT is required");
+    if (!(o->d > 0.0)) {
+        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--spacing %g must be > 0", o->d);
         return sp_fail(&err);
     }
-    if ((nsamp >= 0) == !isnan(length))
-        return sr_cli_usage_error(&cli, "give one of --length or --samples");
-    if (!isnan(length)) {
-        if (!(length > 0.0)) {
-            sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--length %g must be > 0", length);
+    if ((o->nsamp >= 0) == !isnan(o->length))
+        return sr_cli_usage_error(&o->cli, "give one of --length or --samples");
+    if (!isnan(o->length)) {
+        if (!(o->length > 0.0)) {
+            sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--length %g must be > 0", o->length);
             return sp_fail(&err);
         }
-        nsamp = lround(length / d) + 1;
+        o->nsamp = lround(o->length / o->d) + 1;
     }
-    if (nsamp < 2) {
-        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "%ld samples: need at least 2", nsamp);
+    if (o->nsamp < 2) {
+        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "%ld samples: need at least 2", o->nsamp);
         return sp_fail(&err);
     }
-    if (seed < 0) {
-        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--seed %ld must be >= 0", seed);
+    if (o->seed < 0) {
+        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--seed %ld must be >= 0", o->seed);
         return sp_fail(&err);
     }
-    so.seed = (uint64_t)seed;
-    size_t n = (size_t)nsamp;
+    o->so.seed = (uint64_t)o->seed;
+    return -1;
+}
+
+/* z from the PSD asked for; what = its description. */
+static sr_status synth_signal(const synth_options *o, size_t n, double *z, char *what,
+                              size_t wsize, int *input_error, sr_error *err)
+{
+    sr_status st = SR_OK;
+    double d = o->d;
+    if (o->table) {
+        sr_spectrum tab;
+        st = sr_spectrum_read(o->table, &tab, err);
+        const double *p = st == SR_OK ? sr_spectrum_column(&tab, "psd") : NULL;
+        if (st == SR_OK && !p)
+            st = sr_error_set(err, SR_E_NOTFOUND, o->table, -1, -1, "no column 'psd'");
+        if (st == SR_OK) {
+            /* A Welch table starts at DC: the synthesis needs f > 0. */
+            size_t s0 = tab.col[0][0] > 0.0 ? 0 : 1;
+            sr_psd_table t = {tab.col[0] + s0, p + s0, tab.n - s0};
+            st = sr_synth_table(&t, d, n, &o->so, z, err);
+            if (st != SR_OK && !err->file[0])
+                snprintf(err->file, sizeof err->file, "%.500s", o->table);
+        }
+        sr_spectrum_free(&tab);
+        snprintf(what, wsize, "PSD table %s", o->table);
+        return st;
+    }
+    sr_powerlaw law = {o->c0, o->s1, o->s2, o->omega1};
+    if (o->lawname) {
+        sr_trail_bound b;
+        if (sr_trail_bound_parse(o->lawname, &b, err) != SR_OK) {
+            *input_error = 1;
+            return err->status;
+        }
+        law = sr_powerlaw_trail(b);
+        snprintf(what, wsize, "Table 2.5 %s curve: c0 %.8g, s1 %.8g, s2 %.8g, omega1 %.8g",
+                 o->lawname, law.c0, law.s1, law.s2, law.omega1);
+    } else {
+        if (isnan(o->c0) || isnan(o->s1) || isnan(o->s2))
+            return sr_error_set(err, SR_E_INVALID, NULL, -1, -1, "--c0, --s1 and --s2 are all needed");
+        snprintf(what, wsize, "eq. 2.1: c0 %.8g, s1 %.8g, s2 %.8g, omega1 %.8g", o->c0, o->s1,
+                 o->s2, o->omega1);
+    }
+    return sr_synth_powerlaw(&law, d, n, &o->so, z, err);
+}
+
+static sr_status synth_write(const synth_options *o, const double *z, size_t n, const char *what,
+                             sr_error *err)
+{
+    sr_status st;
+    double d = o->d;
+    if (!o->time_domain) {
+        sr_profile p;
+        st = sr_profile_init(&p, 0.0, d, n);
+        if (st != SR_OK)
+            return sr_error_set(err, st, NULL, -1, -1, "profile of %zu points", n);
+        memcpy(p.z, z, n * sizeof *z);
+        char buf[208];
+        sr_profile_set_meta(&p, "source", "snowride-spectral synth");
+        sr_profile_set_meta(&p, "psd", what);
+        snprintf(buf, sizeof buf, "%llu (GSL mt19937), random phases", (unsigned long long)o->so.seed);
+        sr_profile_set_meta(&p, "seed", buf);
+        snprintf(buf, sizeof buf, "%.12g..%.12g cycle/m", o->so.fmin, o->so.fmax > 0 ? o->so.fmax : 0.5 / d);
+        sr_profile_set_meta(&p, "band", buf);
+        st = sr_profile_write(o->cli.output, &p, o->cli.force, err);
+        sr_profile_free(&p);
+        return st;
+    }
+    sr_run *run = sr_run_new("synth");
+    st = run ? sr_run_add_channel(run, o->chname, o->quantity, o->unit, 1.0 / d, 0.0, z, (int64_t)n,
+                                  NULL, err)
+             : sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "run");
+    if (st == SR_OK) {
+        cJSON *ex = cJSON_CreateObject();
+        cJSON *s = cJSON_AddObjectToObject(ex, "synth");
+        cJSON_AddStringToObject(s, "psd", what);
+        cJSON_AddNumberToObject(s, "seed", (double)o->so.seed);
+        run->extra = ex;
+        st = sr_run_write(run, o->cli.output, o->cli.force, err);
+    }
+    sr_run_free(run);
+    return st;
+}
+
+static int synth_run(const synth_options *o)
+{
+    sr_error err;
+    sr_error_clear(&err);
+    size_t n = (size_t)o->nsamp;
     double *z = malloc(n * sizeof *z);
     if (!z) {
         sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "%zu samples", n);
         return sp_fail(&err);
     }
     char what[400];
-    sr_status st = SR_OK;
-    sr_spectrum tab;
-    memset(&tab, 0, sizeof tab);
-    if (table) {
-        st = sr_spectrum_read(table, &tab, &err);
-        const double *p = st == SR_OK ? sr_spectrum_column(&tab, "psd") : NULL;
-        if (st == SR_OK && !p)
-            st = sr_error_set(&err, SR_E_NOTFOUND, table, -1, -1, "no column 'psd'");
-        if (st == SR_OK) {
-            /* A Welch table starts at DC: the synthesis needs f > 0. */
-            size_t s0 = tab.col[0][0] > 0.0 ? 0 : 1;
-            sr_psd_table t = {tab.col[0] + s0, p + s0, tab.n - s0};
-            st = sr_synth_table(&t, d, n, &so, z, &err);
-            if (st != SR_OK && !err.file[0])
-                snprintf(err.file, sizeof err.file, "%.500s", table);
-        }
-        snprintf(what, sizeof what, "PSD table %s", table);
-    } else {
-        sr_powerlaw law = {c0, s1, s2, omega1};
-        if (lawname) {
-            sr_trail_bound b;
-            if (sr_trail_bound_parse(lawname, &b, &err) != SR_OK) {
-                free(z);
-                return sp_fail_input(&err);
-            }
-            law = sr_powerlaw_trail(b);
-            snprintf(what, sizeof what, "Table 2.5 %s curve: c0 %.8g, s1 %.8g, s2 %.8g, omega1 %.8g",
-                     lawname, law.c0, law.s1, law.s2, law.omega1);
-        } else {
-            if (isnan(c0) || isnan(s1) || isnan(s2))
-                st = sr_error_set(&err, SR_E_INVALID, NULL, -1, -1, "--c0, --s1 and --s2 are all needed");
-            snprintf(what, sizeof what, "eq. 2.1: c0 %.8g, s1 %.8g, s2 %.8g, omega1 %.8g", c0, s1,
-                     s2, omega1);
-        }
-        if (st == SR_OK)
-            st = sr_synth_powerlaw(&law, d, n, &so, z, &err);
-    }
-    sr_spectrum_free(&tab);
-    if (st == SR_OK && !time_domain) {
-        sr_profile p;
-        st = sr_profile_init(&p, 0.0, d, n);
-        if (st == SR_OK) {
-            memcpy(p.z, z, n * sizeof *z);
-            char buf[208];
-            sr_profile_set_meta(&p, "source", "snowride-spectral synth");
-            sr_profile_set_meta(&p, "psd", what);
-            snprintf(buf, sizeof buf, "%llu (GSL mt19937), random phases", (unsigned long long)so.seed);
-            sr_profile_set_meta(&p, "seed", buf);
-            snprintf(buf, sizeof buf, "%.12g..%.12g cycle/m", so.fmin, so.fmax > 0 ? so.fmax : 0.5 / d);
-            sr_profile_set_meta(&p, "band", buf);
-            st = sr_profile_write(cli.output, &p, cli.force, &err);
-            sr_profile_free(&p);
-        } else {
-            sr_error_set(&err, st, NULL, -1, -1, "profile of %zu points", n);
-        }
-    } else if (st == SR_OK) {
-        sr_run *run = sr_run_new("synth");
-        st = run ? sr_run_add_channel(run, chname, quantity, unit, 1.0 / d, 0.0, z, (int64_t)n, NULL, &err)
-                 : sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "run");
-        if (st == SR_OK) {
-            cJSON *ex = cJSON_CreateObject();
-            cJSON *s = cJSON_AddObjectToObject(ex, "synth");
-            cJSON_AddStringToObject(s, "psd", what);
-            cJSON_AddNumberToObject(s, "seed", (double)so.seed);
-            run->extra = ex;
-            st = sr_run_write(run, cli.output, cli.force, &err);
-        }
-        sr_run_free(run);
-    }
+    int input_error = 0;
+    sr_status st = synth_signal(o, n, z, what, sizeof what, &input_error, &err);
+    if (st == SR_OK)
+        st = synth_write(o, z, n, what, &err);
     free(z);
     if (st != SR_OK)
-        return sp_fail(&err);
-    sr_log_info("wrote %zu samples (spacing %g) to %s", n, d, cli.output);
+        return input_error ? sp_fail_input(&err) : sp_fail(&err);
+    sr_log_info("wrote %zu samples (spacing %g) to %s", n, o->d, o->cli.output);
     return 0;
+}
+
+int sr_spectral_cmd_synth(int argc, char **argv)
+{
+    synth_options o;
+    int code = synth_parse(argc, argv, &o);
+    if (code < 0)
+        code = synth_check(&o);
+    return code < 0 ? synth_run(&o) : code;
 }
