@@ -32,6 +32,28 @@ static const sr_program prog = {
     "VDV/(a_w T^1/4) > 1.75. Plain (unweighted): rms, peak@99 % = 99th percentile of |x|,\n"
     "crest = peak@99 %/rms (seed Table 4.3).\n"};
 
+/* The human summary on stdout (silenced by -q). */
+static void comfort_print(const sp_signal *s, const sr_comfort_metrics *m, const sr_plain_metrics *pm,
+                          sr_weighting w, double k, double hours, const char *reaction,
+                          const char *zone_aw, const char *zone_vdv, double hlo, double hhi)
+{
+    printf("%s: %zu samples at %g Hz (%.3f s), weighting %s, k = %g\n", s->source, s->n, s->fs,
+           m->duration, sr_weighting_name(w), k);
+    printf("  a_w            %10.4f m/s^2      comfort: %s\n", m->aw, reaction);
+    printf("                                     health (%g h): %s (caution zone %.2f-%.2f)\n",
+           hours, zone_aw, hlo, hhi);
+    printf("  crest factor   %10.3f            %s\n", m->crest,
+           m->crest > 9.0 ? "> 9: basic method insufficient" : "<= 9");
+    printf("  MTVV (1 s)     %10.4f m/s^2      MTVV/a_w %.3f (limit 1.5)\n", m->mtvv, m->mtvv_ratio);
+    printf("  VDV            %10.4f m/s^1.75   health: %s (caution zone %.1f-%.1f); "
+           "VDV/(a_w T^1/4) %.3f (limit 1.75)\n",
+           m->vdv, zone_vdv, SR_HEALTH_VDV_LO, SR_HEALTH_VDV_HI, m->vdv_ratio);
+    printf("  additional methods %s\n", m->additional ? "REQUIRED (ISO 2631-1 §6.3)" : "not required");
+    printf("plain (unweighted, seed Table 4.3): rms %.4f, peak@99%% %.4f, crest %.3f (%s)\n",
+           pm->rms, pm->peak99, pm->crest, s->unit);
+
+}
+
 int sr_spectral_cmd_comfort(int argc, char **argv)
 {
     sr_cli cli;
@@ -104,22 +126,8 @@ int sr_spectral_cmd_comfort(int argc, char **argv)
     double hlo, hhi;
     const char *zone_aw = sr_health_zone_aw(m.aw, hours, &hlo, &hhi);
     const char *zone_vdv = sr_health_zone_vdv(m.vdv);
-    if (!cli.quiet) {
-        printf("%s: %zu samples at %g Hz (%.3f s), weighting %s, k = %g\n", s.source, s.n, s.fs,
-               m.duration, sr_weighting_name(w), k);
-        printf("  a_w            %10.4f m/s^2      comfort: %s\n", m.aw, reaction);
-        printf("                                     health (%g h): %s (caution zone %.2f-%.2f)\n",
-               hours, zone_aw, hlo, hhi);
-        printf("  crest factor   %10.3f            %s\n", m.crest,
-               m.crest > 9.0 ? "> 9: basic method insufficient" : "<= 9");
-        printf("  MTVV (1 s)     %10.4f m/s^2      MTVV/a_w %.3f (limit 1.5)\n", m.mtvv, m.mtvv_ratio);
-        printf("  VDV            %10.4f m/s^1.75   health: %s (caution zone %.1f-%.1f); "
-               "VDV/(a_w T^1/4) %.3f (limit 1.75)\n",
-               m.vdv, zone_vdv, SR_HEALTH_VDV_LO, SR_HEALTH_VDV_HI, m.vdv_ratio);
-        printf("  additional methods %s\n", m.additional ? "REQUIRED (ISO 2631-1 §6.3)" : "not required");
-        printf("plain (unweighted, seed Table 4.3): rms %.4f, peak@99%% %.4f, crest %.3f (%s)\n",
-               pm.rms, pm.peak99, pm.crest, s.unit);
-    }
+    if (!cli.quiet)
+        comfort_print(&s, &m, &pm, w, k, hours, reaction, zone_aw, zone_vdv, hlo, hhi);
     if (cli.output) {
         cJSON *root = cJSON_CreateObject();
         cJSON_AddStringToObject(root, "program", "snowride-spectral comfort " SR_VERSION);

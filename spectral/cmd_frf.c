@@ -32,6 +32,54 @@ static const sr_program prog = {
     "  -o, --output FILE     CSV freq,mag,phase_deg,coherence (h1) or freq,mag,phase_deg,x_amp,y_amp\n"
     "                        (impulse; amplitude spectra 2|X|/n) (default stdout)\n"};
 
+/* The FRF as a Spectra table with its settings in the header. */
+static void frf_table(sr_spectrum *s, const sr_frf *f, const sp_signal *x, const sp_signal *y,
+                      size_t n, bool impulse, const sr_frf_impulse_opts *io,
+                      const sr_welch_opts *wo)
+{
+    for (size_t k = 0; k < f->nfreq; k++) {
+        s->col[0][k] = f->freq[k];
+        s->col[1][k] = f->mag[k];
+        s->col[2][k] = carg(f->h[k]) * 180.0 / M_PI;
+        if (impulse) {
+            s->col[3][k] = f->x_amp[k];
+            s->col[4][k] = f->y_amp[k];
+        } else {
+            s->col[3][k] = f->coherence[k];
+        }
+    }
+    sr_spectrum_set_meta(s, "snowride-spectral", "frf %s", SR_VERSION);
+    sr_spectrum_set_meta(s, "input", "%s (%s)", x->source, x->unit);
+    sr_spectrum_set_meta(s, "output", "%s (%s)", y->source, y->unit);
+    sr_spectrum_set_meta(s, "unit_freq", "Hz");
+    sr_spectrum_set_meta(s, "unit_mag", "(%s)/(%s)", y->unit, x->unit);
+    sr_spectrum_set_meta(s, "fs", "%.12g Hz", x->fs);
+    sr_spectrum_set_meta(s, "samples", "%zu", n);
+    if (impulse) {
+        sr_spectrum_set_meta(s, "method", "impulse (seed §4.3.3, eq. 4.2): |Y|/|X|");
+        sr_spectrum_set_meta(s, "nfft", "%zu (zero padded)", f->nfft);
+        sr_spectrum_set_meta(s, "windows", "response %s (symmetric, amplitude compensated), "
+                             "input %s", sr_window_name(io->out_window), sr_window_name(io->in_window));
+    } else {
+        sr_spectrum_set_meta(s, "method", "H1 = Gxy/Gxx, coherence |Gxy|^2/(Gxx Gyy)");
+        sr_spectrum_set_meta(s, "nperseg", "%zu", f->nperseg);
+        sr_spectrum_set_meta(s, "segments", "%zu", f->nseg);
+        sr_spectrum_set_meta(s, "window", "%s (periodic)", sr_window_name(wo->window));
+        sr_spectrum_set_meta(s, "overlap", "%g %%", 100.0 * wo->overlap);
+        sr_spectrum_set_meta(s, "detrend", "%s", sr_detrend_name(wo->detrend));
+    }
+    /* NaN bins (no input energy) cannot be written as numbers: mark them. */
+    size_t nan = 0;
+    for (size_t k = 0; k < f->nfreq; k++)
+        for (size_t j = 1; j < s->ncols; j++)
+            if (!isfinite(s->col[j][k])) {
+                s->col[j][k] = 0.0;
+                nan++;
+            }
+    if (nan)
+        sr_spectrum_set_meta(s, "undefined", "%zu values without input energy written as 0", nan);
+}
+
 int sr_spectral_cmd_frf(int argc, char **argv)
 {
     sr_cli cli;
@@ -130,47 +178,7 @@ int sr_spectral_cmd_frf(int argc, char **argv)
         st = sr_spectrum_init(&s, f.nfreq, impulse ? "freq,mag,phase_deg,x_amp,y_amp"
                                                    : "freq,mag,phase_deg,coherence", &err);
     if (st == SR_OK) {
-        for (size_t k = 0; k < f.nfreq; k++) {
-            s.col[0][k] = f.freq[k];
-            s.col[1][k] = f.mag[k];
-            s.col[2][k] = carg(f.h[k]) * 180.0 / M_PI;
-            if (impulse) {
-                s.col[3][k] = f.x_amp[k];
-                s.col[4][k] = f.y_amp[k];
-            } else {
-                s.col[3][k] = f.coherence[k];
-            }
-        }
-        sr_spectrum_set_meta(&s, "snowride-spectral", "frf %s", SR_VERSION);
-        sr_spectrum_set_meta(&s, "input", "%s (%s)", x.source, x.unit);
-        sr_spectrum_set_meta(&s, "output", "%s (%s)", y.source, y.unit);
-        sr_spectrum_set_meta(&s, "unit_freq", "Hz");
-        sr_spectrum_set_meta(&s, "unit_mag", "(%s)/(%s)", y.unit, x.unit);
-        sr_spectrum_set_meta(&s, "fs", "%.12g Hz", x.fs);
-        sr_spectrum_set_meta(&s, "samples", "%zu", n);
-        if (impulse) {
-            sr_spectrum_set_meta(&s, "method", "impulse (seed §4.3.3, eq. 4.2): |Y|/|X|");
-            sr_spectrum_set_meta(&s, "nfft", "%zu (zero padded)", f.nfft);
-            sr_spectrum_set_meta(&s, "windows", "response %s (symmetric, amplitude compensated), "
-                                 "input %s", sr_window_name(io.out_window), sr_window_name(io.in_window));
-        } else {
-            sr_spectrum_set_meta(&s, "method", "H1 = Gxy/Gxx, coherence |Gxy|^2/(Gxx Gyy)");
-            sr_spectrum_set_meta(&s, "nperseg", "%zu", f.nperseg);
-            sr_spectrum_set_meta(&s, "segments", "%zu", f.nseg);
-            sr_spectrum_set_meta(&s, "window", "%s (periodic)", sr_window_name(wo.window));
-            sr_spectrum_set_meta(&s, "overlap", "%g %%", 100.0 * wo.overlap);
-            sr_spectrum_set_meta(&s, "detrend", "%s", sr_detrend_name(wo.detrend));
-        }
-        /* NaN bins (no input energy) cannot be written as numbers: mark them. */
-        size_t nan = 0;
-        for (size_t k = 0; k < f.nfreq; k++)
-            for (size_t j = 1; j < s.ncols; j++)
-                if (!isfinite(s.col[j][k])) {
-                    s.col[j][k] = 0.0;
-                    nan++;
-                }
-        if (nan)
-            sr_spectrum_set_meta(&s, "undefined", "%zu values without input energy written as 0", nan);
+        frf_table(&s, &f, &x, &y, n, impulse, &io, &wo);
         st = sr_spectrum_write(cli.output ? cli.output : "-", &s, cli.force, &err);
     }
     sr_spectrum_free(&s);

@@ -27,6 +27,26 @@ static const sr_program prog = {
     "      --min-lists M     a band is common when M spectra have a peak in it (default 2)\n"
     "  -o, --output FILE     JSON with every peak and band; a table always goes to stdout\n"};
 
+/* The common bands: JSON array, and the table unless quiet. */
+static void add_bands(cJSON *root, const sr_band *bands, size_t nb, bool quiet, long minl, size_t m,
+                      double gap)
+{
+    if (!quiet)
+        printf("common bands (>= %ld of %zu spectra, gap %g):\n", minl, m, gap);
+    cJSON *ba = cJSON_AddArrayToObject(root, "common_bands");
+    for (size_t b = 0; b < nb; b++) {
+        if (!quiet)
+            printf("  %.3g~%.3g  (%zu spectra, %zu peaks)\n", bands[b].lo, bands[b].hi,
+                   bands[b].nlists, bands[b].npeaks);
+        cJSON *bo = cJSON_CreateObject();
+        sr_json_add_number(bo, "lo", bands[b].lo);
+        sr_json_add_number(bo, "hi", bands[b].hi);
+        cJSON_AddNumberToObject(bo, "spectra", (double)bands[b].nlists);
+        cJSON_AddNumberToObject(bo, "peaks", (double)bands[b].npeaks);
+        cJSON_AddItemToArray(ba, bo);
+    }
+}
+
 int sr_spectral_cmd_peaks(int argc, char **argv)
 {
     sr_cli cli;
@@ -128,20 +148,7 @@ int sr_spectral_cmd_peaks(int argc, char **argv)
             }
             cJSON_AddItemToArray(sp, so);
         }
-        if (!cli.quiet)
-            printf("common bands (>= %ld of %zu spectra, gap %g):\n", minl, m, gap);
-        cJSON *ba = cJSON_AddArrayToObject(root, "common_bands");
-        for (size_t b = 0; b < nb; b++) {
-            if (!cli.quiet)
-                printf("  %.3g~%.3g  (%zu spectra, %zu peaks)\n", bands[b].lo, bands[b].hi,
-                       bands[b].nlists, bands[b].npeaks);
-            cJSON *bo = cJSON_CreateObject();
-            sr_json_add_number(bo, "lo", bands[b].lo);
-            sr_json_add_number(bo, "hi", bands[b].hi);
-            cJSON_AddNumberToObject(bo, "spectra", (double)bands[b].nlists);
-            cJSON_AddNumberToObject(bo, "peaks", (double)bands[b].npeaks);
-            cJSON_AddItemToArray(ba, bo);
-        }
+        add_bands(root, bands, nb, cli.quiet, minl, m, gap);
         if (cli.output && sr_json_write_file(cli.output, root, cli.force, &err) != SR_OK)
             code = sp_fail(&err);
         cJSON_Delete(root);
