@@ -13,3 +13,4 @@ snowride_cli_test(spectral_bad_input COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_
 snowride_fuzz_target(spectrum_csv fuzz_spectrum_csv.c
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_spectrum_csv LIBS snowride-spectral)
 snowride_cli_test(spectral_highpass_scipy COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_highpass_scipy.sh)
+snowride_cli_test(spectral_roughness COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_roughness.sh)
