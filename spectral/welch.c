@@ -26,6 +26,7 @@ struct sr_welch {
     fftw_complex *out2;
     fftw_complex *wft;   /* FFT of the window: the constant detrend as X - mean*W */
     double *side;        /* one-sided factor of each bin */
+    size_t nw;           /* bins 0..nw-1 hold the window's spectrum (beyond: < 1e-12 W0) */
     fftw_plan plan;
 };
 
@@ -135,8 +136,11 @@ sr_status sr_welch_new(size_t nperseg, sr_window_kind window, sr_welch **out, sr
     }
     memcpy(w->in, w->win, nperseg * sizeof *w->in);
     fftw_execute_dft_r2c(w->plan, w->in, w->wft);
-    for (size_t k = 0; k < w->nfreq; k++)
+    for (size_t k = 0; k < w->nfreq; k++) {
         w->side[k] = side_factor(k, nperseg);
+        if (hypot(w->wft[k][0], w->wft[k][1]) > 1e-12 * fabs(w->wft[0][0]))
+            w->nw = k + 1;
+    }
     *out = w;
     return SR_OK;
 }
@@ -162,15 +166,18 @@ size_t sr_welch_nperseg(const sr_welch *w)
     return w->n;
 }
 
-sr_status sr_spectral_check_signal(const double *x, size_t n, size_t need, const char *name,
-                                   sr_error *err)
+/* The checks of sr_spectral_check_signal; the finiteness pass only when
+ * `finite` (sr_welch_run defers it: a non-finite sample makes its mean PSD
+ * non-finite, and only then is the sample looked for). */
+static sr_status check_signal(const double *x, size_t n, size_t need, const char *name, bool finite,
+                              sr_error *err)
 {
     const char *nm = name ? name : "";
     if (n < need)
         return sr_error_set(err, SR_E_RANGE, nm, -1, -1,
                             "too few samples: %zu, need at least %zu for one segment", n, need);
     size_t bad = 0;
-    if (!sr_all_finite(x, n, &bad))
+    if (finite && !sr_all_finite(x, n, &bad))
         return sr_error_set(err, SR_E_NUMERIC, nm, -1, -1,
                             "sample %zu is %s (every value must be finite)", bad,
                             isnan(x[bad]) ? "NaN" : "infinite");
@@ -182,6 +189,12 @@ sr_status sr_spectral_check_signal(const double *x, size_t n, size_t need, const
                             "zero variance: all %zu samples equal %g (no spectrum to estimate)", n,
                             x[0]);
     return SR_OK;
+}
+
+sr_status sr_spectral_check_signal(const double *x, size_t n, size_t need, const char *name,
+                                   sr_error *err)
+{
+    return check_signal(x, n, need, name, true, err);
 }
 
 /* Detrend seg in place (scipy.signal.detrend 'constant' / 'linear': the
@@ -274,8 +287,8 @@ static double median_of(double *v, size_t m)
 
 /* Common validation and preparation (optional high-pass copy). */
 static sr_status setup(const sr_welch *w, const double *x, size_t n, double fs,
-                       const sr_welch_opts *o, const char *name, size_t *noverlap, size_t *nseg,
-                       double **filtered, sr_error *err)
+                       const sr_welch_opts *o, const char *name, bool defer_ok, size_t *noverlap,
+                       size_t *nseg, double **filtered, sr_error *err)
 {
     const char *nm = name ? name : "";
     *filtered = NULL;
@@ -293,7 +306,10 @@ static sr_status setup(const sr_welch *w, const double *x, size_t n, double fs,
                             "overlap %g %% out of range (0 <= overlap < 100 %%)", 100.0 * o->overlap);
     if ((unsigned)o->detrend >= SR_DETREND_COUNT || (unsigned)o->average >= SR_AVERAGE_COUNT)
         return sr_error_set(err, SR_E_INVALID, nm, -1, -1, "unknown detrend or averaging id");
-    sr_status s = sr_spectral_check_signal(x, n, w->n, name, err);
+    /* Deferred finiteness: only for the mean of an unfiltered record (a
+     * median could hide a NaN bin; sr_welch_run checks the result). */
+    bool defer = o->average == SR_AVERAGE_MEAN && !(o->highpass > 0.0) && defer_ok;
+    sr_status s = check_signal(x, n, w->n, name, !defer, err);
     if (s != SR_OK)
         return s;
     *noverlap = sr_welch_noverlap(w->n, o->overlap);
@@ -334,7 +350,7 @@ sr_status sr_welch_run(sr_welch *w, const double *x, size_t n, double fs,
     memset(out, 0, sizeof *out);
     size_t noverlap = 0, nseg = 0;
     double *filtered = NULL;
-    sr_status s = setup(w, x, n, fs, o, name, &noverlap, &nseg, &filtered, err);
+    sr_status s = setup(w, x, n, fs, o, name, true, &noverlap, &nseg, &filtered, err);
     if (s != SR_OK)
         return s;
     const double *data = filtered ? filtered : x;
@@ -366,10 +382,14 @@ sr_status sr_welch_run(sr_welch *w, const double *x, size_t n, double fs,
                 all[k * nseg + j] = (re * re + im * im) * scale * side[k];
             }
         } else {
-            for (size_t k = 0; k < nf; k++) {
+            /* The mean's spectrum mean*W lives in the first nw bins only. */
+            size_t kw = w->nw < nf ? w->nw : nf;
+            for (size_t k = 0; k < kw; k++) {
                 double re = X[k][0] - mean * W[k][0], im = X[k][1] - mean * W[k][1];
                 acc[k] += (re * re + im * im) * scale * side[k];
             }
+            for (size_t k = kw; k < nf; k++)
+                acc[k] += (X[k][0] * X[k][0] + X[k][1] * X[k][1]) * scale * side[k];
         }
     }
     if (median) {
@@ -377,8 +397,20 @@ sr_status sr_welch_run(sr_welch *w, const double *x, size_t n, double fs,
         for (size_t k = 0; k < nf; k++)
             acc[k] = median_of(all + k * nseg, nseg) / bias;
     } else {
-        for (size_t k = 0; k < nf; k++)
+        bool finite = true;
+        for (size_t k = 0; k < nf; k++) {
             acc[k] /= (double)nseg;
+            finite = finite && isfinite(acc[k]);
+        }
+        size_t covered = (nseg - 1) * step + w->n, bad;
+        if (!filtered && (!finite || !sr_all_finite(x + covered, n - covered, &bad))) {
+            s = sr_spectral_check_signal(x, n, w->n, name, err);
+            if (s == SR_OK)
+                s = sr_error_set(err, SR_E_NUMERIC, name ? name : "", -1, -1,
+                                 "the PSD is not finite (samples too large?)");
+            free(acc); free(all); free(f);
+            return s;
+        }
     }
     free(all);
     free(filtered);
@@ -405,9 +437,9 @@ sr_status sr_welch_run_csd(sr_welch *w, const double *x, const double *y, size_t
     memset(out, 0, sizeof *out);
     size_t noverlap = 0, nseg = 0;
     double *fx = NULL, *fy = NULL;
-    sr_status s = setup(w, x, n, fs, o, name, &noverlap, &nseg, &fx, err);
+    sr_status s = setup(w, x, n, fs, o, name, false, &noverlap, &nseg, &fx, err);
     if (s == SR_OK)
-        s = setup(w, y, n, fs, o, name, &noverlap, &nseg, &fy, err);
+        s = setup(w, y, n, fs, o, name, false, &noverlap, &nseg, &fy, err);
     if (s != SR_OK) {
         free(fx);
         return s;
