@@ -76,6 +76,9 @@ cJSON *sr_drift_report_json(const sr_drift_report *r)
     sr_json_add_number(o, "rms_residual_before_m", r->rms_before);
     sr_json_add_number(o, "rms_residual_m", r->rms_after);
     sr_json_add_number(o, "max_abs_residual_m", r->max_after);
+    cJSON *wa = cJSON_AddArrayToObject(o, "warnings");
+    for (size_t i = 0; wa && i < r->nwarn; i++)
+        cJSON_AddItemToArray(wa, cJSON_CreateString(r->warn[i]));
     cJSON *pts = cJSON_AddArrayToObject(o, "survey_points");
     for (size_t i = 0; pts && i < r->n; i++) {
         cJSON *p = cJSON_CreateObject();
@@ -153,36 +156,36 @@ static size_t interior(const sr_survey *sv, double L, size_t *first)
     return m;
 }
 
-sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x, size_t nflag,
-                           const sr_survey *sv, const char *survey_path, const sr_drift_opts *o,
-                           sr_drift_report *rep, sr_error *err)
+double sr_drift_bridge_raise(const double *x, const double *z, const double *slope, size_t n,
+                             double xk, double zk, double rear, double front)
 {
-    sr_drift_mode mode = o->mode;
-    sr_survey_fit fit = o->fit;
-    memset(rep, 0, sizeof *rep);
-    rep->lambda = NAN;
-    rep->mode = mode;
-    if (n < 2 || !(x[n - 1] > x[0]))
-        return sr_error_set(err, SR_E_RANGE, NULL, -1, -1,
-                            "rebuilt segment has no length (%zu samples)", n);
-    if (sv->n < 2)
-        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
-                            "survey has %zu point%s; drift correction needs at least two",
-                            sv->n, sv->n == 1 ? "" : "s");
-    double L = sr_survey_length(sv);
-    if (!(L > 0))
-        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
-                            "segment length %g m is not positive", L);
-    if (sv->x[0] > SR_DRIFT_COVER_TOL || sv->x[sv->n - 1] < L - SR_DRIFT_COVER_TOL)
-        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
-                            "survey covers x = %g .. %g m but the segment is 0 .. %g m",
-                            sv->x[0], sv->x[sv->n - 1], L);
-    rep->length = L;
+    double u = zk;
+    size_t lo = 0, hi = n; /* first sample with x >= xk - front */
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (x[mid] < xk - front)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    for (size_t j = lo; j < n && x[j] <= xk + rear; j++) {
+        double l = z[j] + slope[j] * (xk - x[j]);
+        if (l < u)
+            u = l;
+    }
+    return zk - u;
+}
 
-    /* X scaling about the first limit (step 7), or through the stations */
+/* X about the first limit: scaled so the last point lands on L, or (survey
+ * mode, one flag per interior station) piecewise linear through the
+ * stations. */
+static sr_status map_x(double *x, size_t n, const double *flag_x, size_t nflag,
+                       const sr_survey *sv, double L, bool survey, sr_drift_report *rep,
+                       sr_error *err)
+{
     double sx = L / (x[n - 1] - x[0]), xr0 = x[0], xr1 = x[n - 1];
     size_t k_first, m_int = interior(sv, L, &k_first);
-    bool knots = mode == SR_DRIFT_SURVEY && flag_x && nflag > 0 && nflag == m_int;
+    bool knots = survey && flag_x && nflag > 0 && nflag == m_int;
     for (size_t k = 0; knots && k < nflag; k++)
         if (!(flag_x[k] - xr0 > (k ? flag_x[k - 1] - xr0 : 0.0)) || !(flag_x[k] < xr1))
             knots = false;
@@ -213,6 +216,79 @@ sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x,
         for (size_t i = 0; i < n; i++)
             x[i] = (x[i] - xr0) * sx;
     }
+    return SR_OK;
+}
+
+/* Survey mode's Z: the correction c_i = z_survey - z through every survey
+ * point, piecewise linear or a smoothing spline with the survey's sigma. */
+static sr_status survey_correct(const double *x, double *z, size_t n, const sr_survey *sv,
+                                sr_survey_fit fit, sr_drift_report *rep, sr_error *err)
+{
+    size_t m = rep->n;
+    if (fit == SR_SURVEY_FIT_AUTO)
+        fit = !strcmp(sv->method, "string-line") ? SR_SURVEY_FIT_SPLINE : SR_SURVEY_FIT_LINEAR;
+    if (fit == SR_SURVEY_FIT_SPLINE && m < 3)
+        fit = SR_SURVEY_FIT_LINEAR;
+    rep->fit = fit;
+    double *c = malloc((m ? m : 1) * sizeof *c);
+    if (!c) {
+        sr_drift_report_free(rep);
+        return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
+    }
+    for (size_t i = 0; i < m; i++)
+        c[i] = rep->z_survey[i] - rep->z_before[i];
+    if (fit == SR_SURVEY_FIT_LINEAR) {
+        for (size_t i = 0; i < n; i++)
+            z[i] += sr_interp1(rep->x, c, m, x[i]);
+    } else {
+        sr_smooth_spline sp;
+        sr_status st = sr_smooth_spline_fit(rep->x, c, m, sr_survey_default_sigma(sv), -1.0, &sp,
+                                            err);
+        if (st) {
+            free(c);
+            sr_drift_report_free(rep);
+            return st;
+        }
+        rep->lambda = sp.lambda;
+        for (size_t i = 0; i < n; i++)
+            z[i] += sr_smooth_spline_eval(&sp, x[i]);
+        sr_smooth_spline_free(&sp);
+    }
+    free(c);
+    return SR_OK;
+}
+
+sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x, size_t nflag,
+                           const sr_survey *sv, const char *survey_path, const sr_drift_opts *o,
+                           sr_drift_report *rep, sr_error *err)
+{
+    sr_drift_mode mode = o->mode;
+    sr_survey_fit fit = o->fit;
+    memset(rep, 0, sizeof *rep);
+    rep->lambda = NAN;
+    rep->mode = mode;
+    if (n < 2 || !(x[n - 1] > x[0]))
+        return sr_error_set(err, SR_E_RANGE, NULL, -1, -1,
+                            "rebuilt segment has no length (%zu samples)", n);
+    if (sv->n < 2)
+        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
+                            "survey has %zu point%s; drift correction needs at least two",
+                            sv->n, sv->n == 1 ? "" : "s");
+    double L = sr_survey_length(sv);
+    if (!(L > 0))
+        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
+                            "segment length %g m is not positive", L);
+    if (sv->x[0] > SR_DRIFT_COVER_TOL || sv->x[sv->n - 1] < L - SR_DRIFT_COVER_TOL)
+        return sr_error_set(err, SR_E_RANGE, survey_path, -1, -1,
+                            "survey covers x = %g .. %g m but the segment is 0 .. %g m",
+                            sv->x[0], sv->x[sv->n - 1], L);
+    rep->length = L;
+
+    /* X scaling about the first limit (step 7), or through the stations */
+    double sx = L / (x[n - 1] - x[0]);
+    sr_status st = map_x(x, n, flag_x, nflag, sv, L, mode == SR_DRIFT_SURVEY, rep, err);
+    if (st)
+        return st;
     x[0] = 0.0;
     x[n - 1] = L;
     rep->x_scale = sx;
@@ -252,21 +328,9 @@ sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x,
         for (size_t i = 0; i < m; i++) {
             double xk = rep->x[i];
             if (o->ski_slope) { /* lowest ski line over x_k */
-                double u = rep->z_before[i];
-                size_t lo = 0, hi = n; /* first sample with x >= xk - b */
-                while (lo < hi) {
-                    size_t mid = (lo + hi) / 2;
-                    if (x[mid] < xk - o->bridge_front)
-                        lo = mid + 1;
-                    else
-                        hi = mid;
-                }
-                for (size_t j = lo; j < n && x[j] <= xk + o->bridge_rear; j++) {
-                    double l = z[j] + o->ski_slope[j] * (xk - x[j]);
-                    if (l < u)
-                        u = l;
-                }
-                rep->bridge[i] = rep->z_before[i] - u;
+                rep->bridge[i] = sr_drift_bridge_raise(x, z, o->ski_slope, n, xk,
+                                                       rep->z_before[i], o->bridge_rear,
+                                                       o->bridge_front);
             } else {
                 double k = curvature(x, z, n, xk - o->bridge_rear, xk + o->bridge_front);
                 rep->bridge[i] = k > 0 ? 0.5 * k * o->bridge_rear * o->bridge_front : 0.0;
@@ -277,42 +341,20 @@ sr_status sr_drift_correct(double *x, double *z, size_t n, const double *flag_x,
     rep->rms_before = rms_diff(rep->z_survey, rep->z_before, m, NULL);
 
     if (mode == SR_DRIFT_ENDPOINTS) {
-        double slope = ((zsL - zs0) - (z[n - 1] - z[0])) / L;
+        /* the two ends raised for the ski's bridging as in survey mode */
+        double b0 = 0.0, bL = 0.0;
+        if (rep->bridge && m > 0) {
+            b0 = sr_interp1(rep->x, rep->bridge, m, 0.0);
+            bL = sr_interp1(rep->x, rep->bridge, m, L);
+        }
+        double slope = ((zsL + bL - zs0 - b0) - (z[n - 1] - z[0])) / L;
         for (size_t i = 0; i < n; i++)
-            z[i] += slope * x[i];
+            z[i] += b0 + slope * x[i];
+        rep->z_offset += b0;
         rep->z_slope = slope;
         rep->fit = SR_SURVEY_FIT_LINEAR;
-    } else {
-        if (fit == SR_SURVEY_FIT_AUTO)
-            fit = !strcmp(sv->method, "string-line") ? SR_SURVEY_FIT_SPLINE : SR_SURVEY_FIT_LINEAR;
-        if (fit == SR_SURVEY_FIT_SPLINE && m < 3)
-            fit = SR_SURVEY_FIT_LINEAR;
-        rep->fit = fit;
-        double *c = malloc(m * sizeof *c);
-        if (!c) {
-            sr_drift_report_free(rep);
-            return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
-        }
-        for (size_t i = 0; i < m; i++)
-            c[i] = rep->z_survey[i] - rep->z_before[i];
-        if (fit == SR_SURVEY_FIT_LINEAR) {
-            for (size_t i = 0; i < n; i++)
-                z[i] += sr_interp1(rep->x, c, m, x[i]);
-        } else {
-            sr_smooth_spline sp;
-            sr_status st = sr_smooth_spline_fit(rep->x, c, m, sr_survey_default_sigma(sv), -1.0,
-                                                &sp, err);
-            if (st) {
-                free(c);
-                sr_drift_report_free(rep);
-                return st;
-            }
-            rep->lambda = sp.lambda;
-            for (size_t i = 0; i < n; i++)
-                z[i] += sr_smooth_spline_eval(&sp, x[i]);
-            sr_smooth_spline_free(&sp);
-        }
-        free(c);
+    } else if ((st = survey_correct(x, z, n, sv, fit, rep, err))) {
+        return st;
     }
     for (size_t i = 0; i < m; i++)
         rep->z_after[i] = sr_interp1(x, z, n, rep->x[i]);

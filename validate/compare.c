@@ -45,6 +45,9 @@ void sr_cmp_opts_default(sr_cmp_opts *o)
     o->hist_bins = 41;
     o->dp_stop_tol = 0.001;
     o->iso_max_points = 2000;
+    o->band_lo = 0.6; /* §4.3: the seed's ratios spread 0.59-1.6 */
+    o->band_hi = 1.6;
+    o->comparable_tol = 0.10;
 }
 
 void sr_cmp_free(sr_cmp *c)
@@ -63,6 +66,8 @@ void sr_cmp_free(sr_cmp *c)
     }
     free(c->ch);
     free(c->grid);
+    for (size_t s = 0; s < SR_CMP_MAX_SERIES; s++)
+        free(c->tgrid[s]);
     free(c->skipped);
     free(c);
 }
@@ -210,6 +215,13 @@ sr_status sr_cmp_run(const sr_run *const *runs, const char *const *labels, size_
             c->t_lo[s] = c->lo;
             c->t_hi[s] = c->hi;
         }
+        if (!(c->tgrid[s] = malloc(c->ngrid * sizeof(double)))) {
+            st = sr_error_set(err, SR_E_NOMEM, what, -1, -1, "time grid");
+            goto fail;
+        }
+        for (size_t k = 0; k < c->ngrid; k++)
+            c->tgrid[s][k] = o->align == SR_ALIGN_DISTANCE ? sr_track_time_at(&sc[s].tr, c->grid[k])
+                                                           : c->grid[k];
     }
 
     /* channel by channel */

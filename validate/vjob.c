@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "snowride/cli.h"
+#include "snowride/comparable.h"
+#include "snowride/detect.h"
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
 #include "snowride/log.h"
@@ -29,7 +31,13 @@ typedef struct item {
 typedef struct report_in {
     size_t nruns;
     sr_cmp *cmps[MAX_RUNS];
+    sr_comparable comp[MAX_RUNS];     /* same stretch, same speed? (comparable.h) */
+    size_t nwarn;                     /* comparability warnings over every run */
+    sr_cmp_opts opts;
+    cJSON *truth;                     /* pipeline.json truth_vehicle (owned), NULL none */
+    cJSON *detect;                    /* sr_detect_json of it, NULL none */
     char names[MAX_RUNS][128];
+    char segs[MAX_RUNS][64];          /* segment of each run ("" unknown) */
     sr_run *measured[MAX_RUNS];
     size_t nprofiles, npsds;
     item profiles[MAX_ITEMS], psds[MAX_ITEMS];
@@ -45,6 +53,8 @@ static void report_free(report_in *r)
         sr_cmp_free(r->cmps[i]);
         sr_run_free(r->measured[i]);
     }
+    cJSON_Delete(r->truth);
+    cJSON_Delete(r->detect);
     free(r);
 }
 
@@ -180,9 +190,174 @@ static sr_status roughness_section(sr_html *h, report_in *r, sr_error *err)
     return SR_OK;
 }
 
+/* The main page: summary, ingest QA, profiles, roughness; the runs on
+ * pages of their own (runs/<run>.html), so the page a reader opens first
+ * stays small and quick (issue 13: <= 2 MB, <= 1.5 s in headless Chromium). */
+static sr_status main_page(report_in *r, sr_html *h, sr_error *err)
+{
+    sr_html_raw(h, "<nav><a href=\"#summary\">Summary</a><a href=\"#qa\">Ingest QA</a>");
+    if (r->nprofiles)
+        sr_html_raw(h, "<a href=\"#profiles\">Profiles</a>");
+    if (r->npsds)
+        sr_html_raw(h, "<a href=\"#roughness\">Roughness</a>");
+    sr_html_raw(h, "<span class=\"note\">runs:</span> ");
+    for (size_t i = 0; i < r->nruns; i++) {
+        sr_html_raw(h, "<a href=\"runs/");
+        sr_html_text(h, r->names[i]);
+        sr_html_raw(h, ".html\">");
+        sr_html_text(h, r->names[i]);
+        sr_html_raw(h, "</a>");
+    }
+    sr_html_raw(h, "</nav>\n<h1>");
+    sr_html_text(h, r->title);
+    sr_html_raw(h, "</h1>\n<p>Simulated against measured responses, the metrics of the seed's "
+                   "§4.3.1&ndash;4.3.2 and the ISO/TS 18571 rating (docs/validate.md). Each run's "
+                   "figures and tables are on its own page.</p>\n");
+    sr_html_raw(h, "<section id=\"summary\"><h2>Summary</h2>\n");
+    const char *names[MAX_RUNS], *segs[MAX_RUNS];
+    bool have_segs = false;
+    for (size_t i = 0; i < r->nruns; i++) {
+        names[i] = r->names[i];
+        segs[i] = r->segs[i];
+        have_segs |= r->segs[i][0] != '\0';
+    }
+    sr_vreport_summary(h, (const sr_cmp *const *)r->cmps, r->comp, names, have_segs ? segs : NULL,
+                       r->nruns, r->opts.band_lo, r->opts.band_hi, "runs/");
+    if (r->nfail) {
+        sr_html_raw(h, "<p class=\"flag\">Failed units (the rest went on):</p><ul class=\"flag\">");
+        for (size_t i = 0; i < r->nfail; i++) {
+            sr_html_raw(h, "<li>");
+            sr_html_text(h, r->fail[i]);
+            sr_html_raw(h, "</li>");
+        }
+        sr_html_raw(h, "</ul>\n");
+    }
+    if (r->truth)
+        r->detect = sr_detect_json(r->truth, (const sr_cmp *const *)r->cmps, names, r->nruns);
+    if (r->detect) {
+        sr_html_raw(h, "<h3 id=\"detect\">Known differences of the field vehicle</h3>\n");
+        sr_detect_html(h, r->detect);
+    }
+    sr_html_raw(h, "</section>\n<section id=\"qa\"><h2>Ingest QA</h2>\n");
+    sr_vreport_qa(h, (const sr_run *const *)r->measured, r->nruns);
+    sr_html_raw(h, "</section>\n");
+    sr_status st = SR_OK;
+    if (r->nprofiles) {
+        sr_html_raw(h, "<section id=\"profiles\"><h2>Trail profiles</h2><div class=\"sr-grid\">\n");
+        st = profile_section(h, r, err);
+        sr_html_raw(h, "</div></section>\n");
+    }
+    if (st == SR_OK && r->npsds) {
+        sr_html_raw(h, "<section id=\"roughness\"><h2>Trail roughness</h2><div class=\"sr-grid\">\n");
+        st = roughness_section(h, r, err);
+        sr_html_raw(h, "</div></section>\n");
+    }
+    return st;
+}
+
+/* runs/<run>.html for every run; their figure counts into pages. */
+static sr_status run_pages(report_in *r, const char *tmp, cJSON *pages, size_t *figures,
+                           sr_error *err)
+{
+    char path[4096];
+    sr_path_join(path, sizeof path, tmp, "runs");
+    sr_status st = sr_mkdirs(path, err);
+    for (size_t i = 0; i < r->nruns && st == SR_OK; i++) {
+        char title[400];
+        snprintf(title, sizeof title, "%s: run %s", r->title, r->names[i]);
+        sr_html *h = sr_html_new(title);
+        if (!h)
+            return sr_error_set(err, SR_E_NOMEM, tmp, -1, -1, "report page");
+        sr_html_raw(h, "<nav><a href=\"../index.html\">&larr; Summary</a>");
+        for (size_t j = 0; j < r->nruns; j++) {
+            sr_html_raw(h, "<a href=\"");
+            sr_html_text(h, r->names[j]);
+            sr_html_raw(h, ".html\"%s>", j == i ? " class=\"ok\"" : "");
+            sr_html_text(h, r->names[j]);
+            sr_html_raw(h, "</a>");
+        }
+        sr_html_raw(h, "</nav>\n");
+        st = sr_vreport_run(h, r->cmps[i], r->names[i], err);
+        char rel[300];
+        snprintf(rel, sizeof rel, "runs/%s.html", r->names[i]);
+        sr_path_join(path, sizeof path, tmp, rel);
+        if (st == SR_OK)
+            st = sr_html_write(h, path, true, err);
+        if (st == SR_OK) {
+            cJSON *e = cJSON_CreateObject();
+            cJSON_AddStringToObject(e, "page", rel);
+            cJSON_AddNumberToObject(e, "figures", (double)sr_html_figure_count(h));
+            cJSON_AddItemToArray(pages, e);
+            *figures += sr_html_figure_count(h);
+        }
+        sr_html_free(h);
+    }
+    return st;
+}
+
+static sr_status write_metrics(report_in *r, const char *path, size_t main_figs, cJSON *pages,
+                               sr_error *err)
+{
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "tool", "snowride-validate");
+    cJSON_AddStringToObject(root, "version", SR_VERSION);
+    cJSON_AddNumberToObject(root, "figures", (double)main_figs);
+    cJSON_AddItemToObject(root, "pages", pages);
+    cJSON *runs = cJSON_AddArrayToObject(root, "runs");
+    for (size_t i = 0; i < r->nruns; i++) {
+        cJSON *jr = sr_vtable_json(r->cmps[i], r->names[i]);
+        cJSON_AddItemToObject(jr, "comparability", sr_comparable_json(&r->comp[i]));
+        cJSON_AddItemToArray(runs, jr);
+    }
+    sr_json_add_number(root, "comparability_warnings", (double)r->nwarn);
+    cJSON *band = cJSON_AddArrayToObject(root, "acceptance_band");
+    cJSON_AddItemToArray(band, cJSON_CreateNumber(r->opts.band_lo));
+    cJSON_AddItemToArray(band, cJSON_CreateNumber(r->opts.band_hi));
+    cJSON *fails = cJSON_AddArrayToObject(root, "failures");
+    for (size_t i = 0; i < r->nfail; i++)
+        cJSON_AddItemToArray(fails, cJSON_CreateString(r->fail[i]));
+    if (r->detect)
+        cJSON_AddItemToObject(root, "detectability", cJSON_Duplicate(r->detect, true));
+    sr_status st = sr_json_write_file(path, root, true, err);
+    cJSON_Delete(root);
+    return st;
+}
+
+static sr_status write_csv(report_in *r, const char *path, sr_error *err)
+{
+    sr_afile *f = NULL;
+    sr_status st = sr_afile_open(path, true, &f, err);
+    if (st != SR_OK)
+        return st;
+    for (size_t i = 0; i < r->nruns; i++)
+        sr_vtable_csv(r->cmps[i], r->names[i], sr_afile_stream(f), i == 0);
+    if (r->nruns == 0)
+        fputs("run,channel,metric,unit,series,value,comparison,note\n", sr_afile_stream(f));
+    return sr_afile_commit(f, err);
+}
+
+static void print_summary(const report_in *r, FILE *summary)
+{
+    for (size_t i = 0; i < r->nruns; i++) {
+        sr_vtable_print_43(r->cmps[i], r->names[i], summary);
+        for (size_t w = 0; w < r->comp[i].nwarn; w++)
+            fprintf(summary, "WARNING %s: %s\n", r->names[i], r->comp[i].warn[w]);
+        fputc('\n', summary);
+    }
+    for (size_t i = 0; i < r->nfail; i++)
+        fprintf(summary, "FAILED %s\n", r->fail[i]);
+}
+
 static sr_status write_outputs(report_in *r, const char *out, bool force, FILE *summary,
                                sr_error *err)
 {
+    if (r->opts.strict && r->nwarn) {
+        for (size_t i = 0; i < r->nruns; i++)
+            for (size_t w = 0; w < r->comp[i].nwarn; w++)
+                sr_log_error("%s: %s", r->names[i], r->comp[i].warn[w]);
+        return sr_error_set(err, SR_E_MISMATCH, out, -1, -1,
+                            "%zu comparability warning(s) (--strict): nothing written", r->nwarn);
+    }
     sr_adir *dir = NULL;
     sr_status st = sr_adir_begin(out, force, &dir, err);
     if (st != SR_OK)
@@ -193,84 +368,25 @@ static sr_status write_outputs(report_in *r, const char *out, bool force, FILE *
         sr_adir_abort(dir);
         return sr_error_set(err, SR_E_NOMEM, out, -1, -1, "report");
     }
-    sr_html_raw(h, "<h1>");
-    sr_html_text(h, r->title);
-    sr_html_raw(h, "</h1>\n<nav><a href=\"#summary\">Summary</a><a href=\"#qa\">Ingest QA</a>");
-    if (r->nprofiles)
-        sr_html_raw(h, "<a href=\"#profiles\">Profiles</a>");
-    if (r->npsds)
-        sr_html_raw(h, "<a href=\"#roughness\">Roughness</a>");
-    for (size_t i = 0; i < r->nruns; i++) {
-        sr_html_raw(h, "<a href=\"#run-");
-        sr_html_text(h, r->names[i]);
-        sr_html_raw(h, "\">");
-        sr_html_text(h, r->names[i]);
-        sr_html_raw(h, "</a>");
-    }
-    sr_html_raw(h, "</nav>\n<p>Simulated against measured responses, the metrics of the seed's "
-                   "§4.3.1&ndash;4.3.2 and the ISO/TS 18571 rating (docs/validate.md).</p>\n");
-    sr_html_raw(h, "<section id=\"summary\"><h2>Summary</h2>\n");
-    const char *names[MAX_RUNS];
-    for (size_t i = 0; i < r->nruns; i++)
-        names[i] = r->names[i];
-    sr_vreport_summary(h, (const sr_cmp *const *)r->cmps, names, r->nruns);
-    if (r->nfail) {
-        sr_html_raw(h, "<p class=\"flag\">Failed units (the rest went on):</p><ul class=\"flag\">");
-        for (size_t i = 0; i < r->nfail; i++) {
-            sr_html_raw(h, "<li>");
-            sr_html_text(h, r->fail[i]);
-            sr_html_raw(h, "</li>");
-        }
-        sr_html_raw(h, "</ul>\n");
-    }
-    sr_html_raw(h, "</section>\n<section id=\"qa\"><h2>Ingest QA</h2>\n");
-    sr_vreport_qa(h, (const sr_run *const *)r->measured, r->nruns);
-    sr_html_raw(h, "</section>\n");
-    if (st == SR_OK && r->nprofiles) {
-        sr_html_raw(h, "<section id=\"profiles\"><h2>Trail profiles</h2><div class=\"sr-grid\">\n");
-        st = profile_section(h, r, err);
-        sr_html_raw(h, "</div></section>\n");
-    }
-    if (st == SR_OK && r->npsds) {
-        sr_html_raw(h, "<section id=\"roughness\"><h2>Trail roughness</h2><div class=\"sr-grid\">\n");
-        st = roughness_section(h, r, err);
-        sr_html_raw(h, "</div></section>\n");
-    }
-    for (size_t i = 0; i < r->nruns && st == SR_OK; i++)
-        st = sr_vreport_run(h, r->cmps[i], r->names[i], err);
-
+    st = main_page(r, h, err);
     char path[4096];
     if (st == SR_OK) {
         sr_path_join(path, sizeof path, tmp, "index.html");
         st = sr_html_write(h, path, true, err);
     }
+    cJSON *pages = cJSON_CreateArray();
+    size_t run_figs = 0;
+    if (st == SR_OK)
+        st = run_pages(r, tmp, pages, &run_figs, err);
     if (st == SR_OK) {
-        cJSON *root = cJSON_CreateObject();
-        cJSON_AddStringToObject(root, "tool", "snowride-validate");
-        cJSON_AddStringToObject(root, "version", SR_VERSION);
-        cJSON_AddNumberToObject(root, "figures", (double)sr_html_figure_count(h));
-        cJSON *runs = cJSON_AddArrayToObject(root, "runs");
-        for (size_t i = 0; i < r->nruns; i++)
-            cJSON_AddItemToArray(runs, sr_vtable_json(r->cmps[i], r->names[i]));
-        cJSON *fails = cJSON_AddArrayToObject(root, "failures");
-        for (size_t i = 0; i < r->nfail; i++)
-            cJSON_AddItemToArray(fails, cJSON_CreateString(r->fail[i]));
         sr_path_join(path, sizeof path, tmp, "metrics.json");
-        st = sr_json_write_file(path, root, true, err);
-        cJSON_Delete(root);
+        st = write_metrics(r, path, sr_html_figure_count(h), pages, err);
+    } else {
+        cJSON_Delete(pages);
     }
     if (st == SR_OK) {
         sr_path_join(path, sizeof path, tmp, "metrics.csv");
-        sr_afile *f = NULL;
-        st = sr_afile_open(path, true, &f, err);
-        if (st == SR_OK) {
-            for (size_t i = 0; i < r->nruns; i++)
-                sr_vtable_csv(r->cmps[i], r->names[i], sr_afile_stream(f), i == 0);
-            if (r->nruns == 0)
-                fputs("run,channel,metric,unit,series,value,comparison,note\n",
-                      sr_afile_stream(f));
-            st = sr_afile_commit(f, err);
-        }
+        st = write_csv(r, path, err);
     }
     sr_html_free(h);
     if (st != SR_OK) {
@@ -278,17 +394,9 @@ static sr_status write_outputs(report_in *r, const char *out, bool force, FILE *
         return st;
     }
     st = sr_adir_commit(dir, err);
-    if (st != SR_OK)
-        return st;
-    if (summary) {
-        for (size_t i = 0; i < r->nruns; i++) {
-            sr_vtable_print_43(r->cmps[i], r->names[i], summary);
-            fputc('\n', summary);
-        }
-        for (size_t i = 0; i < r->nfail; i++)
-            fprintf(summary, "FAILED %s\n", r->fail[i]);
-    }
-    return SR_OK;
+    if (st == SR_OK && summary)
+        print_summary(r, summary);
+    return st;
 }
 
 /* Read the measured run and its simulations and compare them; on success
@@ -309,12 +417,17 @@ static sr_status compare_one(report_in *r, const char *name, const char *measure
     sr_cmp *c = NULL;
     if (st == SR_OK)
         st = sr_cmp_run((const sr_run *const *)runs, labels, nsims + 1, o, measured, &c, err);
+    if (st == SR_OK)
+        st = sr_comparable_check((const sr_run *const *)runs, nsims + 1, c, o->comparable_tol,
+                                 measured, &r->comp[r->nruns], err);
     for (size_t s = 1; s <= nsims; s++)
         sr_run_free(runs[s]);
     if (st != SR_OK) {
+        sr_cmp_free(c);
         sr_run_free(runs[0]);
         return st;
     }
+    r->nwarn += r->comp[r->nruns].nwarn;
     r->cmps[r->nruns] = c;
     r->measured[r->nruns] = runs[0];
     snprintf(r->names[r->nruns], sizeof r->names[0], "%s", name);
@@ -328,6 +441,7 @@ sr_status sr_vjob_single(const sr_vjob *job, const char *out, bool force, FILE *
     report_in *r = calloc(1, sizeof *r);
     if (!r)
         return sr_error_set(err, SR_E_NOMEM, out, -1, -1, "report");
+    r->opts = job->cmp;
     const char *labels[SR_CMP_MAX_SERIES];
     const char *const *lab = NULL;
     if (job->labels) {
@@ -384,22 +498,9 @@ static bool member_path(const cJSON *o, const char *key, const char *base, char 
     return true;
 }
 
-sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out, bool force,
-                      FILE *summary, sr_error *err)
+/* The day's profiles, spectra, fit and truth vehicle from pipeline.json. */
+static void day_inputs(report_in *r, const cJSON *root, const char *pipeout)
 {
-    char index[4096];
-    sr_path_join(index, sizeof index, pipeout, "pipeline.json");
-    cJSON *root = NULL;
-    sr_status st = sr_json_read_file(index, &root, err);
-    if (st != SR_OK)
-        return st;
-    report_in *r = calloc(1, sizeof *r);
-    if (!r) {
-        cJSON_Delete(root);
-        return sr_error_set(err, SR_E_NOMEM, out, -1, -1, "report");
-    }
-    snprintf(r->title, sizeof r->title, "snowride validation: test day %s",
-             sr_json_string_or(root, "day_name", pipeout));
     const cJSON *segs = cJSON_GetObjectItemCaseSensitive(root, "segments");
     const cJSON *seg;
     cJSON_ArrayForEach(seg, segs)
@@ -422,6 +523,9 @@ sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out
             }
         }
     }
+    const cJSON *tv = cJSON_GetObjectItemCaseSensitive(root, "truth_vehicle");
+    if (tv)
+        r->truth = cJSON_Duplicate(tv, true);
     if (!member_path(root, "fit", pipeout, r->fit, sizeof r->fit))
         r->fit[0] = '\0';
     const cJSON *rough = cJSON_GetObjectItemCaseSensitive(root, "roughness");
@@ -439,6 +543,11 @@ sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out
         snprintf(c2, sizeof c2, "%s", rf->valuestring);
         snprintf(it->name, sizeof it->name, "%s", basename(c2));
     }
+}
+
+/* The pipeline's failed units (logs/units.json) as failures of the report. */
+static void day_failures(report_in *r, const char *pipeout)
+{
     /* the pipeline's failed units (logs/units.json, written before the
      * report starts), with the last line of their logs */
     char upath[4096];
@@ -459,6 +568,27 @@ sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out
         }
         cJSON_Delete(units);
     }
+}
+
+sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out, bool force,
+                      FILE *summary, sr_error *err)
+{
+    char index[4096];
+    sr_path_join(index, sizeof index, pipeout, "pipeline.json");
+    cJSON *root = NULL;
+    sr_status st = sr_json_read_file(index, &root, err);
+    if (st != SR_OK)
+        return st;
+    report_in *r = calloc(1, sizeof *r);
+    if (!r) {
+        cJSON_Delete(root);
+        return sr_error_set(err, SR_E_NOMEM, out, -1, -1, "report");
+    }
+    r->opts = *o;
+    snprintf(r->title, sizeof r->title, "snowride validation: test day %s",
+             sr_json_string_or(root, "day_name", pipeout));
+    day_inputs(r, root, pipeout);
+    day_failures(r, pipeout);
     const cJSON *runs = cJSON_GetObjectItemCaseSensitive(root, "runs");
     const cJSON *run;
     size_t total = 0;
@@ -491,7 +621,10 @@ sr_status sr_vjob_day(const char *pipeout, const sr_cmp_opts *o, const char *out
             add_failure(r, id, &e);
             continue;
         }
-        if (compare_one(r, id, measured, sims, labels, nsims, o, &e) != SR_OK) {
+        size_t before = r->nruns;
+        if (compare_one(r, id, measured, sims, labels, nsims, o, &e) == SR_OK && r->nruns > before)
+            snprintf(r->segs[before], sizeof r->segs[0], "%s", sr_json_string_or(run, "segment", ""));
+        else {
             char buf[600];
             sr_log_warn("run %s not compared: %s", id, sr_error_format(&e, buf, sizeof buf));
             add_failure(r, id, &e);

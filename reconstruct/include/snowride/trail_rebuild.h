@@ -9,8 +9,12 @@
  * pivot; the profile is the running surface below it,
  * G = P - ref_height * e_z(theta), i.e. the trail as the ski bridges it
  * (seed §2.5.1: the bridging smooths bumps shorter than the ski).
+ * The gyro bias is one constant from the rests and the protractor closure
+ * (strapdown.h), then pulled by the segment length (the rebuilt distance
+ * between the limits must be the surveyed one within 1 % + 0.2 m) and,
+ * optionally, by the survey's slopes (issue 15; docs/reconstruct.md).
  * Output: the profile at constant spacing from x = 0 (first limit) to the
- * segment length, and the drift report. */
+ * segment length, and the drift report with its warnings. */
 #ifndef SNOWRIDE_TRAIL_REBUILD_H
 #define SNOWRIDE_TRAIL_REBUILD_H
 
@@ -39,7 +43,30 @@ typedef struct sr_trail_opts {
     bool bridging;          /* raise survey points by the ski's bridging over
                                dips (drift.h; default true when the geometry
                                gives the ski's length) */
+    bool survey_slopes;     /* refine the gyro bias with the survey's slopes
+                               (trail_rebuild.c slope_bias; default false:
+                               on the issue-15 bench it lowered the worst
+                               case but raised the median, docs) */
+    bool length_closure;    /* the segment length as evidence on the gyro bias
+                               (trail_rebuild.c length_bias; default true) */
+    bool z_from_angle;      /* Z of the running surface from the ski's angle,
+                               dz/dx = -tan(theta) along the rebuilt X
+                               (default true); false: the doubly integrated
+                               accelerations (the seed's step 6) */
 } sr_trail_opts;
+
+/* Warning thresholds (issue 15): |x_scale - 1| and the closure left over */
+#define SR_TRAIL_WARN_XSCALE 0.03
+#define SR_TRAIL_WARN_CLOSURE 0.1 /* deg */
+/* ... and the shift the segment length asks of the gyro bias, in standard
+ * errors of the rests-and-closure estimate (a wrong length would otherwise
+ * be absorbed into the bias) */
+#define SR_TRAIL_WARN_LENGTH 2.5
+/* Uncertainty of the rebuilt distance between the limits when the gyro bias
+ * is right: the accelerometer's scale error (1 %, Table 2.2 datasheet level)
+ * and its 12-bit steps */
+#define SR_TRAIL_LENGTH_REL 0.01
+#define SR_TRAIL_LENGTH_ABS 0.2 /* m */
 
 /* Low-frequency group delay of an analogue Butterworth low-pass of the given
  * order and cut-off: tau = sum_k sin((2k-1) pi / (2 order)) / (2 pi fc)
