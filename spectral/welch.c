@@ -24,6 +24,9 @@ struct sr_welch {
     fftw_complex *out;   /* nfreq */
     double *in2;
     fftw_complex *out2;
+    fftw_complex *wft;   /* FFT of the window: the constant detrend as X - mean*W */
+    double *side;        /* one-sided factor of each bin */
+    size_t nw;           /* bins 0..nw-1 hold the window's spectrum (beyond: < 1e-12 W0) */
     fftw_plan plan;
 };
 
@@ -95,6 +98,8 @@ void sr_csd_free(sr_csd *c)
     memset(c, 0, sizeof *c);
 }
 
+static double side_factor(size_t k, size_t n);
+
 sr_status sr_welch_new(size_t nperseg, sr_window_kind window, sr_welch **out, sr_error *err)
 {
     *out = NULL;
@@ -123,9 +128,18 @@ sr_status sr_welch_new(size_t nperseg, sr_window_kind window, sr_welch **out, sr
     for (size_t i = 0; i < nperseg; i++)
         w->sumsq += w->win[i] * w->win[i];
     w->plan = fftw_plan_dft_r2c_1d((int)nperseg, w->in, w->out, FFTW_ESTIMATE);
-    if (!w->plan) {
+    w->wft = fftw_malloc(w->nfreq * sizeof *w->wft);
+    w->side = malloc(w->nfreq * sizeof *w->side);
+    if (!w->plan || !w->wft || !w->side) {
         sr_welch_free(w);
         return sr_error_set(err, SR_E_INTERNAL, NULL, -1, -1, "FFTW plan for %zu points", nperseg);
+    }
+    memcpy(w->in, w->win, nperseg * sizeof *w->in);
+    fftw_execute_dft_r2c(w->plan, w->in, w->wft);
+    for (size_t k = 0; k < w->nfreq; k++) {
+        w->side[k] = side_factor(k, nperseg);
+        if (hypot(w->wft[k][0], w->wft[k][1]) > 1e-12 * fabs(w->wft[0][0]))
+            w->nw = k + 1;
     }
     *out = w;
     return SR_OK;
@@ -141,6 +155,8 @@ void sr_welch_free(sr_welch *w)
     fftw_free(w->out);
     fftw_free(w->in2);
     fftw_free(w->out2);
+    fftw_free(w->wft);
+    free(w->side);
     free(w->win);
     free(w);
 }
@@ -150,15 +166,18 @@ size_t sr_welch_nperseg(const sr_welch *w)
     return w->n;
 }
 
-sr_status sr_spectral_check_signal(const double *x, size_t n, size_t need, const char *name,
-                                   sr_error *err)
+/* The checks of sr_spectral_check_signal; the finiteness pass only when
+ * `finite` (sr_welch_run defers it: a non-finite sample makes its mean PSD
+ * non-finite, and only then is the sample looked for). */
+static sr_status check_signal(const double *x, size_t n, size_t need, const char *name, bool finite,
+                              sr_error *err)
 {
     const char *nm = name ? name : "";
     if (n < need)
         return sr_error_set(err, SR_E_RANGE, nm, -1, -1,
                             "too few samples: %zu, need at least %zu for one segment", n, need);
     size_t bad = 0;
-    if (!sr_all_finite(x, n, &bad))
+    if (finite && !sr_all_finite(x, n, &bad))
         return sr_error_set(err, SR_E_NUMERIC, nm, -1, -1,
                             "sample %zu is %s (every value must be finite)", bad,
                             isnan(x[bad]) ? "NaN" : "infinite");
@@ -170,6 +189,12 @@ sr_status sr_spectral_check_signal(const double *x, size_t n, size_t need, const
                             "zero variance: all %zu samples equal %g (no spectrum to estimate)", n,
                             x[0]);
     return SR_OK;
+}
+
+sr_status sr_spectral_check_signal(const double *x, size_t n, size_t need, const char *name,
+                                   sr_error *err)
+{
+    return check_signal(x, n, need, name, true, err);
 }
 
 /* Detrend seg in place (scipy.signal.detrend 'constant' / 'linear': the
@@ -207,6 +232,26 @@ static void prepare(const sr_welch *w, const double *x, sr_detrend d, double *bu
         buf[i] *= w->win[i];
 }
 
+/* buf = x*w; returns the sum of x (for the constant detrend). */
+static double window_sum(const sr_welch *w, const double *restrict x, double *restrict buf)
+{
+    const double *restrict win = w->win;
+    size_t n = w->n, i = 0;
+    for (size_t k = 0; k < n; k++)
+        buf[k] = x[k] * win[k];
+    /* Four partial sums: a reduction the compiler can keep in registers. */
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (; i + 4 <= n; i += 4) {
+        s0 += x[i];
+        s1 += x[i + 1];
+        s2 += x[i + 2];
+        s3 += x[i + 3];
+    }
+    for (; i < n; i++)
+        s0 += x[i];
+    return (s0 + s1) + (s2 + s3);
+}
+
 /* One-sided density factor of bin k: 2 except DC and (even n) Nyquist. */
 static double side_factor(size_t k, size_t n)
 {
@@ -242,8 +287,8 @@ static double median_of(double *v, size_t m)
 
 /* Common validation and preparation (optional high-pass copy). */
 static sr_status setup(const sr_welch *w, const double *x, size_t n, double fs,
-                       const sr_welch_opts *o, const char *name, size_t *noverlap, size_t *nseg,
-                       double **filtered, sr_error *err)
+                       const sr_welch_opts *o, const char *name, bool defer_ok, size_t *noverlap,
+                       size_t *nseg, double **filtered, sr_error *err)
 {
     const char *nm = name ? name : "";
     *filtered = NULL;
@@ -261,7 +306,10 @@ static sr_status setup(const sr_welch *w, const double *x, size_t n, double fs,
                             "overlap %g %% out of range (0 <= overlap < 100 %%)", 100.0 * o->overlap);
     if ((unsigned)o->detrend >= SR_DETREND_COUNT || (unsigned)o->average >= SR_AVERAGE_COUNT)
         return sr_error_set(err, SR_E_INVALID, nm, -1, -1, "unknown detrend or averaging id");
-    sr_status s = sr_spectral_check_signal(x, n, w->n, name, err);
+    /* Deferred finiteness: only for the mean of an unfiltered record (a
+     * median could hide a NaN bin; sr_welch_run checks the result). */
+    bool defer = o->average == SR_AVERAGE_MEAN && !(o->highpass > 0.0) && defer_ok;
+    sr_status s = check_signal(x, n, w->n, name, !defer, err);
     if (s != SR_OK)
         return s;
     *noverlap = sr_welch_noverlap(w->n, o->overlap);
@@ -302,7 +350,7 @@ sr_status sr_welch_run(sr_welch *w, const double *x, size_t n, double fs,
     memset(out, 0, sizeof *out);
     size_t noverlap = 0, nseg = 0;
     double *filtered = NULL;
-    sr_status s = setup(w, x, n, fs, o, name, &noverlap, &nseg, &filtered, err);
+    sr_status s = setup(w, x, n, fs, o, name, true, &noverlap, &nseg, &filtered, err);
     if (s != SR_OK)
         return s;
     const double *data = filtered ? filtered : x;
@@ -316,16 +364,32 @@ sr_status sr_welch_run(sr_welch *w, const double *x, size_t n, double fs,
         return sr_error_set(err, SR_E_NOMEM, name ? name : "", -1, -1, "Welch accumulators");
     }
     double scale = 1.0 / (fs * w->sumsq);
+    bool constant = o->detrend == SR_DETREND_CONSTANT;
     for (size_t j = 0; j < nseg; j++) {
-        prepare(w, data + j * step, o->detrend, w->in);
+        /* Constant detrend: FFT((x - mean) w) = FFT(x w) - mean FFT(w), one
+         * pass over the segment instead of four (issue 16 speed target). */
+        double mean = 0.0;
+        if (constant)
+            mean = window_sum(w, data + j * step, w->in) / (double)w->n;
+        else
+            prepare(w, data + j * step, o->detrend, w->in);
         fftw_execute_dft_r2c(w->plan, w->in, w->out);
-        for (size_t k = 0; k < nf; k++) {
-            double p = (w->out[k][0] * w->out[k][0] + w->out[k][1] * w->out[k][1]) * scale *
-                       side_factor(k, w->n);
-            if (median)
-                all[k * nseg + j] = p;
-            else
-                acc[k] += p;
+        const fftw_complex *X = w->out, *W = w->wft;
+        const double *side = w->side;
+        if (median) {
+            for (size_t k = 0; k < nf; k++) {
+                double re = X[k][0] - mean * W[k][0], im = X[k][1] - mean * W[k][1];
+                all[k * nseg + j] = (re * re + im * im) * scale * side[k];
+            }
+        } else {
+            /* The mean's spectrum mean*W lives in the first nw bins only. */
+            size_t kw = w->nw < nf ? w->nw : nf;
+            for (size_t k = 0; k < kw; k++) {
+                double re = X[k][0] - mean * W[k][0], im = X[k][1] - mean * W[k][1];
+                acc[k] += (re * re + im * im) * scale * side[k];
+            }
+            for (size_t k = kw; k < nf; k++)
+                acc[k] += (X[k][0] * X[k][0] + X[k][1] * X[k][1]) * scale * side[k];
         }
     }
     if (median) {
@@ -333,8 +397,20 @@ sr_status sr_welch_run(sr_welch *w, const double *x, size_t n, double fs,
         for (size_t k = 0; k < nf; k++)
             acc[k] = median_of(all + k * nseg, nseg) / bias;
     } else {
-        for (size_t k = 0; k < nf; k++)
+        bool finite = true;
+        for (size_t k = 0; k < nf; k++) {
             acc[k] /= (double)nseg;
+            finite = finite && isfinite(acc[k]);
+        }
+        size_t covered = (nseg - 1) * step + w->n, bad;
+        if (!filtered && (!finite || !sr_all_finite(x + covered, n - covered, &bad))) {
+            s = sr_spectral_check_signal(x, n, w->n, name, err);
+            if (s == SR_OK)
+                s = sr_error_set(err, SR_E_NUMERIC, name ? name : "", -1, -1,
+                                 "the PSD is not finite (samples too large?)");
+            free(acc); free(all); free(f);
+            return s;
+        }
     }
     free(all);
     free(filtered);
@@ -361,9 +437,9 @@ sr_status sr_welch_run_csd(sr_welch *w, const double *x, const double *y, size_t
     memset(out, 0, sizeof *out);
     size_t noverlap = 0, nseg = 0;
     double *fx = NULL, *fy = NULL;
-    sr_status s = setup(w, x, n, fs, o, name, &noverlap, &nseg, &fx, err);
+    sr_status s = setup(w, x, n, fs, o, name, false, &noverlap, &nseg, &fx, err);
     if (s == SR_OK)
-        s = setup(w, y, n, fs, o, name, &noverlap, &nseg, &fy, err);
+        s = setup(w, y, n, fs, o, name, false, &noverlap, &nseg, &fy, err);
     if (s != SR_OK) {
         free(fx);
         return s;
