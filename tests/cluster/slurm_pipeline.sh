@@ -47,7 +47,7 @@ check "submit.sh exits 0 (got $rc)" "[ $rc -eq 0 ]"
 wait_idle
 "$bin/snowride" pipeline collect "$O" > "$tmp/collect1.txt" 2>&1; rc=$?
 check "collect exits 1 while units failed (got $rc)" "[ $rc -eq 1 ]"
-check "collect names a failed spectral unit and its log" "grep -q 'failed (exit 127): spectral.*logs/spectral' '$tmp/collect1.txt'"
+check "collect names a failed spectral unit (psd) and its log" "grep -q 'failed (exit 127): psd_.*logs/psd_' '$tmp/collect1.txt'"
 check "the report's unit was cancelled, not run" "grep -q 'missing: validate' '$tmp/collect1.txt'"
 check "nothing left pending" "[ -z \"\$(squeue -h)\" ]"
 nsetup=$(wc -l < "$tmp/submit1.txt")
