@@ -3,6 +3,7 @@
 #include "snowride/datapath.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,9 +25,13 @@ sr_status sr_prefix_dir(char *buf, size_t size, sr_error *err)
 {
     const char *env = getenv("SNOWRIDE_PREFIX");
     if (env && *env) {
-        if (strlen(env) >= size)
+        /* canonical, as /proc/self/exe is: one install, one spelling of its
+         * paths (they appear in outputs, e.g. the vehicle file's path) */
+        char real[PATH_MAX];
+        const char *p = realpath(env, real) ? real : env;
+        if (strlen(p) >= size)
             return sr_error_set(err, SR_E_RANGE, env, -1, -1, "SNOWRIDE_PREFIX is too long");
-        memcpy(buf, env, strlen(env) + 1);
+        memcpy(buf, p, strlen(p) + 1);
         return SR_OK;
     }
     ssize_t n = readlink("/proc/self/exe", buf, size - 1);

@@ -75,6 +75,7 @@ enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE, OPT_CLUSTER };
 
 /* Marker of a folder the pipeline created (or adopted empty). */
 #define OUT_MARKER ".snowride-pipeline"
+#define OUT_MARKER_TEXT "snowride-pipeline output folder (created by the pipeline; safe to regenerate)"
 static double now(void)
 {
     struct timespec ts;
@@ -288,8 +289,7 @@ static int make_out(const char *out)
     sr_error_clear(&err);
     char f[PATH_MAX + 32];
     snprintf(f, sizeof f, "%s/" OUT_MARKER, out);
-    static const char text[] = "snowride-pipeline output folder (created by the pipeline; "
-                               "safe to regenerate)\n";
+    static const char text[] = OUT_MARKER_TEXT "\n";
     if (sr_mkdirs(out, &err) != SR_OK ||
         (access(f, F_OK) != 0 &&
          sr_write_file_atomic(f, text, sizeof text - 1, true, &err) != SR_OK)) {
@@ -312,7 +312,7 @@ static char *abs_path(const char *path, char *buf)
 static void setup_line(const pipe_opts *o, const sr_pipeline *p, char *buf, size_t size)
 {
     snprintf(buf, size,
-             "mkdir -p '%s' && cp -R '%s/pipeline.json' '%s/geometry' '%s/' && touch "
+             "mkdir -p '%s' && cp -R '%s/pipeline.json' '%s/geometry' '%s/' && echo '" OUT_MARKER_TEXT "' > "
              "'%s/" OUT_MARKER "' && mkdir -p '%s'/logs '%s'/runs '%s'/profiles '%s'/roughness "
              "'%s'/sim '%s'/sim_torque '%s'/sim_lp '%s'/stamps",
              p->out, o->emit, o->emit, p->out, p->out, p->out, p->out, p->out, p->out, p->out, p->out,

@@ -15,4 +15,12 @@ for b in "$root"/build-release/bench/bench_*; do
   echo "== $name =="
   "$b" || status=1
 done
+# Shell benchmarks (whole-command studies): bench/*.sh BUILD_DIR.
+for b in "$root"/bench/*.sh; do
+  [ -f "$b" ] || continue
+  name="bench_$(basename "$b" .sh)"
+  if [ $# -gt 0 ] && ! printf '%s\n' "$@" | grep -qx "$name"; then continue; fi
+  echo "== $name =="
+  sh "$b" "$root/build-release" || status=1
+done
 exit $status

@@ -12,6 +12,7 @@
 #include "snowride/doe_io.h"
 #include "snowride/doe_study.h"
 #include "snowride/fsutil.h"
+#include "snowride/jobarray.h"
 #include "snowride/json.h"
 #include "snowride/log.h"
 #include "snowride/runstore.h"
@@ -91,6 +92,42 @@ static sr_status write_jobs(const char *path, const char *final_dir, const sr_do
 }
 
 
+/* --cluster: the job lines as one array (level 0, one task per point) and
+ * `doe collect` as level 1, written into the study folder (issue 19). */
+static sr_status write_cluster(const char *tmp, const char *final_dir, const char *kind, sr_error *err)
+{
+    char path[PATH_MAX], line[64 * 1024], id[32];
+    sr_path_join(path, sizeof path, tmp, "jobs.txt");
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return sr_error_set(err, SR_E_IO, path, -1, -1, "cannot read the job lines back");
+    sr_jobplan *jp = sr_jobplan_new();
+    sr_status s = jp ? SR_OK : sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "job plan");
+    for (size_t n = 1; !s && fgets(line, sizeof line, f); n++) {
+        line[strcspn(line, "\n")] = '\0';
+        snprintf(id, sizeof id, "point-%04zu", n);
+        s = sr_jobplan_add(jp, 0, id, "sim", line, err);
+    }
+    fclose(f);
+    if (!s) {
+        snprintf(line, sizeof line, "snowride-sim doe collect '%s' -q", final_dir);
+        s = sr_jobplan_add(jp, 1, "collect", "analysis", line, err);
+    }
+    if (!s && !strcmp(kind, "slurm")) {
+        static const sr_job_kind kinds[] = {{"sim", 1, 512, 10}, {"analysis", 1, 2048, 30}};
+        sr_jobplan_opts jo;
+        sr_jobplan_opts_default(&jo);
+        jo.name = "snowride-doe";
+        jo.kinds = kinds;
+        jo.nkinds = 2;
+        s = sr_jobplan_write_slurm_into(jp, tmp, &jo, err);
+    } else if (!s) {
+        s = sr_jobplan_write_parallel_into(jp, tmp, err);
+    }
+    sr_jobplan_free(jp);
+    return s;
+}
+
 sr_status sr_doe_emit_jobs(const sr_doe_study_opts *o, sr_error *err)
 {
     sr_doe_design d;
@@ -132,11 +169,17 @@ sr_status sr_doe_emit_jobs(const sr_doe_study_opts *o, sr_error *err)
     }
     if (!s)
         s = sr_mkdirs(sr_path_join(path, sizeof path, tmp, "runs"), err);
+    if (!s && o->cluster)
+        s = write_cluster(tmp, final_dir, o->cluster, err);
     if (!s)
         s = sr_adir_commit(dir, err);
     else
         sr_adir_abort(dir);
-    if (!s && !o->quiet)
+    if (!s && !o->quiet && o->cluster)
+        printf("%zu points and collect in %s (%s)\n", d.n, final_dir,
+               strcmp(o->cluster, "slurm") ? "GNU parallel: level-0.txt then level-1.txt"
+                                           : "submit with submit.sh; then doe collect");
+    else if (!s && !o->quiet)
         printf("%zu jobs in %s/jobs.txt (e.g. parallel -j N < %s/jobs.txt; then snowride-sim doe "
                "collect %s)\n",
                d.n, final_dir, final_dir, final_dir);

@@ -56,6 +56,8 @@ typedef struct sr_doe_study_opts {
     int sequences;                     /* descent: number of steepest-descent sequences */
     int max_steps;                     /* descent: steps per sequence at most */
     const char *program;               /* "snowride-sim" for the job lines */
+    const char *cluster;               /* with emit: "slurm" or "parallel" job arrays in
+                                          the study folder (core/jobarray.h), programs bare */
 } sr_doe_study_opts;
 void sr_doe_study_opts_default(sr_doe_study_opts *o);
 
