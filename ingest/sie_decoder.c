@@ -110,6 +110,165 @@ static void free_ops(op *ops, size_t n);
 
 static bool compile_list(cctx *c, const sie_node *parent, op **out, size_t *nout, int nest);
 
+/* The octet count or bit width of a read: raw reads are measured in whole
+ * octets (bits= is accepted when it divides by 8), typed reads only in the
+ * widths the machine can load directly. */
+static bool compile_read_width(cctx *c, const sie_node *n, op *o, const char *bits)
+{
+    if (o->rtype == RT_RAW) {
+        if (!o->has_octets && bits) {
+            int b = atoi(bits);
+            if (b <= 0 || b % 8) {
+                cfail(c, n, "raw read of %s bits (must be a whole number of octets)", bits);
+                return false;
+            }
+            o->has_octets = true;
+            char num[32];
+            snprintf(num, sizeof num, "%d", b / 8);
+            sie_expr_compile(num, c->sym, &o->octets, NULL, 0);
+        }
+        if (!o->has_octets) {
+            cfail(c, n, "raw read without octets=", NULL);
+            return false;
+        }
+    } else {
+        o->bits = bits ? atoi(bits) : 0;
+        bool ok = o->rtype == RT_FLOAT ? (o->bits == 32 || o->bits == 64)
+                                       : (o->bits == 8 || o->bits == 16 || o->bits == 32 ||
+                                          o->bits == 64);
+        if (!ok) {
+            cfail(c, n, "unsupported read of %s bits", bits ? bits : "(missing)");
+            return false;
+        }
+    }
+    return true;
+}
+
+/* <read var= type= bits= endian= octets= value=>: type and byte order first,
+ * then the width, then the optional value= transform. */
+static bool compile_read(cctx *c, const sie_node *n, op *o)
+{
+    o->kind = OP_READ;
+    o->var = cvar(c, n, sie_node_attr(n, "var"));
+    const char *type = sie_node_attr(n, "type");
+    const char *bits = sie_node_attr(n, "bits");
+    const char *endian = sie_node_attr(n, "endian");
+    if (!type || strcmp(type, "raw") == 0)
+        o->rtype = RT_RAW;
+    else if (strcmp(type, "int") == 0)
+        o->rtype = RT_INT;
+    else if (strcmp(type, "uint") == 0)
+        o->rtype = RT_UINT;
+    else if (strcmp(type, "float") == 0)
+        o->rtype = RT_FLOAT;
+    else {
+        cfail(c, n, "unknown read type \"%.40s\" (int, uint, float or raw)", type);
+        return false;
+    }
+    if (endian && strcmp(endian, "big") == 0)
+        o->big = true;
+    else if (endian && strcmp(endian, "little") != 0) {
+        cfail(c, n, "unknown endian \"%.40s\" (big or little)", endian);
+        return false;
+    }
+    if (sie_node_attr(n, "octets")) {
+        o->has_octets = true;
+        if (!cexpr(c, n, "octets", &o->octets))
+            return false;
+    }
+    if (!compile_read_width(c, n, o, bits))
+        return false;
+    if (sie_node_attr(n, "value")) {
+        o->has_value = true;
+        if (!cexpr(c, n, "value", &o->value))
+            return false;
+    }
+    return true;
+}
+
+/* <set var= value=>: both attributes are required. */
+static bool compile_set(cctx *c, const sie_node *n, op *o)
+{
+    o->kind = OP_SET;
+    o->var = cvar(c, n, sie_node_attr(n, "var"));
+    if (o->var < 0) {
+        cfail(c, n, "set without var=", NULL);
+        return false;
+    }
+    if (!sie_node_attr(n, "value")) {
+        cfail(c, n, "set without value=", NULL);
+        return false;
+    }
+    o->has_value = true;
+    return cexpr(c, n, "value", &o->value);
+}
+
+/* <seek from= offset=>: from= defaults to the current position. */
+static bool compile_seek(cctx *c, const sie_node *n, op *o)
+{
+    o->kind = OP_SEEK;
+    const char *from = sie_node_attr(n, "from");
+    if (!from || strcmp(from, "current") == 0)
+        o->from = SK_CUR;
+    else if (strcmp(from, "start") == 0)
+        o->from = SK_START;
+    else if (strcmp(from, "end") == 0)
+        o->from = SK_END;
+    else {
+        cfail(c, n, "seek from \"%.40s\" (start, current or end)", from);
+        return false;
+    }
+    if (!sie_node_attr(n, "offset")) {
+        cfail(c, n, "seek without offset=", NULL);
+        return false;
+    }
+    o->has_value = true;
+    return cexpr(c, n, "offset", &o->value);
+}
+
+/* <loop var= start= end= increment=>: the bounds are optional and the
+ * increment defaults to 1; an end= needs a variable to compare against. */
+static bool compile_loop_head(cctx *c, const sie_node *n, op *o)
+{
+    o->kind = OP_LOOP;
+    o->var = cvar(c, n, sie_node_attr(n, "var"));
+    if (sie_node_attr(n, "start")) {
+        o->has_start = true;
+        if (!cexpr(c, n, "start", &o->start))
+            return false;
+    }
+    if (sie_node_attr(n, "end")) {
+        o->has_end = true;
+        if (!cexpr(c, n, "end", &o->end))
+            return false;
+    }
+    if (sie_node_attr(n, "increment")) {
+        if (!cexpr(c, n, "increment", &o->incr))
+            return false;
+    } else {
+        sie_expr_compile("1", c->sym, &o->incr, NULL, 0);
+    }
+    if (o->has_end && o->var < 0) {
+        cfail(c, n, "loop with end= but no var=", NULL);
+        return false;
+    }
+    return true;
+}
+
+/* <if condition=>: the condition is required. */
+static bool compile_if_head(cctx *c, const sie_node *n, op *o)
+{
+    o->kind = OP_IF;
+    if (!sie_node_attr(n, "condition")) {
+        cfail(c, n, "if without condition=", NULL);
+        return false;
+    }
+    o->has_value = true;
+    if (!cexpr(c, n, "condition", &o->value))
+        return false;
+    return true;
+}
+
 static bool compile_op(cctx *c, const sie_node *n, op *o, int nest)
 {
     memset(o, 0, sizeof *o);
@@ -119,144 +278,24 @@ static bool compile_op(cctx *c, const sie_node *n, op *o, int nest)
         return false;
     }
     const char *name = n->name;
-    if (strcmp(name, "read") == 0) {
-        o->kind = OP_READ;
-        o->var = cvar(c, n, sie_node_attr(n, "var"));
-        const char *type = sie_node_attr(n, "type");
-        const char *bits = sie_node_attr(n, "bits");
-        const char *endian = sie_node_attr(n, "endian");
-        if (!type || strcmp(type, "raw") == 0)
-            o->rtype = RT_RAW;
-        else if (strcmp(type, "int") == 0)
-            o->rtype = RT_INT;
-        else if (strcmp(type, "uint") == 0)
-            o->rtype = RT_UINT;
-        else if (strcmp(type, "float") == 0)
-            o->rtype = RT_FLOAT;
-        else {
-            cfail(c, n, "unknown read type \"%.40s\" (int, uint, float or raw)", type);
-            return false;
-        }
-        if (endian && strcmp(endian, "big") == 0)
-            o->big = true;
-        else if (endian && strcmp(endian, "little") != 0) {
-            cfail(c, n, "unknown endian \"%.40s\" (big or little)", endian);
-            return false;
-        }
-        if (sie_node_attr(n, "octets")) {
-            o->has_octets = true;
-            if (!cexpr(c, n, "octets", &o->octets))
-                return false;
-        }
-        if (o->rtype == RT_RAW) {
-            if (!o->has_octets && bits) {
-                int b = atoi(bits);
-                if (b <= 0 || b % 8) {
-                    cfail(c, n, "raw read of %s bits (must be a whole number of octets)", bits);
-                    return false;
-                }
-                o->has_octets = true;
-                char num[32];
-                snprintf(num, sizeof num, "%d", b / 8);
-                sie_expr_compile(num, c->sym, &o->octets, NULL, 0);
-            }
-            if (!o->has_octets) {
-                cfail(c, n, "raw read without octets=", NULL);
-                return false;
-            }
-        } else {
-            o->bits = bits ? atoi(bits) : 0;
-            bool ok = o->rtype == RT_FLOAT ? (o->bits == 32 || o->bits == 64)
-                                           : (o->bits == 8 || o->bits == 16 || o->bits == 32 ||
-                                              o->bits == 64);
-            if (!ok) {
-                cfail(c, n, "unsupported read of %s bits", bits ? bits : "(missing)");
-                return false;
-            }
-        }
-        if (sie_node_attr(n, "value")) {
-            o->has_value = true;
-            if (!cexpr(c, n, "value", &o->value))
-                return false;
-        }
-        return true;
-    }
-    if (strcmp(name, "set") == 0) {
-        o->kind = OP_SET;
-        o->var = cvar(c, n, sie_node_attr(n, "var"));
-        if (o->var < 0) {
-            cfail(c, n, "set without var=", NULL);
-            return false;
-        }
-        if (!sie_node_attr(n, "value")) {
-            cfail(c, n, "set without value=", NULL);
-            return false;
-        }
-        o->has_value = true;
-        return cexpr(c, n, "value", &o->value);
-    }
+    if (strcmp(name, "read") == 0)
+        return compile_read(c, n, o);
+    if (strcmp(name, "set") == 0)
+        return compile_set(c, n, o);
     if (strcmp(name, "sample") == 0) {
         o->kind = OP_SAMPLE;
         return true;
     }
-    if (strcmp(name, "seek") == 0) {
-        o->kind = OP_SEEK;
-        const char *from = sie_node_attr(n, "from");
-        if (!from || strcmp(from, "current") == 0)
-            o->from = SK_CUR;
-        else if (strcmp(from, "start") == 0)
-            o->from = SK_START;
-        else if (strcmp(from, "end") == 0)
-            o->from = SK_END;
-        else {
-            cfail(c, n, "seek from \"%.40s\" (start, current or end)", from);
-            return false;
-        }
-        if (!sie_node_attr(n, "offset")) {
-            cfail(c, n, "seek without offset=", NULL);
-            return false;
-        }
-        o->has_value = true;
-        return cexpr(c, n, "offset", &o->value);
-    }
+    if (strcmp(name, "seek") == 0)
+        return compile_seek(c, n, o);
     if (strcmp(name, "loop") == 0 || strcmp(name, "if") == 0) {
         if (nest >= SIE_MAX_NEST) {
             cfail(c, n, "loops and ifs nested deeper than 32", NULL);
             return false;
         }
-        if (name[0] == 'l') {
-            o->kind = OP_LOOP;
-            o->var = cvar(c, n, sie_node_attr(n, "var"));
-            if (sie_node_attr(n, "start")) {
-                o->has_start = true;
-                if (!cexpr(c, n, "start", &o->start))
-                    return false;
-            }
-            if (sie_node_attr(n, "end")) {
-                o->has_end = true;
-                if (!cexpr(c, n, "end", &o->end))
-                    return false;
-            }
-            if (sie_node_attr(n, "increment")) {
-                if (!cexpr(c, n, "increment", &o->incr))
-                    return false;
-            } else {
-                sie_expr_compile("1", c->sym, &o->incr, NULL, 0);
-            }
-            if (o->has_end && o->var < 0) {
-                cfail(c, n, "loop with end= but no var=", NULL);
-                return false;
-            }
-        } else {
-            o->kind = OP_IF;
-            if (!sie_node_attr(n, "condition")) {
-                cfail(c, n, "if without condition=", NULL);
-                return false;
-            }
-            o->has_value = true;
-            if (!cexpr(c, n, "condition", &o->value))
-                return false;
-        }
+        bool ok = name[0] == 'l' ? compile_loop_head(c, n, o) : compile_if_head(c, n, o);
+        if (!ok)
+            return false;
         return compile_list(c, n, &o->body, &o->nbody, nest + 1);
     }
     cfail(c, n, "unknown decoder operation", NULL);
