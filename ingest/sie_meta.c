@@ -389,6 +389,168 @@ static sr_status apply_decoder(actx *a, const sie_node *n, sr_error *err)
     return SR_OK;
 }
 
+/* <test id=>: opens a test; the channels and tags inside it belong to it. */
+static sr_status apply_test(actx a, const sie_node *n, uint64_t off, sr_error *err)
+{
+    sr_status s;
+    int64_t id = -1;
+    bool has;
+    if ((s = int_attr(&a, n, "id", &id, &has, err)) != SR_OK)
+        return s;
+    if (!has)
+        return bad(&a, n, err, "test without id=", NULL);
+    if (!get_test(a.m, id, off, err))
+        return SR_E_NOMEM;
+    a.test = id;
+    a.ch = NULL;
+    a.dim = NULL;
+    return apply_kids(a, n, err);
+}
+
+/* <ch id= name= base= group=>: declares or extends a channel (a repeated
+ * id adds to the same channel), inside the current test if there is one. */
+static sr_status apply_channel(actx a, const sie_node *n, uint64_t off, sr_error *err)
+{
+    sr_status s;
+    int64_t id = -1, v;
+    bool has;
+    if ((s = int_attr(&a, n, "id", &id, &has, err)) != SR_OK)
+        return s;
+    if (!has)
+        return bad(&a, n, err, "channel without id=", NULL);
+    sie_chdef *c = get_channel(a.m, id, off, err);
+    if (!c)
+        return SR_E_NOMEM;
+    if (a.test >= 0) {
+        c->test = a.test;
+        if (!sie_meta_test(a.m, a.test) && !get_test(a.m, a.test, off, err))
+            return SR_E_NOMEM;
+    }
+    const char *name = sie_node_attr(n, "name");
+    if (name) {
+        char *d = dup_str(name);
+        if (!d)
+            return sr_error_set(err, SR_E_NOMEM, a.m->path, -1, -1, "channel name");
+        free(c->name);
+        c->name = d;
+    }
+    v = -1;
+    if ((s = int_attr(&a, n, "base", &v, &has, err)) != SR_OK)
+        return s;
+    if (has) {
+        if (v == id)
+            return bad(&a, n, err, "channel is its own base", NULL);
+        c->base = v;
+    }
+    if ((s = int_attr(&a, n, "group", &c->group, NULL, err)) != SR_OK)
+        return s;
+    a.ch = c;
+    a.dim = NULL;
+    return apply_kids(a, n, err);
+}
+
+/* <dim index= group=>: a dimension of the current channel (indexes fit a
+ * byte, as the data v= does). */
+static sr_status apply_dim(actx a, const sie_node *n, sr_error *err)
+{
+    sr_status s;
+    int64_t idx = -1;
+    bool has;
+    if ((s = int_attr(&a, n, "index", &idx, &has, err)) != SR_OK)
+        return s;
+    if (!has)
+        return bad(&a, n, err, "dimension without index=", NULL);
+    if (!a.ch)
+        return bad(&a, n, err, "dimension outside a channel", NULL);
+    if (idx > 255)
+        return bad(&a, n, err, "dimension index above 255", NULL);
+    sie_dimdef *d = get_dim(a.ch, (int)idx, err, a.m->path);
+    if (!d)
+        return SR_E_NOMEM;
+    if ((s = int_attr(&a, n, "group", &d->group, NULL, err)) != SR_OK)
+        return s;
+    a.dim = d;
+    return apply_kids(a, n, err);
+}
+
+/* <tag id=>text</tag>: attaches to the innermost open dimension, channel,
+ * test, or else the file. */
+static sr_status apply_tag(actx a, const sie_node *n, uint64_t off, sr_error *err)
+{
+    const char *id = sie_node_attr(n, "id");
+    if (!id)
+        return bad(&a, n, err, "tag without id=", NULL);
+    /* group= tags hold binary values in a group: kept as present, empty */
+    const char *val = sie_node_attr(n, "group") ? "" : (n->text ? n->text : "");
+    sie_tags *t = a.dim ? &a.dim->tags : a.ch ? &a.ch->tags : NULL;
+    if (!t && a.test >= 0) {
+        sie_testdef *td = get_test(a.m, a.test, off, err);
+        if (!td)
+            return SR_E_NOMEM;
+        t = &td->tags;
+    }
+    if (!t)
+        t = &a.m->tags;
+    if (sie_tags_set(t, id, val) != SR_OK)
+        return sr_error_set(err, SR_E_NOMEM, a.m->path, -1, -1, "tag");
+    return SR_OK;
+}
+
+/* <xform>: either an index map into another channel's dimension or a
+ * linear scale/offset (the default when no map is named). */
+static sr_status apply_xform(actx a, const sie_node *n, sr_error *err)
+{
+    sr_status s;
+    if (!a.dim)
+        return bad(&a, n, err, "transform outside a dimension", NULL);
+    sie_xf xf = {0};
+    const char *map = sie_node_attr(n, "map");
+    const char *ich = sie_node_attr(n, "index_ch") ? "index_ch" : "channel";
+    const char *idim = sie_node_attr(n, "index_dim") ? "index_dim" : "dimension";
+    if ((map && strcmp(map, "index") == 0) || sie_node_attr(n, "index_ch")) {
+        int64_t ch = -1, dim = -1;
+        bool h1, h2;
+        if ((s = int_attr(&a, n, ich, &ch, &h1, err)) != SR_OK ||
+            (s = int_attr(&a, n, idim, &dim, &h2, err)) != SR_OK)
+            return s;
+        if (!h1 || !h2)
+            return bad(&a, n, err, "index map without channel and dimension", NULL);
+        xf.kind = SIE_XF_MAP;
+        xf.map_ch = ch;
+        xf.map_dim = (int)dim;
+    } else if (map) {
+        return bad(&a, n, err, "unknown map kind ", map);
+    } else {
+        xf.kind = SIE_XF_LINEAR;
+        if ((s = parse_double_attr(&a, n, "scale", 1.0, &xf.scale, err)) != SR_OK ||
+            (s = parse_double_attr(&a, n, "offset", 0.0, &xf.offset, err)) != SR_OK)
+            return s;
+    }
+    a.dim->xf = xf; /* xform replaces (2.3.1) */
+    return SR_OK;
+}
+
+/* <data decoder= v=>: where the current dimension's values come from. */
+static sr_status apply_data(actx a, const sie_node *n, sr_error *err)
+{
+    sr_status s;
+    if (!a.dim)
+        return bad(&a, n, err, "data outside a dimension", NULL);
+    int64_t dec = -1, v = 0;
+    bool h1, h2;
+    if ((s = int_attr(&a, n, "decoder", &dec, &h1, err)) != SR_OK ||
+        (s = int_attr(&a, n, "v", &v, &h2, err)) != SR_OK)
+        return s;
+    if (!h1)
+        return bad(&a, n, err, "data without decoder=", NULL);
+    if (v > 255)
+        return bad(&a, n, err, "data v= above 255", NULL);
+    a.dim->has_data = true;
+    a.dim->decoder = dec;
+    a.dim->v = (int)v;
+    return SR_OK;
+}
+
 static sr_status apply(actx a, const sie_node *n, sr_error *err)
 {
     const char *nm = n->name;
@@ -400,141 +562,18 @@ static sr_status apply(actx a, const sie_node *n, sr_error *err)
     if ((s = shortcut(&a, n, is_ch, is_dim, err)) != SR_OK)
         return s;
     uint64_t off = sie_meta_file_offset(a.m, n->xml_off);
-    if (strcmp(nm, "test") == 0) {
-        int64_t id = -1;
-        bool has;
-        if ((s = int_attr(&a, n, "id", &id, &has, err)) != SR_OK)
-            return s;
-        if (!has)
-            return bad(&a, n, err, "test without id=", NULL);
-        if (!get_test(a.m, id, off, err))
-            return SR_E_NOMEM;
-        a.test = id;
-        a.ch = NULL;
-        a.dim = NULL;
-        return apply_kids(a, n, err);
-    }
-    if (is_ch) {
-        int64_t id = -1, v;
-        bool has;
-        if ((s = int_attr(&a, n, "id", &id, &has, err)) != SR_OK)
-            return s;
-        if (!has)
-            return bad(&a, n, err, "channel without id=", NULL);
-        sie_chdef *c = get_channel(a.m, id, off, err);
-        if (!c)
-            return SR_E_NOMEM;
-        if (a.test >= 0) {
-            c->test = a.test;
-            if (!sie_meta_test(a.m, a.test) && !get_test(a.m, a.test, off, err))
-                return SR_E_NOMEM;
-        }
-        const char *name = sie_node_attr(n, "name");
-        if (name) {
-            char *d = dup_str(name);
-            if (!d)
-                return sr_error_set(err, SR_E_NOMEM, a.m->path, -1, -1, "channel name");
-            free(c->name);
-            c->name = d;
-        }
-        v = -1;
-        if ((s = int_attr(&a, n, "base", &v, &has, err)) != SR_OK)
-            return s;
-        if (has) {
-            if (v == id)
-                return bad(&a, n, err, "channel is its own base", NULL);
-            c->base = v;
-        }
-        if ((s = int_attr(&a, n, "group", &c->group, NULL, err)) != SR_OK)
-            return s;
-        a.ch = c;
-        a.dim = NULL;
-        return apply_kids(a, n, err);
-    }
-    if (is_dim) {
-        int64_t idx = -1;
-        bool has;
-        if ((s = int_attr(&a, n, "index", &idx, &has, err)) != SR_OK)
-            return s;
-        if (!has)
-            return bad(&a, n, err, "dimension without index=", NULL);
-        if (!a.ch)
-            return bad(&a, n, err, "dimension outside a channel", NULL);
-        if (idx > 255)
-            return bad(&a, n, err, "dimension index above 255", NULL);
-        sie_dimdef *d = get_dim(a.ch, (int)idx, err, a.m->path);
-        if (!d)
-            return SR_E_NOMEM;
-        if ((s = int_attr(&a, n, "group", &d->group, NULL, err)) != SR_OK)
-            return s;
-        a.dim = d;
-        return apply_kids(a, n, err);
-    }
-    if (strcmp(nm, "tag") == 0) {
-        const char *id = sie_node_attr(n, "id");
-        if (!id)
-            return bad(&a, n, err, "tag without id=", NULL);
-        /* group= tags hold binary values in a group: kept as present, empty */
-        const char *val = sie_node_attr(n, "group") ? "" : (n->text ? n->text : "");
-        sie_tags *t = a.dim ? &a.dim->tags : a.ch ? &a.ch->tags : NULL;
-        if (!t && a.test >= 0) {
-            sie_testdef *td = get_test(a.m, a.test, off, err);
-            if (!td)
-                return SR_E_NOMEM;
-            t = &td->tags;
-        }
-        if (!t)
-            t = &a.m->tags;
-        if (sie_tags_set(t, id, val) != SR_OK)
-            return sr_error_set(err, SR_E_NOMEM, a.m->path, -1, -1, "tag");
-        return SR_OK;
-    }
-    if (strcmp(nm, "xform") == 0 || strcmp(nm, "transform") == 0) {
-        if (!a.dim)
-            return bad(&a, n, err, "transform outside a dimension", NULL);
-        sie_xf xf = {0};
-        const char *map = sie_node_attr(n, "map");
-        const char *ich = sie_node_attr(n, "index_ch") ? "index_ch" : "channel";
-        const char *idim = sie_node_attr(n, "index_dim") ? "index_dim" : "dimension";
-        if ((map && strcmp(map, "index") == 0) || sie_node_attr(n, "index_ch")) {
-            int64_t ch = -1, dim = -1;
-            bool h1, h2;
-            if ((s = int_attr(&a, n, ich, &ch, &h1, err)) != SR_OK ||
-                (s = int_attr(&a, n, idim, &dim, &h2, err)) != SR_OK)
-                return s;
-            if (!h1 || !h2)
-                return bad(&a, n, err, "index map without channel and dimension", NULL);
-            xf.kind = SIE_XF_MAP;
-            xf.map_ch = ch;
-            xf.map_dim = (int)dim;
-        } else if (map) {
-            return bad(&a, n, err, "unknown map kind ", map);
-        } else {
-            xf.kind = SIE_XF_LINEAR;
-            if ((s = parse_double_attr(&a, n, "scale", 1.0, &xf.scale, err)) != SR_OK ||
-                (s = parse_double_attr(&a, n, "offset", 0.0, &xf.offset, err)) != SR_OK)
-                return s;
-        }
-        a.dim->xf = xf; /* xform replaces (2.3.1) */
-        return SR_OK;
-    }
-    if (strcmp(nm, "data") == 0) {
-        if (!a.dim)
-            return bad(&a, n, err, "data outside a dimension", NULL);
-        int64_t dec = -1, v = 0;
-        bool h1, h2;
-        if ((s = int_attr(&a, n, "decoder", &dec, &h1, err)) != SR_OK ||
-            (s = int_attr(&a, n, "v", &v, &h2, err)) != SR_OK)
-            return s;
-        if (!h1)
-            return bad(&a, n, err, "data without decoder=", NULL);
-        if (v > 255)
-            return bad(&a, n, err, "data v= above 255", NULL);
-        a.dim->has_data = true;
-        a.dim->decoder = dec;
-        a.dim->v = (int)v;
-        return SR_OK;
-    }
+    if (strcmp(nm, "test") == 0)
+        return apply_test(a, n, off, err);
+    if (is_ch)
+        return apply_channel(a, n, off, err);
+    if (is_dim)
+        return apply_dim(a, n, err);
+    if (strcmp(nm, "tag") == 0)
+        return apply_tag(a, n, off, err);
+    if (strcmp(nm, "xform") == 0 || strcmp(nm, "transform") == 0)
+        return apply_xform(a, n, err);
+    if (strcmp(nm, "data") == 0)
+        return apply_data(a, n, err);
     if (strcmp(nm, "units") == 0) {
         if (!a.dim)
             return SR_OK;
