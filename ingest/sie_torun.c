@@ -316,15 +316,16 @@ static void file_stem(const char *path, char *out, size_t n)
         *dot = 0;
 }
 
-sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_error *err)
+/* The test to convert: the first one with a convertible channel when the
+ * caller left it open (-1), else the one asked for, which must exist. */
+static sr_status choose_test(const sr_sie_file *f, const char *path, int64_t *test_id,
+                             sr_error *err)
 {
-    *out = NULL;
-    const char *path = f->src.path;
-    if (test_id < 0) {
-        for (size_t i = 0; i < f->nch && test_id < 0; i++)
+    if (*test_id < 0) {
+        for (size_t i = 0; i < f->nch && *test_id < 0; i++)
             if (f->info[i].convertible)
-                test_id = f->info[i].test_id;
-        if (test_id < 0) {
+                *test_id = f->info[i].test_id;
+        if (*test_id < 0) {
             /* name what there is, so the user sees why nothing converts */
             char what[800] = "";
             size_t used = 0;
@@ -340,43 +341,21 @@ sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_e
     } else {
         bool found = false;
         for (size_t i = 0; i < f->ntests; i++)
-            found |= f->tests[i].id == test_id;
+            found |= f->tests[i].id == *test_id;
         if (!found)
             return sr_error_set(err, SR_E_NOTFOUND, path, -1, -1, "no test %lld in the file",
-                                (long long)test_id);
+                                (long long)*test_id);
     }
-    char stem[256], id[300];
-    file_stem(path, stem, sizeof stem);
-    size_t ntest_used = 0;
-    for (size_t i = 0; i < f->ntests; i++)
-        ntest_used++;
-    if (ntest_used > 1)
-        snprintf(id, sizeof id, "%.200s_T%lld", stem, (long long)test_id);
-    else
-        snprintf(id, sizeof id, "%.200s", stem);
-    sr_run *run = sr_run_new(id);
-    if (!run)
-        return sr_error_set(err, SR_E_NOMEM, path, -1, -1, "run");
-    copy_str(run->source, sizeof run->source, path);
-    run->test_id = test_id;
-    for (size_t i = 0; i < f->ntests; i++)
-        if (f->tests[i].id == test_id)
-            copy_str(run->start_time, sizeof run->start_time, f->tests[i].start_time);
-    cJSON *extra = cJSON_CreateObject();
-    cJSON *ing = cJSON_AddObjectToObject(extra, "ingest");
-    cJSON_AddStringToObject(ing, "format", "sie");
-    cJSON *nc = cJSON_AddArrayToObject(ing, "not_converted");
-    cJSON *gaps_all = cJSON_AddObjectToObject(ing, "gaps");
-    run->extra = extra;
+    return SR_OK;
+}
+
+/* Lists the test's channels that are not converted (in nc) and opens an
+ * accumulator for each time history, refusing two with one name. */
+static sr_status open_accumulators(sr_sie_file *f, const char *path, int64_t test_id, acc *accs,
+                                   cJSON *nc, sr_error *err)
+{
     sr_status s = SR_OK;
-    acc *accs = calloc(f->nch ? f->nch : 1, sizeof *accs);
-    if (!accs)
-        s = sr_error_set(err, SR_E_NOMEM, path, -1, -1, "channel accumulators");
-    /* the channels not converted and duplicate names first; then one pass
-     * over the file gives every time history its values (the blocks of the
-     * channels interleave: sr_sie_decode_values_all reads them in file
-     * order, not channel by channel) */
-    for (size_t i = 0; accs && i < f->nch && s == SR_OK; i++) {
+    for (size_t i = 0; i < f->nch && s == SR_OK; i++) {
         const sr_sie_channel_info *ci = &f->info[i];
         if (ci->test_id != test_id)
             continue;
@@ -401,15 +380,16 @@ sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_e
         if (ci->samples > 0 && ci->samples <= SIE_MAX_FILL * 100LL)
             s = grow(&accs[i], ci->samples, err);
     }
-    /* values only, times implicit where the layout allows (sie.h) */
-    if (s == SR_OK)
-        s = sr_sie_decode_values_all(f, test_id, acc_all_cb, accs, err);
-    for (size_t i = 0; accs && i < f->nch && s == SR_OK; i++)
-        if (accs[i].used)
-            s = flush_held(&accs[i], NAN, err);
-    if (s == SR_OK && accs)
-        s = boundary_cut(f, accs, test_id, ing, err);
-    for (size_t i = 0; accs && i < f->nch && s == SR_OK; i++) {
+    return s;
+}
+
+/* Hands each filled accumulator to the run as a channel (the run takes the
+ * values without a copy), with its declared range and its gaps. */
+static sr_status adopt_accumulators(sr_sie_file *f, const char *path, acc *accs, sr_run *run,
+                                    cJSON *gaps_all, sr_error *err)
+{
+    sr_status s = SR_OK;
+    for (size_t i = 0; i < f->nch && s == SR_OK; i++) {
         const sr_sie_channel_info *ci = &f->info[i];
         acc *a = &accs[i];
         if (!a->used)
@@ -439,6 +419,11 @@ sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_e
             }
         }
     }
+    return s;
+}
+
+static void free_accumulators(const sr_sie_file *f, acc *accs)
+{
     for (size_t i = 0; accs && i < f->nch; i++) {
         free(accs[i].v);
         free(accs[i].hv);
@@ -446,21 +431,79 @@ sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_e
         cJSON_Delete(accs[i].gaps);
     }
     free(accs);
+}
+
+/* What the reader met on the way (damaged and skipped blocks, truncation,
+ * the problems it noted), kept with the run for the record. */
+static void note_damage(const sr_sie_file *f, cJSON *ing)
+{
+    cJSON *dmg = cJSON_AddObjectToObject(ing, "damage");
+    cJSON_AddNumberToObject(dmg, "blocks", (double)f->damage.blocks);
+    cJSON_AddNumberToObject(dmg, "skipped", (double)f->damage.skipped);
+    cJSON_AddBoolToObject(dmg, "truncated", f->damage.truncated);
+    if (f->damage.truncated)
+        cJSON_AddNumberToObject(dmg, "truncated_at", (double)f->damage.truncated_at);
+    cJSON *pr = cJSON_AddArrayToObject(dmg, "problems");
+    for (size_t i = 0; i < f->nproblems; i++)
+        cJSON_AddItemToArray(pr, cJSON_CreateString(f->problems[i]));
+    cJSON_AddBoolToObject(ing, "used_index", f->used_index);
+}
+
+sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_error *err)
+{
+    *out = NULL;
+    const char *path = f->src.path;
+    sr_status s = choose_test(f, path, &test_id, err);
+    if (s != SR_OK)
+        return s;
+    char stem[256], id[300];
+    file_stem(path, stem, sizeof stem);
+    size_t ntest_used = 0;
+    for (size_t i = 0; i < f->ntests; i++)
+        ntest_used++;
+    if (ntest_used > 1)
+        snprintf(id, sizeof id, "%.200s_T%lld", stem, (long long)test_id);
+    else
+        snprintf(id, sizeof id, "%.200s", stem);
+    sr_run *run = sr_run_new(id);
+    if (!run)
+        return sr_error_set(err, SR_E_NOMEM, path, -1, -1, "run");
+    copy_str(run->source, sizeof run->source, path);
+    run->test_id = test_id;
+    for (size_t i = 0; i < f->ntests; i++)
+        if (f->tests[i].id == test_id)
+            copy_str(run->start_time, sizeof run->start_time, f->tests[i].start_time);
+    cJSON *extra = cJSON_CreateObject();
+    cJSON *ing = cJSON_AddObjectToObject(extra, "ingest");
+    cJSON_AddStringToObject(ing, "format", "sie");
+    cJSON *nc = cJSON_AddArrayToObject(ing, "not_converted");
+    cJSON *gaps_all = cJSON_AddObjectToObject(ing, "gaps");
+    run->extra = extra;
+    acc *accs = calloc(f->nch ? f->nch : 1, sizeof *accs);
+    if (!accs)
+        s = sr_error_set(err, SR_E_NOMEM, path, -1, -1, "channel accumulators");
+    /* the channels not converted and duplicate names first; then one pass
+     * over the file gives every time history its values (the blocks of the
+     * channels interleave: sr_sie_decode_values_all reads them in file
+     * order, not channel by channel) */
+    if (s == SR_OK)
+        s = open_accumulators(f, path, test_id, accs, nc, err);
+    /* values only, times implicit where the layout allows (sie.h) */
+    if (s == SR_OK)
+        s = sr_sie_decode_values_all(f, test_id, acc_all_cb, accs, err);
+    for (size_t i = 0; accs && i < f->nch && s == SR_OK; i++)
+        if (accs[i].used)
+            s = flush_held(&accs[i], NAN, err);
+    if (s == SR_OK && accs)
+        s = boundary_cut(f, accs, test_id, ing, err);
+    if (s == SR_OK && accs)
+        s = adopt_accumulators(f, path, accs, run, gaps_all, err);
+    free_accumulators(f, accs);
     if (s == SR_OK && run->nchannels == 0)
         s = sr_error_set(err, SR_E_NOTFOUND, path, -1, -1,
                          "test %lld has no time-history channel with data", (long long)test_id);
-    if (s == SR_OK) {
-        cJSON *dmg = cJSON_AddObjectToObject(ing, "damage");
-        cJSON_AddNumberToObject(dmg, "blocks", (double)f->damage.blocks);
-        cJSON_AddNumberToObject(dmg, "skipped", (double)f->damage.skipped);
-        cJSON_AddBoolToObject(dmg, "truncated", f->damage.truncated);
-        if (f->damage.truncated)
-            cJSON_AddNumberToObject(dmg, "truncated_at", (double)f->damage.truncated_at);
-        cJSON *pr = cJSON_AddArrayToObject(dmg, "problems");
-        for (size_t i = 0; i < f->nproblems; i++)
-            cJSON_AddItemToArray(pr, cJSON_CreateString(f->problems[i]));
-        cJSON_AddBoolToObject(ing, "used_index", f->used_index);
-    }
+    if (s == SR_OK)
+        note_damage(f, ing);
     if (s != SR_OK) {
         sr_run_free(run);
         return s;
