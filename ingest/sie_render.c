@@ -194,6 +194,115 @@ static sr_status scans_block(void *ctx, const unsigned char *payload, int64_t ro
     return s;
 }
 
+/* Which decoder, value slot and transform feed each dimension: the distinct
+ * decoders are run once per block however many dimensions share them, and
+ * index-map tables are loaded up front, out of the block loop. */
+static sr_status plan_dims(sr_sie_file *f, const sie_eff *e, int nd, const sie_program **progs,
+                           int *nprog, int *slot, int *vidx, const sie_xf **xf, lut *luts,
+                           sr_error *err)
+{
+    sr_status s = SR_OK;
+    for (int d = 0; d < nd; d++) {
+        const sie_dimdef *dd = sie_eff_dim(e, d);
+        slot[d] = -1;
+        if (!dd || !dd->has_data)
+            continue;
+        const sie_program *p = sie_meta_decoder(&f->meta, dd->decoder);
+        int k;
+        for (k = 0; k < *nprog && progs[k] != p; k++)
+            ;
+        if (k == *nprog) {
+            if (*nprog == SIE_MAX_DECODERS_PER_CHANNEL) {
+                s = sr_error_set(err, SR_E_UNSUPPORTED, f->src.path, (int64_t)e->def.file_off, -1,
+                                 "channel %lld uses more than %d decoders",
+                                 (long long)e->def.id, SIE_MAX_DECODERS_PER_CHANNEL);
+                return s;
+            }
+            progs[(*nprog)++] = p;
+        }
+        slot[d] = k;
+        vidx[d] = dd->v;
+        if (dd->v >= sie_program_width(p)) {
+            s = sr_error_set(err, SR_E_FORMAT, f->src.path, (int64_t)e->def.file_off, -1,
+                             "channel %lld dimension %d takes v%d of decoder %lld, which "
+                             "emits only v0..v%d",
+                             (long long)e->def.id, d, dd->v, (long long)dd->decoder,
+                             sie_program_width(p) - 1);
+            return s;
+        }
+        xf[d] = dd->xf.kind != SIE_XF_NONE ? &dd->xf : NULL;
+        if (xf[d] && xf[d]->kind == SIE_XF_MAP && (s = load_lut(f, xf[d], &luts[d], err)) != SR_OK)
+            return s;
+    }
+    return s;
+}
+
+/* Runs every decoder of the channel over one block; they must agree on the
+ * row count, which goes to *nrows. A failure is described in e2. */
+static sr_status run_decoders(sr_sie_file *f, const sie_eff *e, const sr_sie_channel_info *ci,
+                              const sie_block *blk, const unsigned char *blkp,
+                              const sie_program *const *progs, int nprog, sie_rows *rows,
+                              sr_status bs, size_t *nrows, sr_error *e2)
+{
+    size_t n = 0;
+    for (int k = 0; k < nprog && bs == SR_OK; k++) {
+        int64_t at;
+        char why[300];
+        bs = sie_program_run(progs[k], blkp + 12, sie_block_payload_size(blk), &rows[k], &at,
+                             why, sizeof why);
+        if (bs != SR_OK) {
+            sr_error_set(e2, bs, f->src.path,
+                         at >= 0 ? (int64_t)(blk->offset + 12 + (uint64_t)at)
+                                 : (int64_t)blk->offset,
+                         -1, "channel %lld \"%s\", block at offset %llu: %s",
+                         (long long)e->def.id, ci->name, (unsigned long long)blk->offset,
+                         why);
+        } else if (k > 0 && rows[k].n != n) {
+            bs = sr_error_set(e2, SR_E_FORMAT, f->src.path, (int64_t)blk->offset, -1,
+                              "channel %lld: its decoders give %zu and %zu rows for one "
+                              "block",
+                              (long long)e->def.id, n, rows[k].n);
+        }
+        n = rows[k].n;
+    }
+    *nrows = n;
+    return bs;
+}
+
+/* Interleaves the block's rows into n scans of nd values, applying each
+ * dimension's transform; a dimension without data reads NaN. One tight loop
+ * per dimension and transform kind (the hot path: no calls per sample). */
+static inline void fill_scans(double *scans, size_t n, int nd, const int *slot, const int *vidx,
+                              const sie_xf *const *xf, const lut *luts, const sie_rows *rows)
+{
+    for (int d = 0; d < nd; d++) {
+        double *o = scans + d;
+        if (slot[d] < 0) {
+            for (size_t r = 0; r < n; r++)
+                o[r * (size_t)nd] = NAN;
+            continue;
+        }
+        const sie_rows *rw = &rows[slot[d]];
+        const double *src = rw->v + vidx[d];
+        size_t w = (size_t)rw->width;
+        const sie_xf *x = xf[d];
+        if (!x) {
+            for (size_t r = 0; r < n; r++)
+                o[r * (size_t)nd] = src[r * w];
+        } else if (x->kind == SIE_XF_LINEAR) {
+            double sc = x->scale, of = x->offset;
+            for (size_t r = 0; r < n; r++)
+                o[r * (size_t)nd] = src[r * w] * sc + of;
+        } else {
+            const lut *l = &luts[d];
+            for (size_t r = 0; r < n; r++) {
+                double k = src[r * w];
+                o[r * (size_t)nd] = k >= 0 && k < (double)l->n ? l->v[(size_t)k] : NAN;
+            }
+        }
+    }
+}
+
 sr_status sr_sie_decode_stream(sr_sie_file *f, size_t i, sr_sie_scan_cb cb, void *user,
                                sr_error *err)
 {
@@ -219,38 +328,9 @@ sr_status sr_sie_decode_stream(sr_sie_file *f, size_t i, sr_sie_scan_cb cb, void
         s = sr_error_set(err, SR_E_NOMEM, f->src.path, -1, -1, "decoder state");
         goto done;
     }
-    for (int d = 0; d < nd; d++) {
-        const sie_dimdef *dd = sie_eff_dim(e, d);
-        slot[d] = -1;
-        if (!dd || !dd->has_data)
-            continue;
-        const sie_program *p = sie_meta_decoder(&f->meta, dd->decoder);
-        int k;
-        for (k = 0; k < nprog && progs[k] != p; k++)
-            ;
-        if (k == nprog) {
-            if (nprog == SIE_MAX_DECODERS_PER_CHANNEL) {
-                s = sr_error_set(err, SR_E_UNSUPPORTED, f->src.path, (int64_t)e->def.file_off, -1,
-                                 "channel %lld uses more than %d decoders",
-                                 (long long)e->def.id, SIE_MAX_DECODERS_PER_CHANNEL);
-                goto done;
-            }
-            progs[nprog++] = p;
-        }
-        slot[d] = k;
-        vidx[d] = dd->v;
-        if (dd->v >= sie_program_width(p)) {
-            s = sr_error_set(err, SR_E_FORMAT, f->src.path, (int64_t)e->def.file_off, -1,
-                             "channel %lld dimension %d takes v%d of decoder %lld, which "
-                             "emits only v0..v%d",
-                             (long long)e->def.id, d, dd->v, (long long)dd->decoder,
-                             sie_program_width(p) - 1);
-            goto done;
-        }
-        xf[d] = dd->xf.kind != SIE_XF_NONE ? &dd->xf : NULL;
-        if (xf[d] && xf[d]->kind == SIE_XF_MAP && (s = load_lut(f, xf[d], &luts[d], err)) != SR_OK)
-            goto done;
-    }
+    s = plan_dims(f, e, nd, progs, &nprog, slot, vidx, xf, luts, err);
+    if (s != SR_OK)
+        goto done;
     /* The eDAQ time history: decoded straight into cache-sized chunks of
      * scans, no intermediate rows. */
     double fxf[4] = {1, 0, 1, 0};
@@ -273,26 +353,7 @@ sr_status sr_sie_decode_stream(sr_sie_file *f, size_t i, sr_sie_scan_cb cb, void
         sr_status bs;
         const unsigned char *blkp = sie_block_load(&f->src, blk, f->opt.verify_crc, &bs, &e2);
         size_t n = 0;
-        for (int k = 0; k < nprog && bs == SR_OK; k++) {
-            int64_t at;
-            char why[300];
-            bs = sie_program_run(progs[k], blkp + 12, sie_block_payload_size(blk), &rows[k], &at,
-                                 why, sizeof why);
-            if (bs != SR_OK) {
-                sr_error_set(&e2, bs, f->src.path,
-                             at >= 0 ? (int64_t)(blk->offset + 12 + (uint64_t)at)
-                                     : (int64_t)blk->offset,
-                             -1, "channel %lld \"%s\", block at offset %llu: %s",
-                             (long long)e->def.id, ci->name, (unsigned long long)blk->offset,
-                             why);
-            } else if (k > 0 && rows[k].n != n) {
-                bs = sr_error_set(&e2, SR_E_FORMAT, f->src.path, (int64_t)blk->offset, -1,
-                                  "channel %lld: its decoders give %zu and %zu rows for one "
-                                  "block",
-                                  (long long)e->def.id, n, rows[k].n);
-            }
-            n = rows[k].n;
-        }
+        bs = run_decoders(f, e, ci, blk, blkp, progs, nprog, rows, bs, &n, &e2);
         if (bs != SR_OK) {
             if (!f->opt.salvage) {
                 if (err)
@@ -317,32 +378,7 @@ sr_status sr_sie_decode_stream(sr_sie_file *f, size_t i, sr_sie_scan_cb cb, void
             scans = ns;
             cap_scans = n * (size_t)nd;
         }
-        for (int d = 0; d < nd; d++) {
-            double *o = scans + d;
-            if (slot[d] < 0) {
-                for (size_t r = 0; r < n; r++)
-                    o[r * (size_t)nd] = NAN;
-                continue;
-            }
-            const sie_rows *rw = &rows[slot[d]];
-            const double *src = rw->v + vidx[d];
-            size_t w = (size_t)rw->width;
-            const sie_xf *x = xf[d];
-            if (!x) {
-                for (size_t r = 0; r < n; r++)
-                    o[r * (size_t)nd] = src[r * w];
-            } else if (x->kind == SIE_XF_LINEAR) {
-                double sc = x->scale, of = x->offset;
-                for (size_t r = 0; r < n; r++)
-                    o[r * (size_t)nd] = src[r * w] * sc + of;
-            } else {
-                const lut *l = &luts[d];
-                for (size_t r = 0; r < n; r++) {
-                    double k = src[r * w];
-                    o[r * (size_t)nd] = k >= 0 && k < (double)l->n ? l->v[(size_t)k] : NAN;
-                }
-            }
-        }
+        fill_scans(scans, n, nd, slot, vidx, xf, luts, rows);
         s = cb(user, scans, n, nd, err);
     }
 done:
