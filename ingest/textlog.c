@@ -255,6 +255,261 @@ static void free_columns(column *c, int n)
     free(c);
 }
 
+/* The header row: every field a channel name (a number there means the
+ * header is missing), its unit split off, at most 63 characters, no name
+ * twice. */
+static sr_status name_columns(const fields *fs, const line *hl, column *cols, int ncol,
+                              const char *name, sr_error *err)
+{
+    for (int i = 0; i < ncol; i++) {
+        double dummy;
+        if (!*fs->f[i] || parse_number(fs->f[i], '.', &dummy))
+            return tl_err(err, SR_E_FORMAT, name, fs->off[i], hl->no,
+                          "header field %d is \"%s\": expected a channel name", i + 1, fs->f[i]);
+        char nm[128];
+        copy_str(nm, sizeof nm, fs->f[i]);
+        split_unit(nm, cols[i].unit, sizeof cols[i].unit);
+        if (strlen(nm) >= sizeof cols[i].name)
+            return tl_err(err, SR_E_FORMAT, name, fs->off[i], hl->no,
+                          "channel name \"%.40s...\" longer than 63 characters", nm);
+        copy_str(cols[i].name, sizeof cols[i].name, nm);
+        for (int j = 0; j < i; j++)
+            if (!strcmp(cols[j].name, cols[i].name))
+                return tl_err(err, SR_E_FORMAT, name, fs->off[i], hl->no,
+                              "duplicate channel name \"%s\" (columns %d and %d)", cols[i].name,
+                              j + 1, i + 1);
+    }
+    return SR_OK;
+}
+
+/* A row right after the header with as many fields, not all numbers (in
+ * either decimal mark) and with a letter, % or / in it, is a units row. */
+static bool is_units_row(const fields *fs, int ncol, char delim)
+{
+    bool numeric = fs->n == ncol;
+    for (int i = 0; i < fs->n && numeric; i++) {
+        double v;
+        numeric = parse_number(fs->f[i], '.', &v) ||
+                  (delim != ',' && parse_number(fs->f[i], ',', &v));
+    }
+    if (numeric || fs->n != ncol)
+        return false;
+    bool any_alpha = false;
+    for (int i = 0; i < fs->n; i++)
+        for (const char *c = fs->f[i]; *c; c++)
+            any_alpha |= isalpha((unsigned char)*c) || *c == '%' || *c == '/';
+    return any_alpha;
+}
+
+/* The units row's fields become the column units, "[m/s]" and "(m/s)"
+ * unwrapped. */
+static void take_units(fields *fs, column *cols, int ncol)
+{
+    for (int i = 0; i < ncol; i++) {
+        char *u = fs->f[i];
+        size_t n = strlen(u);
+        if (n >= 2 && ((u[0] == '[' && u[n - 1] == ']') || (u[0] == '(' && u[n - 1] == ')'))) {
+            u[n - 1] = 0;
+            u++;
+        }
+        copy_str(cols[i].unit, sizeof cols[i].unit, u);
+    }
+}
+
+/* Decimal comma: only with a delimiter other than ',', and only when a field
+ * of the first data row reads as a number with it. */
+static char detect_decimal(const fields *fs, char dec)
+{
+    for (int i = 0; i < fs->n; i++) {
+        double v;
+        if (strchr(fs->f[i], ',') && parse_number(fs->f[i], ',', &v))
+            dec = ',';
+    }
+    return dec;
+}
+
+/* One data row's values onto the ends of the columns (doubling growth). */
+static sr_status append_values(const fields *fs, const line *l, column *cols, int ncol, char dec,
+                               const char *name, sr_error *err)
+{
+    if (fs->n != ncol)
+        return tl_err(err, SR_E_FORMAT, name, l->off, l->no,
+                      "ragged row: %d fields where the header has %d", fs->n, ncol);
+    for (int i = 0; i < ncol; i++) {
+        double v;
+        if (!parse_number(fs->f[i], dec, &v))
+            return tl_err(err, SR_E_FORMAT, name, fs->off[i], l->no,
+                          "column \"%s\": \"%.40s\" is not a number", cols[i].name, fs->f[i]);
+        column *c = &cols[i];
+        if (c->n == c->cap) {
+            int64_t cap = c->cap ? 2 * c->cap : 1024;
+            double *nv = realloc(c->v, (size_t)cap * sizeof *nv);
+            if (!nv)
+                return tl_err(err, SR_E_NOMEM, name, -1, -1, "column data");
+            c->v = nv;
+            c->cap = cap;
+        }
+        c->v[c->n++] = v;
+    }
+    return SR_OK;
+}
+
+/* Line number and byte offset of each data row, so that a time error later
+ * names the row it is on. */
+typedef struct row_table {
+    int64_t *no, *off, n, cap;
+} row_table;
+
+static sr_status note_row(row_table *rt, const line *l, const char *name, sr_error *err)
+{
+    if (rt->n == rt->cap) {
+        int64_t cap = rt->cap ? 2 * rt->cap : 1024;
+        int64_t *a1 = realloc(rt->no, (size_t)cap * sizeof *a1);
+        int64_t *a2 = a1 ? realloc(rt->off, (size_t)cap * sizeof *a2) : NULL;
+        if (!a1 || !a2) {
+            if (a1)
+                rt->no = a1;
+            return tl_err(err, SR_E_NOMEM, name, -1, -1, "row table");
+        }
+        rt->no = a1;
+        rt->off = a2;
+        rt->cap = cap;
+    }
+    rt->no[rt->n] = l->no;
+    rt->off[rt->n] = l->off;
+    rt->n++;
+    return SR_OK;
+}
+
+/* The optional units row, then the data rows to the end of the input. */
+static sr_status read_rows(lexer *lx, fields *fs, char delim, const sr_textlog_options *o,
+                           column *cols, int ncol, row_table *rt, const char *name, sr_error *err)
+{
+    line l;
+    sr_status s;
+    bool have = next_line(lx, &l);
+    if (!have)
+        return SR_OK;
+    if ((s = split(&l, delim, fs, name, err)) != SR_OK)
+        return s;
+    char dec = o->decimal ? o->decimal : '.';
+    if (is_units_row(fs, ncol, delim)) {
+        take_units(fs, cols, ncol);
+        have = next_line(lx, &l);
+        if (have && (s = split(&l, delim, fs, name, err)) != SR_OK)
+            return s;
+    }
+    if (have && !o->decimal && delim != ',')
+        dec = detect_decimal(fs, dec);
+    while (have) {
+        if ((s = append_values(fs, &l, cols, ncol, dec, name, err)) != SR_OK ||
+            (s = note_row(rt, &l, name, err)) != SR_OK)
+            return s;
+        have = next_line(lx, &l);
+        if (have && (s = split(&l, delim, fs, name, err)) != SR_OK)
+            return s;
+    }
+    return SR_OK;
+}
+
+/* The column the time_column option names, else the first with a usual time
+ * name; -1 if none. */
+static int find_time_column(const column *cols, int ncol, const char *time_column)
+{
+    for (int i = 0; i < ncol; i++)
+        if (time_column ? !strcmp(cols[i].name, time_column) : is_time_name(cols[i].name))
+            return i;
+    return -1;
+}
+
+/* Rate and start time from the time column: in seconds (any spelling the
+ * unit table knows, or a fraction of one such as ms), strictly increasing,
+ * uniformly sampled to within TL_UNIFORM_TOL of the first step. A rate
+ * within a relative 1e-6 of an integer is taken as that integer. */
+static sr_status time_axis(const column *tc, int64_t nrows, const row_table *rt, const line *hl,
+                           const char *name, double *rate, double *t0, sr_error *err)
+{
+    double scale = 1.0;
+    const sr_unit *tu = NULL;
+    /* any spelling of seconds the unit table knows ("Second", "sec", "ms") */
+    bool known = sr_unit_lookup(tc->unit, &tu) == SR_OK && !strcmp(tu->si, "s") &&
+                 tu->offset == 0 && tu->scale <= 1.0;
+    if (known)
+        scale = tu->scale;
+    else if (tc->unit[0])
+        return tl_err(err, SR_E_FORMAT, name, hl->off, hl->no,
+                      "time column \"%s\" in \"%s\": expected s or ms", tc->name, tc->unit);
+    const double *t = tc->v;
+    for (int64_t k = 1; k < nrows; k++) {
+        if (!(t[k] > t[k - 1]))
+            return tl_err(err, SR_E_FORMAT, name, rt->off[k], rt->no[k],
+                          "time goes from %.9g to %.9g: time must increase", t[k - 1] * scale,
+                          t[k] * scale);
+    }
+    double span = (t[nrows - 1] - t[0]) * scale;
+    if (nrows < 2) {
+        if (!(*rate > 0))
+            return tl_err(err, SR_E_FORMAT, name, hl->off, hl->no,
+                          "one row and no sample rate: cannot tell the rate");
+    } else {
+        double dt = span / (double)(nrows - 1);
+        double dt1 = (t[1] - t[0]) * scale; /* each step against the first */
+        for (int64_t k = 1; k < nrows; k++) {
+            double d = (t[k] - t[k - 1]) * scale;
+            if (fabs(d - dt1) > TL_UNIFORM_TOL * dt1)
+                return tl_err(err, SR_E_FORMAT, name, rt->off[k], rt->no[k],
+                              "time step %.9g s differs from the first step %.9g s by more "
+                              "than 1 %%: irregular sampling is not supported",
+                              d, dt1);
+        }
+        double r = 1.0 / dt, rr = nearbyint(r);
+        *rate = fabs(r - rr) <= 1e-6 * r ? rr : r;
+    }
+    *t0 = t[0] * scale;
+    return SR_OK;
+}
+
+/* The run: named after the file without directory and extension, one
+ * channel per column but time (the run takes the values without a copy). */
+static sr_status build_run(const char *name, char delim, column *cols, int ncol, int tcol,
+                           double rate, double t0, int64_t nrows, const line *hl, sr_run **out,
+                           sr_error *err)
+{
+    const char *b = strrchr(name, '/');
+    char id[128];
+    copy_str(id, sizeof id, b ? b + 1 : name);
+    char *dot = strrchr(id, '.');
+    if (dot && dot != id)
+        *dot = 0;
+    sr_run *run = sr_run_new(id);
+    if (!run)
+        return tl_err(err, SR_E_NOMEM, name, -1, -1, "run");
+    copy_str(run->source, sizeof run->source, name);
+    run->extra = cJSON_CreateObject();
+    cJSON *ing = cJSON_AddObjectToObject(run->extra, "ingest");
+    cJSON_AddStringToObject(ing, "format", "text");
+    char dl[4] = {delim == '\t' ? '\\' : delim, delim == '\t' ? 't' : 0, 0, 0};
+    cJSON_AddStringToObject(ing, "delimiter", dl);
+    sr_status s = SR_OK;
+    for (int i = 0; i < ncol && s == SR_OK; i++) {
+        if (i == tcol)
+            continue;
+        sr_channel *ch;
+        s = sr_run_adopt_channel(run, cols[i].name, "", cols[i].unit, rate, t0, cols[i].v, nrows,
+                                 &ch, err);
+        if (s == SR_OK)
+            cols[i].v = NULL;
+    }
+    if (s == SR_OK && run->nchannels == 0)
+        s = tl_err(err, SR_E_FORMAT, name, hl->off, hl->no, "no data column besides time");
+    if (s != SR_OK) {
+        sr_run_free(run);
+        return s;
+    }
+    *out = run;
+    return SR_OK;
+}
+
 sr_status sr_textlog_read_memory(const char *data, size_t size, const char *name,
                                  const sr_textlog_options *opt, sr_run **out, sr_error *err)
 {
@@ -276,253 +531,54 @@ sr_status sr_textlog_read_memory(const char *data, size_t size, const char *name
     fields fs = {0};
     column *cols = NULL;
     int ncol = 0;
-    int64_t *row_no = NULL, *row_off = NULL, nrow_pos = 0, cap_pos = 0; /* line of each data row */
+    row_table rt = {0}; /* line of each data row */
     sr_status s = split(&hl, delim, &fs, name, err);
     if (s != SR_OK)
-        goto fail;
+        goto done;
     ncol = fs.n;
     cols = calloc((size_t)ncol, sizeof *cols);
     if (!cols) {
         s = tl_err(err, SR_E_NOMEM, name, -1, -1, "columns");
-        goto fail;
+        goto done;
     }
-    for (int i = 0; i < ncol; i++) {
-        double dummy;
-        if (!*fs.f[i] || parse_number(fs.f[i], '.', &dummy)) {
-            s = tl_err(err, SR_E_FORMAT, name, fs.off[i], hl.no,
-                             "header field %d is \"%s\": expected a channel name", i + 1, fs.f[i]);
-            goto fail;
-        }
-        char nm[128];
-        copy_str(nm, sizeof nm, fs.f[i]);
-        split_unit(nm, cols[i].unit, sizeof cols[i].unit);
-        if (strlen(nm) >= sizeof cols[i].name) {
-            s = tl_err(err, SR_E_FORMAT, name, fs.off[i], hl.no,
-                             "channel name \"%.40s...\" longer than 63 characters", nm);
-            goto fail;
-        }
-        copy_str(cols[i].name, sizeof cols[i].name, nm);
-        for (int j = 0; j < i; j++)
-            if (!strcmp(cols[j].name, cols[i].name)) {
-                s = tl_err(err, SR_E_FORMAT, name, fs.off[i], hl.no,
-                                 "duplicate channel name \"%s\" (columns %d and %d)",
-                                 cols[i].name, j + 1, i + 1);
-                goto fail;
-            }
-    }
-    /* optional units row, then data */
-    line l;
-    bool have = next_line(&lx, &l);
-    if (have) {
-        if ((s = split(&l, delim, &fs, name, err)) != SR_OK)
-            goto fail;
-        bool numeric = fs.n == ncol;
-        char dec = o.decimal ? o.decimal : '.';
-        for (int i = 0; i < fs.n && numeric; i++) {
-            double v;
-            numeric = parse_number(fs.f[i], '.', &v) ||
-                      (delim != ',' && parse_number(fs.f[i], ',', &v));
-        }
-        if (!numeric && fs.n == ncol) {
-            bool any_alpha = false;
-            for (int i = 0; i < fs.n; i++)
-                for (const char *c = fs.f[i]; *c; c++)
-                    any_alpha |= isalpha((unsigned char)*c) || *c == '%' || *c == '/';
-            if (any_alpha) {
-                for (int i = 0; i < ncol; i++) {
-                    char *u = fs.f[i];
-                    size_t n = strlen(u);
-                    if (n >= 2 && ((u[0] == '[' && u[n - 1] == ']') || (u[0] == '(' && u[n - 1] == ')'))) {
-                        u[n - 1] = 0;
-                        u++;
-                    }
-                    copy_str(cols[i].unit, sizeof cols[i].unit, u);
-                }
-                have = next_line(&lx, &l);
-                if (have && (s = split(&l, delim, &fs, name, err)) != SR_OK)
-                    goto fail;
-            }
-        }
-        /* decimal comma: only with a delimiter other than ',' */
-        if (have && !o.decimal && delim != ',') {
-            for (int i = 0; i < fs.n; i++) {
-                double v;
-                if (strchr(fs.f[i], ',') && parse_number(fs.f[i], ',', &v))
-                    dec = ',';
-            }
-        }
-        while (have) {
-            if (fs.n != ncol) {
-                s = tl_err(err, SR_E_FORMAT, name, l.off, l.no,
-                                 "ragged row: %d fields where the header has %d", fs.n, ncol);
-                goto fail;
-            }
-            for (int i = 0; i < ncol; i++) {
-                double v;
-                if (!parse_number(fs.f[i], dec, &v)) {
-                    s = tl_err(err, SR_E_FORMAT, name, fs.off[i], l.no,
-                                     "column \"%s\": \"%.40s\" is not a number", cols[i].name,
-                                     fs.f[i]);
-                    goto fail;
-                }
-                column *c = &cols[i];
-                if (c->n == c->cap) {
-                    int64_t cap = c->cap ? 2 * c->cap : 1024;
-                    double *nv = realloc(c->v, (size_t)cap * sizeof *nv);
-                    if (!nv) {
-                        s = tl_err(err, SR_E_NOMEM, name, -1, -1, "column data");
-                        goto fail;
-                    }
-                    c->v = nv;
-                    c->cap = cap;
-                }
-                c->v[c->n++] = v;
-            }
-            if (nrow_pos == cap_pos) {
-                int64_t cap = cap_pos ? 2 * cap_pos : 1024;
-                int64_t *a1 = realloc(row_no, (size_t)cap * sizeof *a1);
-                int64_t *a2 = a1 ? realloc(row_off, (size_t)cap * sizeof *a2) : NULL;
-                if (!a1 || !a2) {
-                    if (a1)
-                        row_no = a1;
-                    s = tl_err(err, SR_E_NOMEM, name, -1, -1, "row table");
-                    goto fail;
-                }
-                row_no = a1;
-                row_off = a2;
-                cap_pos = cap;
-            }
-            row_no[nrow_pos] = l.no;
-            row_off[nrow_pos] = l.off;
-            nrow_pos++;
-            have = next_line(&lx, &l);
-            if (have && (s = split(&l, delim, &fs, name, err)) != SR_OK)
-                goto fail;
-        }
-    }
+    if ((s = name_columns(&fs, &hl, cols, ncol, name, err)) != SR_OK)
+        goto done;
+    if ((s = read_rows(&lx, &fs, delim, &o, cols, ncol, &rt, name, err)) != SR_OK)
+        goto done;
     int64_t nrows = ncol > 0 ? cols[0].n : 0;
     if (nrows == 0) {
         s = tl_err(err, SR_E_FORMAT, name, (int64_t)size, -1, "no data rows after the header");
-        goto fail;
+        goto done;
     }
-    /* time column */
-    int tcol = -1;
-    for (int i = 0; i < ncol; i++)
-        if (o.time_column ? !strcmp(cols[i].name, o.time_column) : is_time_name(cols[i].name)) {
-            tcol = i;
-            break;
-        }
+    int tcol = find_time_column(cols, ncol, o.time_column);
     if (o.time_column && tcol < 0) {
         s = tl_err(err, SR_E_NOTFOUND, name, hl.off, hl.no, "no time column \"%s\"",
                          o.time_column);
-        goto fail;
+        goto done;
     }
     double rate = o.sample_rate, t0 = 0.0;
     if (tcol >= 0) {
-        double scale = 1.0;
-        const sr_unit *tu = NULL;
-        /* any spelling of seconds the unit table knows ("Second", "sec", "ms") */
-        bool known = sr_unit_lookup(cols[tcol].unit, &tu) == SR_OK && !strcmp(tu->si, "s") &&
-                     tu->offset == 0 && tu->scale <= 1.0;
-        if (known)
-            scale = tu->scale;
-        else if (cols[tcol].unit[0]) {
-            s = tl_err(err, SR_E_FORMAT, name, hl.off, hl.no,
-                             "time column \"%s\" in \"%s\": expected s or ms", cols[tcol].name,
-                             cols[tcol].unit);
-            goto fail;
-        }
-        const double *t = cols[tcol].v;
-        for (int64_t k = 1; k < nrows; k++) {
-            if (!(t[k] > t[k - 1])) {
-                s = tl_err(err, SR_E_FORMAT, name, row_off[k], row_no[k],
-                                 "time goes from %.9g to %.9g: time must increase", t[k - 1] * scale,
-                                 t[k] * scale);
-                goto fail;
-            }
-        }
-        double span = (t[nrows - 1] - t[0]) * scale;
-        if (nrows < 2) {
-            if (!(rate > 0)) {
-                s = tl_err(err, SR_E_FORMAT, name, hl.off, hl.no,
-                                 "one row and no sample rate: cannot tell the rate");
-                goto fail;
-            }
-        } else {
-            double dt = span / (double)(nrows - 1);
-            double dt1 = (t[1] - t[0]) * scale; /* each step against the first */
-            for (int64_t k = 1; k < nrows; k++) {
-                double d = (t[k] - t[k - 1]) * scale;
-                if (fabs(d - dt1) > TL_UNIFORM_TOL * dt1) {
-                    s = tl_err(err, SR_E_FORMAT, name, row_off[k], row_no[k],
-                                     "time step %.9g s differs from the first step %.9g s by more "
-                                     "than 1 %%: irregular sampling is not supported",
-                                     d, dt1);
-                    goto fail;
-                }
-            }
-            double r = 1.0 / dt, rr = nearbyint(r);
-            rate = fabs(r - rr) <= 1e-6 * r ? rr : r;
-        }
-        t0 = t[0] * scale;
+        if ((s = time_axis(&cols[tcol], nrows, &rt, &hl, name, &rate, &t0, err)) != SR_OK)
+            goto done;
     } else if (!(rate > 0)) {
         s = tl_err(err, SR_E_FORMAT, name, hl.off, hl.no,
                          "no time column (time, t, time_s) and no declared sample rate");
-        goto fail;
+        goto done;
     }
     if (!(rate <= TL_MAX_RATE)) {
         /* sample positions (t * rate) must stay exact integers: no overflow */
         s = tl_err(err, SR_E_RANGE, name, hl.off, hl.no,
                    "sample rate %.6g Hz is beyond %.0e Hz", rate, TL_MAX_RATE);
-        goto fail;
+        goto done;
     }
-    const char *b = strrchr(name, '/');
-    char id[128];
-    copy_str(id, sizeof id, b ? b + 1 : name);
-    char *dot = strrchr(id, '.');
-    if (dot && dot != id)
-        *dot = 0;
-    sr_run *run = sr_run_new(id);
-    if (!run) {
-        s = tl_err(err, SR_E_NOMEM, name, -1, -1, "run");
-        goto fail;
-    }
-    copy_str(run->source, sizeof run->source, name);
-    run->extra = cJSON_CreateObject();
-    cJSON *ing = cJSON_AddObjectToObject(run->extra, "ingest");
-    cJSON_AddStringToObject(ing, "format", "text");
-    char dl[4] = {delim == '\t' ? '\\' : delim, delim == '\t' ? 't' : 0, 0, 0};
-    cJSON_AddStringToObject(ing, "delimiter", dl);
-    for (int i = 0; i < ncol && s == SR_OK; i++) {
-        if (i == tcol)
-            continue;
-        sr_channel *ch;
-        s = sr_run_adopt_channel(run, cols[i].name, "", cols[i].unit, rate, t0, cols[i].v, nrows,
-                                 &ch, err);
-        if (s == SR_OK)
-            cols[i].v = NULL;
-    }
-    if (s == SR_OK && run->nchannels == 0)
-        s = tl_err(err, SR_E_FORMAT, name, hl.off, hl.no, "no data column besides time");
-    if (s != SR_OK) {
-        sr_run_free(run);
-        goto fail;
-    }
-    *out = run;
+    s = build_run(name, delim, cols, ncol, tcol, rate, t0, nrows, &hl, out, err);
+done:
     free_columns(cols, ncol);
     free(fs.buf);
     free(fs.f);
     free(fs.off);
-    free(row_no);
-    free(row_off);
-    return SR_OK;
-fail:
-    free_columns(cols, ncol);
-    free(fs.buf);
-    free(fs.f);
-    free(fs.off);
-    free(row_no);
-    free(row_off);
+    free(rt.no);
+    free(rt.off);
     return s;
 }
 
