@@ -6,17 +6,7 @@
 # study's byte for byte (the wall-time column aside), and so does the fitted
 # model. Skips (77) only when the daemons cannot start.
 set -u
-here=$(cd "$(dirname "$0")" && pwd)
-bin=$(cd "$SNOWRIDE_BIN_DIR" && pwd)
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/snowride-slurm-doe-XXXXXX")
-fail=0
-check() { if eval "$2"; then echo "PASS: $1"; else echo "FAIL: $1"; fail=1; fi; }
-cleanup() { sh "$here/slurm_local.sh" stop "$tmp/cluster"; rm -rf "$tmp"; }
-trap cleanup EXIT INT TERM
-out=$(sh "$here/slurm_local.sh" start "$tmp/cluster"); rc=$?
-[ $rc -eq 77 ] && exit 77
-[ $rc -eq 0 ] || { echo "FAIL: cluster start (exit $rc)"; exit 1; }
-eval "$out"
+. "$(cd "$(dirname "$0")" && pwd)/cluster_test.sh"
 
 "$bin/snowride-sim" doe run -j 2 -q -o "$tmp/inproc"; rc=$?
 check "in-process screening exits 0 (got $rc)" "[ $rc -eq 0 ]"
@@ -26,7 +16,7 @@ check "64 point tasks and a collect task" "[ \$(wc -l < '$tmp/study/level-0.ids'
 check "no path of the emitting build in the tasks" "! grep -q '$bin' '$tmp/study'/level-*.tasks"
 SNOWRIDE_PREFIX="$bin/.." sh "$tmp/study/submit.sh" > "$tmp/submit.txt"; rc=$?
 check "submit.sh exits 0 (got $rc)" "[ $rc -eq 0 ]"
-i=0; while [ $i -lt 1500 ] && [ -n "$(squeue -h 2>/dev/null)" ]; do sleep 0.2; i=$((i+1)); done
+wait_idle
 "$bin/snowride" pipeline collect "$tmp/study" > "$tmp/collect.txt" 2>&1 || true
 check "every task done" "grep -q 'units: 65 done, 0 failed, 0 not run' '$tmp/collect.txt'"
 # results.csv without its wall-time column

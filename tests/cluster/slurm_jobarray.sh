@@ -7,19 +7,9 @@
 # and the one it held back, and then collect reports every unit ok.
 # Skips (77) only when the daemons cannot start (slurm_local.sh says why).
 set -u
-here=$(cd "$(dirname "$0")" && pwd)
-tool="$SNOWRIDE_BIN_DIR/../tests/jobplan_tool"
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/snowride-slurm-XXXXXX")
-fail=0
-check() { if eval "$2"; then echo "PASS: $1"; else echo "FAIL: $1"; fail=1; fi; }
-cleanup() { sh "$here/slurm_local.sh" stop "$tmp/cluster"; rm -rf "$tmp"; }
-trap cleanup EXIT INT TERM
+. "$(cd "$(dirname "$0")" && pwd)/cluster_test.sh"
 
-out=$(sh "$here/slurm_local.sh" start "$tmp/cluster"); rc=$?
-[ $rc -eq 77 ] && exit 77
-[ $rc -eq 0 ] || { echo "FAIL: cluster start (exit $rc)"; exit 1; }
-eval "$out"
-
+tool="$bin/../tests/jobplan_tool"
 runs="$tmp/runs.txt"
 printf '%s\n' \
   "0	a1	light	echo a1 >> $runs" \
@@ -36,12 +26,6 @@ check "resources from the kinds" "grep -q -- '--cpus-per-task=2' '$tmp/jobs/leve
 "$tool" slurm "$tmp/jobs" 3 < "$tmp/spec.tsv" 2>/dev/null; rc=$?
 check "an existing job folder is refused (exit $rc)" "[ $rc -eq 1 ]"
 
-wait_idle() { # until none of our jobs is queued (at most 120 s)
-  i=0
-  while [ $i -lt 600 ] && [ -n "$(squeue -h -n snowride-test-L0,snowride-test-L1,snowride-test-L2 2>/dev/null)" ]; do
-    sleep 0.2; i=$((i+1))
-  done
-}
 sh "$tmp/jobs/submit.sh" > "$tmp/submit1.txt"; rc=$?
 check "submit.sh exits 0 (got $rc)" "[ $rc -eq 0 ]"
 check "one job per part: 4 jobs" "[ \$(wc -l < '$tmp/submit1.txt') -eq 4 ]"

@@ -9,24 +9,10 @@
 # a second submit.sh with the full prefix runs only those units.
 # Skips (77) only when the daemons cannot start (slurm_local.sh says why).
 set -u
-here=$(cd "$(dirname "$0")" && pwd)
-bin=$(cd "$SNOWRIDE_BIN_DIR" && pwd)
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/snowride-slurm-pipe-XXXXXX")
-fail=0
-check() { if eval "$2"; then echo "PASS: $1"; else echo "FAIL: $1"; fail=1; fi; }
-cleanup() { sh "$here/slurm_local.sh" stop "$tmp/cluster"; rm -rf "$tmp"; }
-trap cleanup EXIT INT TERM
-out=$(sh "$here/slurm_local.sh" start "$tmp/cluster"); rc=$?
-[ $rc -eq 77 ] && exit 77
-[ $rc -eq 0 ] || { echo "FAIL: cluster start (exit $rc)"; exit 1; }
-eval "$out"
+. "$(cd "$(dirname "$0")" && pwd)/cluster_test.sh"
 # Programs only through the prefix (never the build's bin on PATH).
 PATH=$(printf '%s' "$PATH" | tr ':' '\n' | grep -vx "$bin" | paste -sd: -)
 export PATH
-wait_idle() {
-  i=0
-  while [ $i -lt 1500 ] && [ -n "$(squeue -h 2>/dev/null)" ]; do sleep 0.2; i=$((i+1)); done
-}
 
 O="$tmp/out"
 "$bin/snowride" pipeline --default "$O" -q -j 2; rc=$?
