@@ -86,6 +86,8 @@ static sr_status job_folder(const char *arg, char *dir, size_t size, char *out, 
     if (sr_path_exists(f)) {
         snprintf(dir, size, "%s", arg);
         snprintf(f, sizeof f, "%s/out.txt", arg);
+        if (!sr_path_exists(f))
+            return SR_OK; /* a job folder of another kind (a DOE study): no OUT */
     } else {
         snprintf(f, sizeof f, "%s/.snowride-jobs", arg);
         snprintf(out, osize, "%s", arg);
@@ -121,6 +123,8 @@ sr_status sr_pipeline_collect(const char *dir_or_out, FILE *report, sr_error *er
                             "%zu unit(s) not done: fix what their logs say, then run %s/submit.sh again "
                             "(only those units and the ones after them are submitted)",
                             t.failed + t.missing, dir);
+    if (!out[0])
+        return SR_OK;
     char path[4200], *text = NULL;
     size_t len = 0;
     snprintf(path, sizeof path, "%s/logs/validate-summary.txt", out); /* validate's stdout: Table 4.3 */
