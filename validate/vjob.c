@@ -116,9 +116,28 @@ static sr_status profile_section(sr_html *h, report_in *r, sr_error *err)
     return SR_OK;
 }
 
+/* 95 % intervals of a fit's c0, s1, s2 (snowride-spectral fit's "ci95"). */
+typedef struct fit_ci {
+    double lo[3], hi[3];
+    char method[32];
+} fit_ci;
+
+static void read_ci(const cJSON *c, fit_ci *ci)
+{
+    static const char *const keys[3] = {"c0", "s1", "s2"};
+    const cJSON *all = cJSON_GetObjectItemCaseSensitive(c, "ci95");
+    for (int k = 0; k < 3; k++) {
+        const cJSON *one = cJSON_GetObjectItemCaseSensitive(all, keys[k]);
+        ci->lo[k] = one ? sr_json_number_or(one, "lo", NAN) : NAN;
+        ci->hi[k] = one ? sr_json_number_or(one, "hi", NAN) : NAN;
+    }
+    snprintf(ci->method, sizeof ci->method, "%s", sr_json_string_or(c, "method", "?"));
+}
+
 /* The fitted law of a spectrum file in the fit JSON (snowride-spectral fit:
- * "curves": [{"source", "c0", "s1", "s2", "omega1"}]), matched by file name. */
-static bool find_fit(const report_in *r, const char *psd_path, sr_powerlaw *law)
+ * "curves": [{"source", "c0", "s1", "s2", "omega1", "ci95"}]), matched by
+ * file name; its intervals into ci when given. */
+static bool find_fit(const report_in *r, const char *psd_path, sr_powerlaw *law, fit_ci *ci)
 {
     if (!r->fit[0])
         return false;
@@ -141,14 +160,42 @@ static bool find_fit(const report_in *r, const char *psd_path, sr_powerlaw *law)
         law->s2 = sr_json_number_or(c, "s2", NAN);
         law->omega1 = sr_json_number_or(c, "omega1", SR_POWERLAW_OMEGA1);
         found = isfinite(law->c0) && isfinite(law->s1) && isfinite(law->s2);
+        if (ci)
+            read_ci(c, ci);
         break;
     }
     cJSON_Delete(root);
     return found;
 }
 
+/* One table row: a segment's eq. 2.1 fit with its 95 % intervals. */
+static void fit_row(sr_html *h, const char *name, const sr_powerlaw *law, const fit_ci *ci)
+{
+    const double v[3] = {law->c0, law->s1, law->s2};
+    sr_html_raw(h, "<tr><td>%s</td>", name);
+    for (int k = 0; k < 3; k++)
+        sr_html_raw(h, "<td>%.4g [%.3g, %.3g]</td>", v[k], ci->lo[k], ci->hi[k]);
+    sr_html_raw(h, "<td>%s</td></tr>\n", ci->method);
+}
+
 static sr_status roughness_section(sr_html *h, report_in *r, sr_error *err)
 {
+    bool table_open = false;
+    for (size_t i = 0; i < r->npsds; i++) {
+        sr_powerlaw law;
+        fit_ci ci;
+        if (!find_fit(r, r->psds[i].path, &law, &ci))
+            continue;
+        if (!table_open)
+            sr_html_raw(h, "<table><caption>Eq. 2.1 fit per segment with 95 %% confidence "
+                           "intervals (snowride-spectral fit; docs/spectral.md)</caption>\n"
+                           "<tr><th>segment</th><th>c0 (m&sup2;/(cycle/m))</th><th>s1</th>"
+                           "<th>s2</th><th>estimator</th></tr>\n");
+        table_open = true;
+        fit_row(h, r->psds[i].name, &law, &ci);
+    }
+    if (table_open)
+        sr_html_raw(h, "</table>\n");
     for (size_t i = 0; i < r->npsds; i++) {
         sr_vcsv t;
         sr_error e;
@@ -180,7 +227,7 @@ static sr_status roughness_section(sr_html *h, report_in *r, sr_error *err)
         char title[200];
         snprintf(title, sizeof title, "Roughness %s", r->psds[i].name);
         sr_powerlaw law;
-        bool have_fit = find_fit(r, r->psds[i].path, &law);
+        bool have_fit = find_fit(r, r->psds[i].path, &law, NULL);
         sr_status st = sr_vreport_roughness(h, title, t.col[0], t.nrows, ys, names, styles, ns,
                                             have_fit ? &law : NULL, err);
         sr_vcsv_free(&t);
