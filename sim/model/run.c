@@ -151,15 +151,11 @@ static const char *drive_name(sr_drive_mode m)
     }
 }
 
-sr_status sr_sim_run(sr_sim *s, const double *y0, sr_run *out, sr_sim_stats *stats, sr_error *err)
+/* The run's requests must be consistent and the profile must hold the whole
+ * vehicle over the whole run: it is never extended (docs/sim/model.md). */
+static sr_status check_span(const sr_sim_config *cfg, double x_start, double ahead, double behind, sr_error *err)
 {
-    const sr_sim_config *cfg = &s->cfg;
     const sr_profile *prof = cfg->ground.profile;
-    double ahead, behind;
-    reach(s, &ahead, &behind);
-    double x_start = cfg->x_start;
-    if (isnan(x_start))
-        x_start = prof ? prof->x0 + behind : 0.0;
     if (cfg->distance < 0 || cfg->duration < 0)
         return sr_error_set(err, SR_E_INVALID, NULL, -1, -1, "distance and duration must be >= 0");
     if (cfg->distance == 0 && !(cfg->duration > 0))
@@ -177,6 +173,150 @@ sr_status sr_sim_run(sr_sim *s, const double *y0, sr_run *out, sr_sim_stats *sta
                                 "ahead of the ski pivot)",
                                 prof->x0, x_end, x_start - behind, need, x_start, cfg->distance, behind, ahead);
     }
+    return SR_OK;
+}
+
+/* Cubic Hermite interpolant of the state at ts inside the step (tp, t], from
+ * the values and derivatives at both ends: the output rate does not cap the
+ * step size, and the interpolant has the order of the stepper's dense output. */
+static void hermite_state(double tp, const double *yp, const double *fp, double t, const double *y,
+                          const double *f, double ts, double *ys)
+{
+    double hh = t - tp, u = (ts - tp) / hh, u2 = u * u, u3 = u2 * u;
+    double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+    for (int i = 0; i < SR_SIM_NY; i++)
+        ys[i] = h00 * yp[i] + h10 * hh * fp[i] + h01 * y[i] + h11 * hh * f[i];
+}
+
+/* A ski deeper than the modelled snow strip leaves the contact law's range
+ * (seed section 3.3): stop the run there rather than extrapolate. */
+static sr_status check_penetration(const sr_sim_config *cfg, const sr_sim_outputs *o, const double *ys, double ts,
+                                   sr_error *err)
+{
+    if (!(o->pen_max > cfg->max_penetration))
+        return SR_OK;
+    char why[128];
+    snprintf(why, sizeof why, "penetration %.3f m beyond the %.3f m snow strip", o->pen_max, cfg->max_penetration);
+    return diverged(ys, ts, why, err);
+}
+
+/* Sample buffers double when full; growing happens outside the RHS. */
+static sr_status grow_buffers(double **buf, size_t *cap, sr_error *err)
+{
+    *cap *= 2;
+    for (int c = 0; c < NCH; c++) {
+        double *nb = realloc(buf[c], *cap * sizeof(double));
+        if (!nb)
+            return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
+        buf[c] = nb;
+    }
+    return SR_OK;
+}
+
+/* One free adaptive step of the integrator, then the checks that end a run
+ * which has left the model's validity (non-finite state, step limit). */
+static sr_status take_step(sr_sim *s, double hmax, double *t, double *y, double *f, sr_error *err)
+{
+    const sr_sim_config *cfg = &s->cfg;
+    if (s->h > hmax)
+        s->h = hmax;
+    int gst = gsl_odeiv2_evolve_apply(s->evolve, s->control, s->step, &s->sys, t, *t + 1e3, &s->h, y);
+    if (gst != GSL_SUCCESS)
+        return diverged(y, *t, gst == GSL_EBADFUNC ? "non-finite forces or singular mass matrix" : gsl_strerror(gst),
+                        err);
+    s->nsteps++;
+    if (cfg->max_steps && s->nsteps > cfg->max_steps)
+        return diverged(y, *t, "step limit reached", err);
+    for (int i = 0; i < SR_SIM_NY; i++)
+        if (!isfinite(y[i]))
+            return diverged(y, *t, "non-finite state", err);
+    if (sr_sim_rhs(s, *t, y, f))
+        return diverged(y, *t, "non-finite forces or singular mass matrix", err);
+    return SR_OK;
+}
+
+/* Channel c's name, quantity and unit: the fixed table, then the seat force,
+ * the penetration and the coordinates; canonical names take the canonical
+ * quantity and unit (docs/formats.md). */
+static void channel_meta(int c, char *nm, size_t nmsize, const char **name, const char **q, const char **u)
+{
+    if (c < NCH_FIXED) {
+        *name = chans[c].name;
+        *q = chans[c].quantity;
+        *u = chans[c].unit;
+    } else if (c == NCH_FIXED) {
+        *name = "F_seat"; *q = "force"; *u = "N";
+    } else if (c == NCH_FIXED + 1) {
+        *name = "pen_max"; *q = "displacement"; *u = "m";
+    } else {
+        int i = c - NCH_FIXED - 2;
+        snprintf(nm, nmsize, "q_%s", sr_sim_dof_name(i));
+        *name = nm;
+        *q = i == SR_Q_PHI_C || i == SR_Q_PHI_S || i == SR_Q_PHI_R || i == SR_Q_PHI_B ? "angle" : "displacement";
+        *u = sr_sim_dof_unit(i);
+    }
+    const sr_canonical *cn = sr_canonical_find(*name);
+    if (cn) {
+        *q = cn->quantity;
+        *u = cn->unit;
+    }
+}
+
+/* Hand every sample buffer to the run store; an adopted buffer is the
+ * store's, so it is cleared here and not freed by the caller. */
+static sr_status adopt_channels(sr_run *out, double rate, double **buf, size_t n, sr_error *err)
+{
+    sr_status st = SR_OK;
+    for (int c = 0; c < NCH && !st; c++) {
+        const char *name, *q, *u;
+        char nm[32];
+        channel_meta(c, nm, sizeof nm, &name, &q, &u);
+        st = sr_run_adopt_channel(out, name, q, u, rate, 0.0, buf[c], (int64_t)n, NULL, err);
+        if (!st)
+            buf[c] = NULL;
+    }
+    return st;
+}
+
+/* The run's provenance in run.json's "sim" object, so a run can be repeated. */
+static void write_metadata(sr_run *out, const sr_sim *s, double x_start, const sr_sim_stats *stt)
+{
+    const sr_sim_config *cfg = &s->cfg;
+    if (!out->extra)
+        out->extra = cJSON_CreateObject();
+    if (!out->extra)
+        return;
+    cJSON *m = cJSON_CreateObject();
+    cJSON_AddStringToObject(m, "vehicle", s->v.name);
+    cJSON_AddStringToObject(m, "vehicle_file", s->v.file);
+    cJSON_AddStringToObject(m, "drive", drive_name(cfg->drive.mode));
+    sr_json_add_number(m, "v0", cfg->v0);
+    sr_json_add_number(m, "v_target", cfg->drive.v_target);
+    sr_json_add_number(m, "x_start", x_start);
+    sr_json_add_number(m, "distance", stt->distance);
+    sr_json_add_number(m, "duration", stt->t_end);
+    cJSON_AddStringToObject(m, "stepper", sr_stepper_name(cfg->stepper));
+    sr_json_add_number(m, "rtol", cfg->rtol);
+    sr_json_add_number(m, "atol", cfg->atol);
+    sr_json_add_number(m, "steps", (double)stt->steps);
+    sr_json_add_number(m, "rhs_evals", (double)stt->rhs_evals);
+    sr_json_add_number(m, "pen_max", stt->pen_max);
+    cJSON_DeleteItemFromObject(out->extra, "sim");
+    cJSON_AddItemToObject(out->extra, "sim", m);
+}
+
+sr_status sr_sim_run(sr_sim *s, const double *y0, sr_run *out, sr_sim_stats *stats, sr_error *err)
+{
+    const sr_sim_config *cfg = &s->cfg;
+    const sr_profile *prof = cfg->ground.profile;
+    double ahead, behind;
+    reach(s, &ahead, &behind);
+    double x_start = cfg->x_start;
+    if (isnan(x_start))
+        x_start = prof ? prof->x0 + behind : 0.0;
+    sr_status st0 = check_span(cfg, x_start, ahead, behind, err);
+    if (st0)
+        return st0;
     double y[SR_SIM_NY];
     if (cfg->equilibrium || !y0) {
         sr_status st = sr_sim_equilibrium(s, x_start, cfg->v0, y, err);
@@ -225,36 +365,18 @@ sr_status sr_sim_run(sr_sim *s, const double *y0, sr_run *out, sr_sim_stats *sta
             if (n == 0 || t == tp) {
                 memcpy(ys, y, sizeof ys);
             } else {
-                double hh = t - tp, u = (ts - tp) / hh, u2 = u * u, u3 = u2 * u;
-                double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
-                for (int i = 0; i < SR_SIM_NY; i++)
-                    ys[i] = h00 * yp[i] + h10 * hh * fp[i] + h01 * y[i] + h11 * hh * f[i];
+                hermite_state(tp, yp, fp, t, y, f, ts, ys);
             }
             sr_sim_outputs o;
             if (sr_sim_outputs_at(s, ts, ys, &o)) {
                 st = diverged(ys, ts, "non-finite forces or singular mass matrix", err);
                 break;
             }
-            if (o.pen_max > cfg->max_penetration) {
-                char why[128];
-                snprintf(why, sizeof why, "penetration %.3f m beyond the %.3f m snow strip", o.pen_max,
-                         cfg->max_penetration);
-                st = diverged(ys, ts, why, err);
+            if ((st = check_penetration(cfg, &o, ys, ts, err)))
                 break;
-            }
             pen_run = fmax(pen_run, o.pen_max);
-            if (n == cap) {
-                cap *= 2;
-                for (int c = 0; c < NCH && !st; c++) {
-                    double *nb = realloc(buf[c], cap * sizeof(double));
-                    if (!nb)
-                        st = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
-                    else
-                        buf[c] = nb;
-                }
-                if (st)
-                    break;
-            }
+            if (n == cap && (st = grow_buffers(buf, &cap, err)))
+                break;
             double v[NCH];
             pack(&o, ys, v);
             for (int c = 0; c < NCH; c++)
@@ -276,58 +398,13 @@ sr_status sr_sim_run(sr_sim *s, const double *y0, sr_run *out, sr_sim_stats *sta
         tp = t;
         memcpy(yp, y, sizeof yp);
         memcpy(fp, f, sizeof fp);
-        if (s->h > hmax)
-            s->h = hmax;
-        int gst = gsl_odeiv2_evolve_apply(s->evolve, s->control, s->step, &s->sys, &t, t + 1e3, &s->h, y);
-        if (gst != GSL_SUCCESS) {
-            st = diverged(y, t, gst == GSL_EBADFUNC ? "non-finite forces or singular mass matrix" : gsl_strerror(gst),
-                          err);
-            break;
-        }
-        s->nsteps++;
-        if (cfg->max_steps && s->nsteps > cfg->max_steps) {
-            st = diverged(y, t, "step limit reached", err);
-            break;
-        }
-        for (int i = 0; i < SR_SIM_NY && !st; i++)
-            if (!isfinite(y[i]))
-                st = diverged(y, t, "non-finite state", err);
-        if (!st && sr_sim_rhs(s, t, y, f))
-            st = diverged(y, t, "non-finite forces or singular mass matrix", err);
+        st = take_step(s, hmax, &t, y, f, err);
         if (!st)
             st = ride_check(cfg, X0, t, y, &t_fast, err);
     }
     s->pen_max_run = fmax(s->pen_max_run, pen_run);
-    if (!st) {
-        for (int c = 0; c < NCH && !st; c++) {
-            const char *name, *q, *u;
-            char nm[32];
-            if (c < NCH_FIXED) {
-                name = chans[c].name;
-                q = chans[c].quantity;
-                u = chans[c].unit;
-            } else if (c == NCH_FIXED) {
-                name = "F_seat"; q = "force"; u = "N";
-            } else if (c == NCH_FIXED + 1) {
-                name = "pen_max"; q = "displacement"; u = "m";
-            } else {
-                int i = c - NCH_FIXED - 2;
-                snprintf(nm, sizeof nm, "q_%s", sr_sim_dof_name(i));
-                name = nm;
-                q = i == SR_Q_PHI_C || i == SR_Q_PHI_S || i == SR_Q_PHI_R || i == SR_Q_PHI_B ? "angle"
-                                                                                             : "displacement";
-                u = sr_sim_dof_unit(i);
-            }
-            const sr_canonical *cn = sr_canonical_find(name);
-            if (cn) {
-                q = cn->quantity;
-                u = cn->unit;
-            }
-            st = sr_run_adopt_channel(out, name, q, u, cfg->rate, 0.0, buf[c], (int64_t)n, NULL, err);
-            if (!st)
-                buf[c] = NULL;
-        }
-    }
+    if (!st)
+        st = adopt_channels(out, cfg->rate, buf, n, err);
     for (int c = 0; c < NCH; c++)
         free(buf[c]);
     if (st)
@@ -340,28 +417,7 @@ sr_status sr_sim_run(sr_sim *s, const double *y0, sr_run *out, sr_sim_stats *sta
     stt.pen_max = pen_run;
     if (stats)
         *stats = stt;
-    /* metadata */
-    if (!out->extra)
-        out->extra = cJSON_CreateObject();
-    if (out->extra) {
-        cJSON *m = cJSON_CreateObject();
-        cJSON_AddStringToObject(m, "vehicle", s->v.name);
-        cJSON_AddStringToObject(m, "vehicle_file", s->v.file);
-        cJSON_AddStringToObject(m, "drive", drive_name(cfg->drive.mode));
-        sr_json_add_number(m, "v0", cfg->v0);
-        sr_json_add_number(m, "v_target", cfg->drive.v_target);
-        sr_json_add_number(m, "x_start", x_start);
-        sr_json_add_number(m, "distance", stt.distance);
-        sr_json_add_number(m, "duration", stt.t_end);
-        cJSON_AddStringToObject(m, "stepper", sr_stepper_name(cfg->stepper));
-        sr_json_add_number(m, "rtol", cfg->rtol);
-        sr_json_add_number(m, "atol", cfg->atol);
-        sr_json_add_number(m, "steps", (double)stt.steps);
-        sr_json_add_number(m, "rhs_evals", (double)stt.rhs_evals);
-        sr_json_add_number(m, "pen_max", stt.pen_max);
-        cJSON_DeleteItemFromObject(out->extra, "sim");
-        cJSON_AddItemToObject(out->extra, "sim", m);
-    }
+    write_metadata(out, s, x_start, &stt);
     return SR_OK;
 }
 
