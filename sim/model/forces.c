@@ -330,67 +330,86 @@ static void track_forces(sr_sim *s, const sr_kstate *k, double F_lon, double Df,
         memcpy(o->T, T, sizeof T);
 }
 
-void sr_forces(sr_sim *s, double t, const sr_kstate *k, double *Q, sr_forces_out *o)
+/* Gravity on every body, unless the mass-matrix pass adds it. */
+static inline void gravity_forces(const sr_sim *s, const sr_kstate *k, double *Q)
 {
     const sr_vparams *p = &s->v.p;
     const sr_derived *d = &s->v.d;
-    unsigned off = s->cfg.off;
-    bool damp = !(off & SR_OFF_DAMPING);
-    memset(Q, 0, sizeof(double) * SR_SIM_NQ);
     sr_ppt pt;
-
-    /* gravity (unless the mass-matrix pass adds it) */
     for (int b = 0; b < (s->gravity_in_mass ? 0 : SR_NBODY); b++) {
         sr_point_eval(k, &d->body[b].at, &pt);
         double F[2] = {0.0, -d->body[b].m * p->gravity};
         sr_point_force(&pt, F, Q);
     }
+}
 
-    /* front: two coil-over-shocks on the ski legs */
+/* Front: two coil-over-shocks on the ski legs and the ski pitch spring with
+ * its limiters. Returns the leg travel at the shock (Dl). */
+static inline double front_suspension(const sr_vparams *p, const sr_kstate *k, bool damp, double *Q)
+{
     double mr = p->front.motion_ratio;
     double Ff = sr_shock_force(&p->front, mr * k->q[SR_Q_DL], mr * k->qd[SR_Q_DL], damp);
     Q[SR_Q_DL] -= 2.0 * mr * Ff;
-    /* ski pitch spring and limiters */
     Q[SR_Q_PHI_S] -= ski_pitch_torque(p, k->q[SR_Q_PHI_S], k->qd[SR_Q_PHI_S], damp);
+    return mr * k->q[SR_Q_DL];
+}
 
-    /* rear: centre unit on the front arm, torsion springs + damper on the
-     * rear arm, pivot arm stops */
-    sr_railgeo rg;
-    sr_rail_geometry(&s->v, k, &rg);
+/* Rear: centre unit on the front arm, torsion springs + damper on the rear
+ * arm, pivot arm stops, each through its travel's derivatives in (Dr, phi_r). */
+static inline void rear_suspension(const sr_vparams *p, const sr_railgeo *rg, bool damp, double *Q)
+{
     double mc = p->centre.motion_ratio;
-    double Fc = sr_shock_force(&p->centre, mc * rg.df, mc * rg.dfd, damp);
-    Q[SR_Q_DR] -= mc * Fc * rg.df_Dr;
-    Q[SR_Q_PHI_R] -= mc * Fc * rg.df_phr;
-    double Fr = rear_unit_force(p, rg.dr, rg.drd, damp);
-    Q[SR_Q_DR] -= Fr * rg.dr_Dr;
-    Q[SR_Q_PHI_R] -= Fr * rg.dr_phr;
-    double Fp = pivot_stop_force(p, rg.Dp, rg.Dpd, damp);
-    Q[SR_Q_DR] -= Fp * rg.Dp_Dr;
-    Q[SR_Q_PHI_R] -= Fp * rg.Dp_phr;
+    double Fc = sr_shock_force(&p->centre, mc * rg->df, mc * rg->dfd, damp);
+    Q[SR_Q_DR] -= mc * Fc * rg->df_Dr;
+    Q[SR_Q_PHI_R] -= mc * Fc * rg->df_phr;
+    double Fr = rear_unit_force(p, rg->dr, rg->drd, damp);
+    Q[SR_Q_DR] -= Fr * rg->dr_Dr;
+    Q[SR_Q_PHI_R] -= Fr * rg->dr_phr;
+    double Fp = pivot_stop_force(p, rg->Dp, rg->Dpd, damp);
+    Q[SR_Q_DR] -= Fp * rg->Dp_Dr;
+    Q[SR_Q_PHI_R] -= Fp * rg->Dp_phr;
+}
 
-    /* seat */
+/* Seat, then the limbs: the share of the driver weight not on the seat
+ * (§3.2.1). Returns the seat force. */
+static inline double seat_forces(const sr_vparams *p, const sr_derived *d, const sr_kstate *k, bool damp, double *Q)
+{
     double Fs = seat_force(p, k->q[SR_Q_DS], k->qd[SR_Q_DS], damp);
     Q[SR_Q_DS] -= Fs;
-    /* limbs: the share of the driver weight not on the seat (§3.2.1) */
     Q[SR_Q_DS] -= d->limb_k * k->q[SR_Q_DS] + (damp ? p->limb_c * k->qd[SR_Q_DS] : 0.0);
+    return Fs;
+}
 
-    /* the load-cell rig of §4.2: three cells (the two ski cells lumped)
-     * held at z = 0, standing in for rigid supports; the ski cell is a
-     * block, two points */
-    if (s->rig) {
-        const sr_pdef *cells[4] = {&d->cell_ski, &d->cell_ski2, &d->cell_front, &d->cell_rear};
-        for (int i = 0; i < 4; i++) {
-            sr_point_eval(k, cells[i], &pt);
-            double F[2] = {0.0, -s->rig_k * pt.r[1]};
-            s->rig_F[i] = F[1];
-            sr_point_force(&pt, F, Q);
-        }
+/* The load-cell rig of §4.2: three cells (the two ski cells lumped) held at
+ * z = 0, standing in for rigid supports; the ski cell is a block, two points. */
+static inline void rig_forces(sr_sim *s, const sr_kstate *k, double *Q)
+{
+    const sr_derived *d = &s->v.d;
+    const sr_pdef *cells[4] = {&d->cell_ski, &d->cell_ski2, &d->cell_front, &d->cell_rear};
+    sr_ppt pt;
+    for (int i = 0; i < 4; i++) {
+        sr_point_eval(k, cells[i], &pt);
+        double F[2] = {0.0, -s->rig_k * pt.r[1]};
+        s->rig_F[i] = F[1];
+        sr_point_force(&pt, F, Q);
     }
+}
 
-    /* snow contact (eq. 3.17), ski friction */
-    double Fski = 0, Frail = 0, pen_max = 0, e = p->contact_exp;
-    bool fric = !(off & SR_OFF_FRICTION);
+/* Summed normal loads and the deepest penetration of the snow contact. */
+typedef struct contact_sum {
+    double Fski, Frail, pen_max;
+} contact_sum;
+
+/* Snow contact (eq. 3.17) at every contact point, with ski friction. */
+static inline void snow_contact(sr_sim *s, double t, const sr_kstate *k, bool damp, bool fric, double *Q,
+                                contact_sum *cs)
+{
+    const sr_vparams *p = &s->v.p;
+    const sr_derived *d = &s->v.d;
+    double e = p->contact_exp;
     double mu_ski = p->ski_mu + p->rail_c * p->rail_split * sr_powe(fabs(k->qd[SR_Q_X]), p->rail_exp);
+    sr_ppt pt;
+    cs->Fski = cs->Frail = cs->pen_max = 0;
     for (size_t i = 0; i < (s->rig ? 0 : d->ncontact); i++) {
         const sr_contact *ct = &d->contact[i];
         sr_point_eval(k, &ct->at, &pt);
@@ -399,8 +418,8 @@ void sr_forces(sr_sim *s, double t, const sr_kstate *k, double *Q, sr_forces_out
         double g = zg - pt.r[1];
         if (g <= 0)
             continue;
-        if (g > pen_max)
-            pen_max = g;
+        if (g > cs->pen_max)
+            cs->pen_max = g;
         double gd = zx * pt.v[0] + zt - pt.v[1];
         double Fn = ct->k * sr_powe(g, e);
         if (damp)
@@ -410,17 +429,77 @@ void sr_forces(sr_sim *s, double t, const sr_kstate *k, double *Q, sr_forces_out
         /* force along -grad g = (-z', 1): conservative over a fixed profile */
         double F[2] = {-Fn * zx, Fn};
         if (ct->part == SR_GROUND_SKI) {
-            Fski += Fn;
+            cs->Fski += Fn;
             if (fric) {
                 double ft = -mu_ski * Fn * tanh(pt.v[0] / p->fric_v_eps);
                 F[0] += ft;
                 F[1] += ft * zx;
             }
         } else {
-            Frail += Fn;
+            cs->Frail += Fn;
         }
         sr_point_force(&pt, F, Q);
     }
+}
+
+/* The rail feels the belt's friction Df in the belt's direction of motion;
+ * then the track model (or, without one, the traction Flon goes straight to
+ * the rail bottom). */
+static inline void rail_belt_forces(sr_sim *s, const sr_kstate *k, double Flon, double Df, double phibdd, double *Q,
+                                    sr_forces_out *o)
+{
+    const sr_vparams *p = &s->v.p;
+    const sr_derived *d = &s->v.d;
+    sr_ppt pt;
+    double rx[2] = {k->crot[SR_Q_PHI_R], -k->srot[SR_Q_PHI_R]};
+    sr_pdef mid = d->body[SR_BODY_RAIL].at;
+    mid.c[0] = 0.5 * (p->rail_x_front + p->rail_x_rear) - p->rail_cm_x;
+    mid.c[1] = p->front_z - p->front_r - p->track_thickness - p->track_lug - p->rail_cm_z;
+    if (!(s->cfg.off & SR_OFF_TRACK)) {
+        if (Df != 0.0) {
+            sr_point_eval(k, &mid, &pt);
+            double F[2] = {-Df * rx[0], -Df * rx[1]};
+            sr_point_force(&pt, F, Q);
+        }
+        track_forces(s, k, Flon, Df, phibdd, Q, o);
+    } else {
+        sr_point_eval(k, &mid, &pt);
+        double F[2] = {Flon * rx[0], Flon * rx[1]};
+        sr_point_force(&pt, F, Q);
+        if (o)
+            memset(o->T, 0, sizeof o->T);
+    }
+}
+
+/* Aerodynamic drag, still air. */
+static inline void aero_drag(const sr_vparams *p, const sr_derived *d, const sr_kstate *k, double *Q)
+{
+    sr_ppt pt;
+    sr_point_eval(k, &d->aero_pt, &pt);
+    double F[2] = {-0.5 * p->air_density * p->aero_cda * fabs(pt.v[0]) * pt.v[0], 0.0};
+    sr_point_force(&pt, F, Q);
+}
+
+void sr_forces(sr_sim *s, double t, const sr_kstate *k, double *Q, sr_forces_out *o)
+{
+    const sr_vparams *p = &s->v.p;
+    const sr_derived *d = &s->v.d;
+    unsigned off = s->cfg.off;
+    bool damp = !(off & SR_OFF_DAMPING);
+    memset(Q, 0, sizeof(double) * SR_SIM_NQ);
+
+    gravity_forces(s, k, Q);
+    double Dl = front_suspension(p, k, damp, Q);
+    sr_railgeo rg;
+    sr_rail_geometry(&s->v, k, &rg);
+    rear_suspension(p, &rg, damp, Q);
+    double Fs = seat_forces(p, d, k, damp, Q);
+    if (s->rig)
+        rig_forces(s, k, Q);
+
+    bool fric = !(off & SR_OFF_FRICTION);
+    contact_sum cs;
+    snow_contact(s, t, k, damp, fric, Q, &cs);
 
     /* traction (eqs. 3.15-3.16), rail drag (eq. 3.3), drive axle (eq. 3.4, 3.14) */
     double vxl = k->qd[SR_Q_X] * k->cphi - k->qd[SR_Q_Z] * k->sphi;
@@ -432,55 +511,32 @@ void sr_forces(sr_sim *s, double t, const sr_kstate *k, double *Q, sr_forces_out
         slip = p->slip_max;
     /* traction.scale: the snow condition (sticky, grainy snow, §4.3.1) as a
      * factor on eq. 3.16; 1 is the seed's law. Zero slip stays zero force. */
-    double Flon = (off & SR_OFF_TRACTION) ? 0.0 : p->traction_scale * sr_traction_force(slip, Frail);
+    double Flon = (off & SR_OFF_TRACTION) ? 0.0 : p->traction_scale * sr_traction_force(slip, cs.Frail);
     double vbelt = wb * p->axle_r;
     double Df = 0.0;
     if (fric)
-        Df = (p->rail_mu + p->rail_c * (1.0 - p->rail_split) * sr_powe(fabs(vbelt), p->rail_exp)) * Frail *
+        Df = (p->rail_mu + p->rail_c * (1.0 - p->rail_split) * sr_powe(fabs(vbelt), p->rail_exp)) * cs.Frail *
              tanh(vbelt / p->fric_v_eps);
     double tau = sr_drive_torque(s, t, k);
     s->last_tau = tau;
     double Tload = Flon * d->r_eff + Df * p->axle_r; /* eq. 3.14 (friction opposing the belt) */
     Q[SR_Q_PHI_B] += tau - Tload;
     double phibdd = (tau - Tload) / d->I_drive;      /* eq. 3.4 */
-    /* the rail feels the belt's friction in the belt's direction of motion */
-    double rx[2] = {k->crot[SR_Q_PHI_R], -k->srot[SR_Q_PHI_R]};
-    sr_pdef mid = d->body[SR_BODY_RAIL].at;
-    mid.c[0] = 0.5 * (p->rail_x_front + p->rail_x_rear) - p->rail_cm_x;
-    mid.c[1] = p->front_z - p->front_r - p->track_thickness - p->track_lug - p->rail_cm_z;
-    if (!(off & SR_OFF_TRACK)) {
-        if (Df != 0.0) {
-            sr_point_eval(k, &mid, &pt);
-            double F[2] = {-Df * rx[0], -Df * rx[1]};
-            sr_point_force(&pt, F, Q);
-        }
-        track_forces(s, k, Flon, Df, phibdd, Q, o);
-    } else {
-        sr_point_eval(k, &mid, &pt);
-        /* no belt model: the traction goes straight to the rail bottom */
-        double F[2] = {Flon * rx[0], Flon * rx[1]};
-        sr_point_force(&pt, F, Q);
-        if (o)
-            memset(o->T, 0, sizeof o->T);
-    }
+    rail_belt_forces(s, k, Flon, Df, phibdd, Q, o);
 
-    /* aerodynamic drag, still air */
-    if (!(off & SR_OFF_AERO)) {
-        sr_point_eval(k, &d->aero_pt, &pt);
-        double F[2] = {-0.5 * p->air_density * p->aero_cda * fabs(pt.v[0]) * pt.v[0], 0.0};
-        sr_point_force(&pt, F, Q);
-    }
+    if (!(off & SR_OFF_AERO))
+        aero_drag(p, d, k, Q);
 
     if (o) {
-        o->F_ski = Fski;
-        o->F_rail = Frail;
+        o->F_ski = cs.Fski;
+        o->F_rail = cs.Frail;
         o->F_lon = Flon;
         o->slip = slip;
         o->F_seat = Fs;
-        o->pen_max = pen_max;
+        o->pen_max = cs.pen_max;
         o->tau = tau;
-        o->Dcs = mc * rg.df;
-        o->Dl = mr * k->q[SR_Q_DL];
+        o->Dcs = p->centre.motion_ratio * rg.df;
+        o->Dl = Dl;
         o->Dp = rg.Dp;
     }
 }
