@@ -126,6 +126,100 @@ static double column_std(const gsl_matrix *X, size_t j)
     return n > 1 ? sqrt(ss / (double)(n - 1)) : 0.0;
 }
 
+/* Keep the columns of Xall that are independent of the earlier ones
+ * (modified Gram-Schmidt, orthonormal basis in Q): Design-Expert's "aliased
+ * terms". Kept terms go to f->terms and their column numbers to keep;
+ * returns how many were kept. */
+static size_t independent_columns(const gsl_matrix *Xall, gsl_matrix *Q, size_t n, size_t nt,
+                                  const sr_doe_term *all, sr_doe_fit *f, size_t *keep)
+{
+    size_t p = 0;
+    for (size_t t = 0; t < nt; t++) {
+        gsl_vector_view q = gsl_matrix_column(Q, p);
+        gsl_vector_const_view col = gsl_matrix_const_column(Xall, t);
+        gsl_vector_memcpy(&q.vector, &col.vector);
+        double norm0 = gsl_blas_dnrm2(&q.vector);
+        for (size_t u = 0; u < p; u++) {
+            gsl_vector_view qu = gsl_matrix_column(Q, u);
+            double dot;
+            gsl_blas_ddot(&qu.vector, &q.vector, &dot);
+            gsl_blas_daxpy(-dot, &qu.vector, &q.vector);
+        }
+        double norm = gsl_blas_dnrm2(&q.vector);
+        if (norm0 == 0 || norm <= ALIAS_TOL * norm0 || p == n) {
+            f->aliased[f->naliased++] = all[t];
+            continue;
+        }
+        gsl_vector_scale(&q.vector, 1.0 / norm);
+        f->terms[p] = all[t];
+        keep[p++] = t;
+    }
+    return p;
+}
+
+/* Residuals, leverages h_ii = x_i' (X'X)^-1 x_i, and the fit's summary:
+ * SSE, SST, PRESS (leave-one-out residuals e/(1-h)), R^2, adjusted and
+ * predicted R^2, sigma. */
+static void residual_statistics(sr_doe_fit *f, const gsl_matrix *X, const gsl_vector *yv, size_t n, size_t p)
+{
+    double ymean = 0;
+    for (size_t i = 0; i < n; i++)
+        ymean += gsl_vector_get(yv, i);
+    ymean /= (double)n;
+    f->ymean = ymean;
+    double sse = 0, sst = 0, press = 0;
+    bool press_ok = true;
+    for (size_t i = 0; i < n; i++) {
+        double yhat = 0, h = 0;
+        for (size_t a = 0; a < p; a++) {
+            double xa = gsl_matrix_get(X, i, a);
+            yhat += xa * f->b[a];
+            for (size_t b2 = 0; b2 < p; b2++)
+                h += xa * f->xtx_inv[a * p + b2] * gsl_matrix_get(X, i, b2);
+        }
+        double e = gsl_vector_get(yv, i) - yhat, dy = gsl_vector_get(yv, i) - ymean;
+        f->resid[i] = e;
+        f->hat[i] = h;
+        sse += e * e;
+        sst += dy * dy;
+        if (1.0 - h < HAT_ONE_TOL)
+            press_ok = false;
+        else
+            press += (e / (1.0 - h)) * (e / (1.0 - h));
+    }
+    f->sse = sse;
+    f->sst = sst;
+    f->press = press_ok ? press : NAN;
+    f->r2 = sst > 0 ? 1.0 - sse / sst : NAN;
+    f->r2adj = (sst > 0 && f->dof > 0)
+                   ? 1.0 - (sse / (double)f->dof) / (sst / (double)(n - 1))
+                   : NAN;
+    f->r2pred = (sst > 0 && press_ok) ? 1.0 - press / sst : NAN;
+    f->sigma = f->dof > 0 ? sqrt(sse / (double)f->dof) : NAN;
+}
+
+/* Per term: standard error sigma sqrt((X'X)^-1_aa), t, two-sided p from
+ * Student's t on the residual dof, and the standardised coefficient. */
+static void term_statistics(sr_doe_fit *f, const gsl_matrix *X, size_t n, size_t p)
+{
+    double sy = sqrt(f->sst / (double)(n - 1));
+    for (size_t a = 0; a < p; a++) {
+        double se = f->sigma * sqrt(f->xtx_inv[a * p + a]);
+        f->se[a] = se;
+        if (f->dof == 0) {
+            f->t[a] = f->pval[a] = NAN;
+        } else if (se > 0) {
+            f->t[a] = f->b[a] / se;
+            f->pval[a] = 2.0 * gsl_cdf_tdist_Q(fabs(f->t[a]), (double)f->dof);
+        } else {
+            /* an exact fit: the effect is certain unless it is zero */
+            f->t[a] = f->b[a] == 0 ? 0 : copysign(INFINITY, f->b[a]);
+            f->pval[a] = f->b[a] == 0 ? 1.0 : 0.0;
+        }
+        f->beta[a] = sy > 0 ? f->b[a] * column_std(X, a) / sy : NAN;
+    }
+}
+
 sr_status sr_doe_fit_model(const sr_doe_design *d, const double *y, sr_doe_model_kind m,
                            const sr_doe_factors *fs, sr_doe_fit *f, sr_error *err)
 {
@@ -162,29 +256,7 @@ sr_status sr_doe_fit_model(const sr_doe_design *d, const double *y, sr_doe_model
             gsl_matrix_set(Xall, r, t, sr_doe_term_eval(&all[t], k, d->x + i * k));
         gsl_vector_set(yv, r++, y[i]);
     }
-    /* Keep the columns that are independent of the earlier ones (modified
-     * Gram-Schmidt, orthonormal basis in Q): Design-Expert's "aliased terms". */
-    size_t p = 0;
-    for (size_t t = 0; t < nt; t++) {
-        gsl_vector_view q = gsl_matrix_column(Q, p);
-        gsl_vector_const_view col = gsl_matrix_const_column(Xall, t);
-        gsl_vector_memcpy(&q.vector, &col.vector);
-        double norm0 = gsl_blas_dnrm2(&q.vector);
-        for (size_t u = 0; u < p; u++) {
-            gsl_vector_view qu = gsl_matrix_column(Q, u);
-            double dot;
-            gsl_blas_ddot(&qu.vector, &q.vector, &dot);
-            gsl_blas_daxpy(-dot, &qu.vector, &q.vector);
-        }
-        double norm = gsl_blas_dnrm2(&q.vector);
-        if (norm0 == 0 || norm <= ALIAS_TOL * norm0 || p == n) {
-            f->aliased[f->naliased++] = all[t];
-            continue;
-        }
-        gsl_vector_scale(&q.vector, 1.0 / norm);
-        f->terms[p] = all[t];
-        keep[p++] = t;
-    }
+    size_t p = independent_columns(Xall, Q, n, nt, all, f, keep);
     f->p = p;
     f->dof = n - p;
     f->b = calloc(p, sizeof *f->b);
@@ -229,56 +301,8 @@ sr_status sr_doe_fit_model(const sr_doe_design *d, const double *y, sr_doe_model
                     for (size_t b2 = 0; b2 < p; b2++)
                         f->xtx_inv[a * p + b2] = gsl_matrix_get(A, a, b2);
                 }
-                double ymean = 0;
-                for (size_t i = 0; i < n; i++)
-                    ymean += gsl_vector_get(yv, i);
-                ymean /= (double)n;
-                f->ymean = ymean;
-                double sse = 0, sst = 0, press = 0;
-                bool press_ok = true;
-                for (size_t i = 0; i < n; i++) {
-                    double yhat = 0, h = 0;
-                    for (size_t a = 0; a < p; a++) {
-                        double xa = gsl_matrix_get(X, i, a);
-                        yhat += xa * f->b[a];
-                        for (size_t b2 = 0; b2 < p; b2++)
-                            h += xa * f->xtx_inv[a * p + b2] * gsl_matrix_get(X, i, b2);
-                    }
-                    double e = gsl_vector_get(yv, i) - yhat, dy = gsl_vector_get(yv, i) - ymean;
-                    f->resid[i] = e;
-                    f->hat[i] = h;
-                    sse += e * e;
-                    sst += dy * dy;
-                    if (1.0 - h < HAT_ONE_TOL)
-                        press_ok = false;
-                    else
-                        press += (e / (1.0 - h)) * (e / (1.0 - h));
-                }
-                f->sse = sse;
-                f->sst = sst;
-                f->press = press_ok ? press : NAN;
-                f->r2 = sst > 0 ? 1.0 - sse / sst : NAN;
-                f->r2adj = (sst > 0 && f->dof > 0)
-                               ? 1.0 - (sse / (double)f->dof) / (sst / (double)(n - 1))
-                               : NAN;
-                f->r2pred = (sst > 0 && press_ok) ? 1.0 - press / sst : NAN;
-                f->sigma = f->dof > 0 ? sqrt(sse / (double)f->dof) : NAN;
-                double sy = sqrt(sst / (double)(n - 1));
-                for (size_t a = 0; a < p; a++) {
-                    double se = f->sigma * sqrt(f->xtx_inv[a * p + a]);
-                    f->se[a] = se;
-                    if (f->dof == 0) {
-                        f->t[a] = f->pval[a] = NAN;
-                    } else if (se > 0) {
-                        f->t[a] = f->b[a] / se;
-                        f->pval[a] = 2.0 * gsl_cdf_tdist_Q(fabs(f->t[a]), (double)f->dof);
-                    } else {
-                        /* an exact fit: the effect is certain unless it is zero */
-                        f->t[a] = f->b[a] == 0 ? 0 : copysign(INFINITY, f->b[a]);
-                        f->pval[a] = f->b[a] == 0 ? 1.0 : 0.0;
-                    }
-                    f->beta[a] = sy > 0 ? f->b[a] * column_std(X, a) / sy : NAN;
-                }
+                residual_statistics(f, X, yv, n, p);
+                term_statistics(f, X, n, p);
                 if (fs && natural_coefficients(f, fs))
                     s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "natural coefficients");
             }
