@@ -212,25 +212,12 @@ static void figures(FILE *f, const sr_doe_analysis *a)
     }
 }
 
-sr_status sr_doe_report_write(const char *path, const sr_doe_analysis *a, const char *title,
-                              const char *notes_html, bool force, sr_error *err)
+/* The design: name, runs, and for a fraction its generators, resolution,
+ * word-length pattern and the aliases of each main effect. */
+static void design_section(FILE *f, const sr_doe_analysis *a)
 {
-    sr_afile *af;
-    sr_status s = sr_afile_open(path, force, &af, err);
-    if (s)
-        return s;
-    FILE *f = sr_afile_stream(af);
     const sr_doe_factors *fs = a->fs;
     const sr_doe_design *d = a->d;
-    fprintf(f, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>");
-    html_text(f, title);
-    fprintf(f, "</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:auto}"
-               "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #aaa;"
-               "padding:2px 6px;text-align:right}figure{margin:12px 0}</style></head><body>\n<h1>");
-    html_text(f, title);
-    fprintf(f, "</h1>\n");
-    if (notes_html)
-        fputs(notes_html, f);
     fprintf(f, "<h2>Design</h2>\n<p>");
     html_text(f, d->name);
     fprintf(f, ": %zu runs, %zu failed. Response: ", d->n, a->nfailed);
@@ -261,26 +248,37 @@ sr_status sr_doe_report_write(const char *path, const sr_doe_analysis *a, const 
         }
         fprintf(f, "</p>\n");
     }
-    if (a->out && a->nfailed) {
-        fprintf(f, "<h3>Failed runs</h3>\n<table><tr><th>run</th>");
-        for (size_t j = 0; j < fs->k; j++) {
-            fprintf(f, "<th>");
-            html_text(f, fs->f[j].name);
-            fprintf(f, "</th>");
-        }
-        fprintf(f, "<th>message</th></tr>\n");
-        for (size_t i = 0; i < d->n; i++) {
-            if (!a->out[i].status)
-                continue;
-            fprintf(f, "<tr><td>%zu</td>", i + 1);
-            for (size_t j = 0; j < fs->k; j++)
-                num(f, sr_doe_natural(&fs->f[j], d->x[i * d->k + j]));
-            fprintf(f, "<td style=\"text-align:left\">");
-            html_text(f, a->out[i].message);
-            fprintf(f, "</td></tr>\n");
-        }
-        fprintf(f, "</table>\n");
+}
+
+/* Failed runs with their factor settings and the reason, so they can be rerun. */
+static void failed_runs_table(FILE *f, const sr_doe_analysis *a)
+{
+    const sr_doe_factors *fs = a->fs;
+    const sr_doe_design *d = a->d;
+    fprintf(f, "<h3>Failed runs</h3>\n<table><tr><th>run</th>");
+    for (size_t j = 0; j < fs->k; j++) {
+        fprintf(f, "<th>");
+        html_text(f, fs->f[j].name);
+        fprintf(f, "</th>");
     }
+    fprintf(f, "<th>message</th></tr>\n");
+    for (size_t i = 0; i < d->n; i++) {
+        if (!a->out[i].status)
+            continue;
+        fprintf(f, "<tr><td>%zu</td>", i + 1);
+        for (size_t j = 0; j < fs->k; j++)
+            num(f, sr_doe_natural(&fs->f[j], d->x[i * d->k + j]));
+        fprintf(f, "<td style=\"text-align:left\">");
+        html_text(f, a->out[i].message);
+        fprintf(f, "</td></tr>\n");
+    }
+    fprintf(f, "</table>\n");
+}
+
+/* Coded letter, name, parameter path and the low/high levels of each factor. */
+static void factor_table(FILE *f, const sr_doe_analysis *a)
+{
+    const sr_doe_factors *fs = a->fs;
     fprintf(f, "<table><tr><th>coded</th><th>factor</th><th>parameter</th><th>low</th>"
                "<th>high</th></tr>\n");
     for (size_t j = 0; j < fs->k; j++) {
@@ -291,8 +289,12 @@ sr_status sr_doe_report_write(const char *path, const sr_doe_analysis *a, const 
         fprintf(f, "</td><td>%.6g</td><td>%.6g</td></tr>\n", fs->f[j].low, fs->f[j].high);
     }
     fprintf(f, "</table>\n");
+}
 
-    /* Table 5.2 */
+/* Table 5.2 of the seed: terms ranked by P-value and by |standardised beta|. */
+static void ranking_table(FILE *f, const sr_doe_analysis *a)
+{
+    const sr_doe_factors *fs = a->fs;
     size_t byp[SR_DOE_MAX_FACTORS + 1], byb[SR_DOE_MAX_FACTORS + 1];
     sr_doe_rank(&a->linear, byp, byb);
     char lb[256];
@@ -310,7 +312,12 @@ sr_status sr_doe_report_write(const char *path, const sr_doe_analysis *a, const 
         fprintf(f, "</tr>\n");
     }
     fprintf(f, "</table>\n");
-    /* main effects with 95 % intervals (Fig. 5.4's I-beams) */
+}
+
+/* Main effects with 95 % intervals (Fig. 5.4's I-beams). */
+static void main_effects_table(FILE *f, const sr_doe_analysis *a)
+{
+    const sr_doe_factors *fs = a->fs;
     fprintf(f, "<h2>Main effects</h2>\n<table><tr><th>factor</th><th>at low</th><th>&plusmn;95 "
                "%%</th><th>at high</th><th>&plusmn;95 %%</th></tr>\n");
     for (size_t j = 0; j < fs->k; j++) {
@@ -332,7 +339,12 @@ sr_status sr_doe_report_write(const char *path, const sr_doe_analysis *a, const 
         fprintf(f, "</tr>\n");
     }
     fprintf(f, "</table>\n");
-    /* Table 5.4 */
+}
+
+/* Table 5.4 of the seed: steepest-descent increments in natural units. */
+static void descent_table(FILE *f, const sr_doe_analysis *a)
+{
+    const sr_doe_factors *fs = a->fs;
     fprintf(f, "<h2>Steepest-descent increments (Table 5.4 rule)</h2>\n<p>The key factor ");
     html_text(f, fs->f[a->key].name);
     fprintf(f, " moves one coded unit against the gradient of the linear model, the others in "
@@ -346,23 +358,54 @@ sr_status sr_doe_report_write(const char *path, const sr_doe_analysis *a, const 
     for (size_t j = 0; j < fs->k; j++)
         num(f, a->dnat[j]);
     fprintf(f, "</tr></table>\n");
+}
 
+/* Effects by alias chain, largest first. */
+static void effects_table(FILE *f, const sr_doe_analysis *a)
+{
+    fprintf(f, "<h2>Effects (largest first)</h2>\n<table><tr><th>alias chain</th><th>effect"
+               "</th></tr>\n");
+    for (size_t i = a->neffects; i-- > 0;) {
+        fprintf(f, "<tr><td>");
+        html_text(f, a->effects[i].chain);
+        fprintf(f, "</td>");
+        num(f, a->effects[i].effect);
+        fprintf(f, "</tr>\n");
+    }
+    fprintf(f, "</table>\n");
+}
+
+sr_status sr_doe_report_write(const char *path, const sr_doe_analysis *a, const char *title,
+                              const char *notes_html, bool force, sr_error *err)
+{
+    sr_afile *af;
+    sr_status s = sr_afile_open(path, force, &af, err);
+    if (s)
+        return s;
+    FILE *f = sr_afile_stream(af);
+    const sr_doe_factors *fs = a->fs;
+    fprintf(f, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>");
+    html_text(f, title);
+    fprintf(f, "</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:auto}"
+               "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #aaa;"
+               "padding:2px 6px;text-align:right}figure{margin:12px 0}</style></head><body>\n<h1>");
+    html_text(f, title);
+    fprintf(f, "</h1>\n");
+    if (notes_html)
+        fputs(notes_html, f);
+    design_section(f, a);
+    if (a->out && a->nfailed)
+        failed_runs_table(f, a);
+    factor_table(f, a);
+    ranking_table(f, a);
+    main_effects_table(f, a);
+    descent_table(f, a);
     fprintf(f, "<h2>Models</h2>\n");
     fit_table(f, &a->linear, fs, "Linear");
     if (a->fit.model != SR_DOE_LINEAR)
         fit_table(f, &a->fit, fs, "Chosen");
-    if (a->has_effects) {
-        fprintf(f, "<h2>Effects (largest first)</h2>\n<table><tr><th>alias chain</th><th>effect"
-                   "</th></tr>\n");
-        for (size_t i = a->neffects; i-- > 0;) {
-            fprintf(f, "<tr><td>");
-            html_text(f, a->effects[i].chain);
-            fprintf(f, "</td>");
-            num(f, a->effects[i].effect);
-            fprintf(f, "</tr>\n");
-        }
-        fprintf(f, "</table>\n");
-    }
+    if (a->has_effects)
+        effects_table(f, a);
     fprintf(f, "<h2>Figures</h2>\n");
     figures(f, a);
     fprintf(f, "</body></html>\n");
