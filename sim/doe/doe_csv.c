@@ -160,6 +160,111 @@ sr_status sr_doe_design_read(const char *path, sr_doe_factors *fs, sr_doe_design
     return s;
 }
 
+/* The design's '#' header lines; unknown comments are ignored. */
+typedef struct design_header {
+    char name[64], gens[256];
+    int p;
+    double alpha;
+} design_header;
+
+/* One '#' line: the design name, p, generators, alpha, or a factor (which
+ * must come before the column line, since it fixes the row width). */
+static sr_status parse_comment(const char *ln, const char *path, long line, bool columns, design_header *h,
+                               sr_doe_factors *fs, sr_error *err)
+{
+    char a[64], b2[64], c[200];
+    double lo, hi;
+    if (!strncmp(ln, "# design: ", 10))
+        snprintf(h->name, sizeof h->name, "%s", ln + 10);
+    else if (!strncmp(ln, "# p: ", 5)) {
+        char *end;
+        long v = strtol(ln + 5, &end, 10);
+        h->p = (*end || v < -1 || v > 12) ? -2 : (int)v; /* -2: checked below */
+    }
+    else if (!strncmp(ln, "# generators: ", 14))
+        snprintf(h->gens, sizeof h->gens, "%s", ln + 14);
+    else if (!strncmp(ln, "# alpha: ", 9))
+        h->alpha = strtod(ln + 9, NULL);
+    else if (!strncmp(ln, "# factor: ", 10)) {
+        if (columns) /* the row width is fixed by then */
+            return bad(err, path, line, "'# factor:' lines must precede the column line");
+        if (sscanf(ln + 10, "%63s %63s %199s %lf %lf", a, b2, c, &lo, &hi) != 5)
+            return bad(err, path, line, "factor line: expected LETTER NAME PATH LOW HIGH");
+        sr_status s = sr_doe_factors_add(fs, b2, c, lo, hi, err);
+        if (s) {
+            if (err) {
+                snprintf(err->file, sizeof err->file, "%s", path);
+                err->line = line;
+            }
+            return s;
+        }
+    }
+    return SR_OK;
+}
+
+/* Row storage doubles when full; on failure both buffers are freed. */
+static sr_status grow_rows(double **x, sr_doe_point_kind **kinds, size_t *cap, size_t k, const char *path,
+                           long line, sr_error *err)
+{
+    *cap = *cap ? 2 * *cap : 64;
+    double *nx = realloc(*x, *cap * k * sizeof **x);
+    sr_doe_point_kind *nk = realloc(*kinds, *cap * sizeof **kinds);
+    if (!nx || !nk) {
+        free(nx ? nx : *x);
+        free(nk ? nk : *kinds);
+        *x = NULL;
+        *kinds = NULL;
+        return sr_error_set(err, SR_E_NOMEM, path, -1, line, "design rows");
+    }
+    *x = nx;
+    *kinds = nk;
+    return SR_OK;
+}
+
+/* One design row. Fields: run, kind, k natural, k coded (then anything);
+ * only the kind and the coded values are read, the natural ones follow
+ * from the factors. */
+static sr_status parse_row(char *ln, size_t k, const char *path, long line, double *x, sr_doe_point_kind *kind,
+                           sr_error *err)
+{
+    char *f2 = NULL, *tok = strtok_r(ln, ",", &f2);
+    size_t field = 0;
+    for (; tok; tok = strtok_r(NULL, ",", &f2), field++) {
+        if (field == 1)
+            *kind = !strcmp(tok, "factorial") ? SR_DOE_PT_FACTORIAL
+                    : !strcmp(tok, "axial")   ? SR_DOE_PT_AXIAL
+                    : !strcmp(tok, "centre")  ? SR_DOE_PT_CENTRE
+                                              : SR_DOE_PT_OTHER;
+        if (field >= 2 + k && field < 2 + 2 * k) {
+            char *end;
+            errno = 0;
+            double v = strtod(tok, &end);
+            if (end == tok || *end || !isfinite(v))
+                return bad(err, path, line, "coded value is not a number");
+            x[field - 2 - k] = v;
+        }
+    }
+    if (field < 2 + 2 * k)
+        return bad(err, path, line, "row has fewer fields than run, kind and 2 per factor");
+    return SR_OK;
+}
+
+/* The p generators "E=ABCD ..." of a 2^(k-p) fraction, over the k-p base
+ * factors; frees d when they do not match p. */
+static sr_status parse_generators(char *gens, int p, size_t k, sr_doe_design *d, const char *path, sr_error *err)
+{
+    size_t b = k - (size_t)p;
+    char *g2 = NULL, *tok = strtok_r(gens, " ", &g2);
+    for (int g = 0; g < p; g++, tok = strtok_r(NULL, " ", &g2)) {
+        char *eq = tok ? strchr(tok, '=') : NULL;
+        if (!eq || sr_doe_effect_parse(eq + 1, b, &d->gen[g], err)) {
+            sr_doe_design_free(d);
+            return bad(err, path, -1, "'# generators:' does not match '# p:'");
+        }
+    }
+    return SR_OK;
+}
+
 sr_status sr_doe_design_parse(const char *path, const char *data, size_t size,
                               sr_doe_factors *fs, sr_doe_design *d, sr_error *err)
 {
@@ -171,9 +276,7 @@ sr_status sr_doe_design_parse(const char *path, const char *data, size_t size,
     sr_status s = SR_OK;
     memset(fs, 0, sizeof *fs);
     memset(d, 0, sizeof *d);
-    char name[64] = "", gens[256] = "";
-    int p = -1;
-    double alpha = 0;
+    design_header h = {.name = "", .gens = "", .p = -1, .alpha = 0};
     size_t nrows = 0, cap = 0;
     double *x = NULL;
     sr_doe_point_kind *kinds = NULL;
@@ -186,36 +289,8 @@ sr_status sr_doe_design_parse(const char *path, const char *data, size_t size,
         if (len && ln[len - 1] == '\r')
             ln[--len] = '\0';
         if (ln[0] == '#') {
-            char a[64], b2[64], c[200];
-            double lo, hi;
-            if (!strncmp(ln, "# design: ", 10))
-                snprintf(name, sizeof name, "%s", ln + 10);
-            else if (!strncmp(ln, "# p: ", 5)) {
-                char *end;
-                long v = strtol(ln + 5, &end, 10);
-                p = (*end || v < -1 || v > 12) ? -2 : (int)v; /* -2: checked below */
-            }
-            else if (!strncmp(ln, "# generators: ", 14))
-                snprintf(gens, sizeof gens, "%s", ln + 14);
-            else if (!strncmp(ln, "# alpha: ", 9))
-                alpha = strtod(ln + 9, NULL);
-            else if (!strncmp(ln, "# factor: ", 10)) {
-                if (columns) { /* the row width is fixed by then */
-                    s = bad(err, path, line, "'# factor:' lines must precede the column line");
-                    goto fail;
-                }
-                if (sscanf(ln + 10, "%63s %63s %199s %lf %lf", a, b2, c, &lo, &hi) != 5) {
-                    s = bad(err, path, line, "factor line: expected LETTER NAME PATH LOW HIGH");
-                    goto fail;
-                }
-                if ((s = sr_doe_factors_add(fs, b2, c, lo, hi, err))) {
-                    if (err) {
-                        snprintf(err->file, sizeof err->file, "%s", path);
-                        err->line = line;
-                    }
-                    goto fail;
-                }
-            }
+            if ((s = parse_comment(ln, path, line, columns, &h, fs, err)))
+                goto fail;
             continue;
         }
         if (!columns) { /* the column line */
@@ -230,56 +305,21 @@ sr_status sr_doe_design_parse(const char *path, const char *data, size_t size,
             }
             continue;
         }
-        if (nrows == cap) {
-            cap = cap ? 2 * cap : 64;
-            double *nx = realloc(x, cap * fs->k * sizeof *x);
-            sr_doe_point_kind *nk = realloc(kinds, cap * sizeof *kinds);
-            if (!nx || !nk) {
-                free(nx ? nx : x);
-                free(nk ? nk : kinds);
-                x = NULL;
-                kinds = NULL;
-                s = sr_error_set(err, SR_E_NOMEM, path, -1, line, "design rows");
-                goto fail;
-            }
-            x = nx;
-            kinds = nk;
-        }
-        /* fields: run, kind, k natural, k coded (then anything) */
-        char *f2 = NULL, *tok = strtok_r(ln, ",", &f2);
-        size_t field = 0;
-        for (; tok; tok = strtok_r(NULL, ",", &f2), field++) {
-            if (field == 1)
-                kinds[nrows] = !strcmp(tok, "factorial") ? SR_DOE_PT_FACTORIAL
-                               : !strcmp(tok, "axial")   ? SR_DOE_PT_AXIAL
-                               : !strcmp(tok, "centre")  ? SR_DOE_PT_CENTRE
-                                                         : SR_DOE_PT_OTHER;
-            if (field >= 2 + fs->k && field < 2 + 2 * fs->k) {
-                char *end;
-                errno = 0;
-                double v = strtod(tok, &end);
-                if (end == tok || *end || !isfinite(v)) {
-                    s = bad(err, path, line, "coded value is not a number");
-                    goto fail;
-                }
-                x[nrows * fs->k + field - 2 - fs->k] = v;
-            }
-        }
-        if (field < 2 + 2 * fs->k) {
-            s = bad(err, path, line, "row has fewer fields than run, kind and 2 per factor");
+        if (nrows == cap && (s = grow_rows(&x, &kinds, &cap, fs->k, path, line, err)))
             goto fail;
-        }
+        if ((s = parse_row(ln, fs->k, path, line, x + nrows * fs->k, &kinds[nrows], err)))
+            goto fail;
         nrows++;
     }
     if (nrows == 0) {
         s = bad(err, path, line, "no design rows");
         goto fail;
     }
-    if (p < -1 || p > 12 || (p > 0 && (size_t)p >= fs->k)) {
+    if (h.p < -1 || h.p > 12 || (h.p > 0 && (size_t)h.p >= fs->k)) {
         s = bad(err, path, -1, "'# p:' must be -1 (not two-level) or 0 <= p < factors, p <= 12");
         goto fail;
     }
-    for (size_t i = 0; p >= 0 && i < nrows * fs->k; i++)
+    for (size_t i = 0; h.p >= 0 && i < nrows * fs->k; i++)
         if (x[i] != 1.0 && x[i] != -1.0) {
             s = bad(err, path, -1, "a two-level design ('# p:' >= 0) has coded values other "
                                    "than -1 and +1");
@@ -289,21 +329,11 @@ sr_status sr_doe_design_parse(const char *path, const char *data, size_t size,
         goto fail;
     memcpy(d->x, x, nrows * fs->k * sizeof *x);
     memcpy(d->kind, kinds, nrows * sizeof *kinds);
-    snprintf(d->name, sizeof d->name, "%s", name[0] ? name : "design");
-    d->p = p;
-    d->alpha = alpha;
-    if (p > 0) {
-        size_t b = fs->k - (size_t)p;
-        char *g2 = NULL, *tok = strtok_r(gens, " ", &g2);
-        for (int g = 0; g < p; g++, tok = strtok_r(NULL, " ", &g2)) {
-            char *eq = tok ? strchr(tok, '=') : NULL;
-            if (!eq || sr_doe_effect_parse(eq + 1, b, &d->gen[g], err)) {
-                sr_doe_design_free(d);
-                s = bad(err, path, -1, "'# generators:' does not match '# p:'");
-                goto fail;
-            }
-        }
-    }
+    snprintf(d->name, sizeof d->name, "%s", h.name[0] ? h.name : "design");
+    d->p = h.p;
+    d->alpha = h.alpha;
+    if (h.p > 0 && (s = parse_generators(h.gens, h.p, fs->k, d, path, err)))
+        goto fail;
     free(x);
     free(kinds);
     free(text);
