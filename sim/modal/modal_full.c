@@ -237,31 +237,12 @@ static int cmp_freq(const void *a, const void *b)
     return (x->omega_n > y->omega_n) - (x->omega_n < y->omega_n);
 }
 
-sr_status sr_full_modes_solve(sr_full_model *fm, sr_full_modes *out, sr_error *err)
+/* Reduced state z = (q_free, dq_free); column j of the Jacobian J by
+ * central differences of the full RHS about the equilibrium. */
+static sr_status full_jacobian(sr_sim *sim, const sr_full_model *fm, const sr_full_modes *out, gsl_matrix *J,
+                               sr_error *err)
 {
-    memset(out, 0, sizeof *out);
-    sr_sim_config cfg = fm->cfg;
-    cfg.drive.mode = SR_DRIVE_NONE;
-    sr_sim *sim = NULL;
-    sr_status s = sr_sim_new(fm->vehicle, &cfg, &sim, err);
-    if (s != SR_OK)
-        return s;
-    size_t nf = 0;
-    for (int i = 0; i < SR_SIM_NQ; i++)
-        if (!(cfg.lock & (1u << i)))
-            out->free_dof[nf++] = i;
-    out->nfree = nf;
-    size_t n = 2 * nf;
-    gsl_matrix *J = gsl_matrix_alloc(n, n);
-    gsl_vector_complex *eval = gsl_vector_complex_alloc(n);
-    gsl_matrix_complex *evec = gsl_matrix_complex_alloc(n, n);
-    gsl_eigen_nonsymmv_workspace *w = gsl_eigen_nonsymmv_alloc(n);
-    if (!J || !eval || !evec || !w) {
-        s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "linearisation: out of memory");
-        goto done;
-    }
-    /* Reduced state z = (q_free, dq_free); column j of J by central
-     * differences of the full RHS. */
+    size_t nf = out->nfree, n = 2 * nf;
     for (size_t j = 0; j < n; j++) {
         int dof = out->free_dof[j % nf];
         int yi = j < nf ? dof : SR_SIM_V(dof);
@@ -271,69 +252,61 @@ sr_status sr_full_modes_solve(sr_full_model *fm, sr_full_modes *out, sr_error *e
         memcpy(ym, fm->y_eq, sizeof ym);
         yp[yi] += h;
         ym[yi] -= h;
-        if (sr_sim_rhs(sim, 0.0, yp, fp) != SR_OK || sr_sim_rhs(sim, 0.0, ym, fmn) != SR_OK) {
-            s = sr_error_set(err, SR_E_NUMERIC, NULL, -1, -1,
-                             "linearisation: the equations of motion failed near equilibrium "
-                             "(perturbing %s)", sr_sim_dof_name(dof));
-            goto done;
-        }
+        if (sr_sim_rhs(sim, 0.0, yp, fp) != SR_OK || sr_sim_rhs(sim, 0.0, ym, fmn) != SR_OK)
+            return sr_error_set(err, SR_E_NUMERIC, NULL, -1, -1,
+                                "linearisation: the equations of motion failed near equilibrium "
+                                "(perturbing %s)", sr_sim_dof_name(dof));
         for (size_t i = 0; i < n; i++) {
             int di = out->free_dof[i % nf];
             int fi = i < nf ? di : SR_SIM_V(di);
             gsl_matrix_set(J, i, j, (fp[fi] - fmn[fi]) / (2.0 * h));
         }
     }
-    gsl_eigen_nonsymmv_params(1, w);   /* balance: the state mixes m, rad, m/s */
-    if (gsl_eigen_nonsymmv(J, eval, evec, w) != GSL_SUCCESS) {
-        s = sr_error_set(err, SR_E_NUMERIC, NULL, -1, -1,
-                         "linearisation: the eigensolver did not converge");
-        goto done;
+    return SR_OK;
+}
+
+/* Mode md from eigenvector column j: each free coordinate's complex
+ * amplitude and its energy-like share, angles scaled by the sprung radius
+ * of gyration k so that rad and m compare. */
+static void mode_shares(sr_full_mode *md, const gsl_matrix_complex *evec, size_t j, const sr_full_modes *out,
+                        double k)
+{
+    double tot = 0;
+    for (size_t i = 0; i < out->nfree; i++) {
+        gsl_complex c = gsl_matrix_complex_get(evec, i, j);
+        int dof = out->free_dof[i];
+        md->q[dof] = GSL_REAL(c) + I * GSL_IMAG(c);
+        double scale = !strcmp(sr_sim_dof_unit(dof), "rad") ? k : 1.0;
+        md->share[dof] = pow(cabs(md->q[dof]) * scale, 2);
+        tot += md->share[dof];
     }
-    sr_vehicle_summary vs;
-    sr_vehicle_summarise(fm->vehicle, &vs);
-    double k = sqrt(vs.inertia_sprung / vs.mass_sprung);
-    out->k_gyration = k;
-    size_t nm = 0;
-    for (size_t j = 0; j < n; j++) {
-        gsl_complex l = gsl_vector_complex_get(eval, j);
-        double re = GSL_REAL(l), im = GSL_IMAG(l);
-        if (im < 0)
-            continue;   /* keep one of each conjugate pair */
-        sr_full_mode *md = &out->mode[nm++];
-        md->lambda = re + I * im;
-        md->omega_n = hypot(re, im);
-        md->freq = md->omega_n / (2.0 * M_PI);
-        md->zeta = md->omega_n > 0 ? -re / md->omega_n : 0.0;
-        md->oscillatory = im > 0;
-        double tot = 0;
-        for (size_t i = 0; i < nf; i++) {
-            gsl_complex c = gsl_matrix_complex_get(evec, i, j);
-            int dof = out->free_dof[i];
-            md->q[dof] = GSL_REAL(c) + I * GSL_IMAG(c);
-            double scale = !strcmp(sr_sim_dof_unit(dof), "rad") ? k : 1.0;
-            md->share[dof] = pow(cabs(md->q[dof]) * scale, 2);
-            tot += md->share[dof];
-        }
-        for (int i = 0; i < SR_SIM_NQ; i++)
-            md->share[i] = tot > 0 ? md->share[i] / tot : 0;
-        for (int r = 0; r < 3; r++) {
-            md->dominant[r] = -1;
-            double best = 0;
-            for (int i = 0; i < SR_SIM_NQ; i++) {
-                bool used = false;
-                for (int u = 0; u < r; u++)
-                    used |= md->dominant[u] == i;
-                if (!used && md->share[i] > best) {
-                    best = md->share[i];
-                    md->dominant[r] = i;
-                }
+    for (int i = 0; i < SR_SIM_NQ; i++)
+        md->share[i] = tot > 0 ? md->share[i] / tot : 0;
+}
+
+/* The three coordinates with the largest shares, largest first (-1: none). */
+static void dominant_dofs(sr_full_mode *md)
+{
+    for (int r = 0; r < 3; r++) {
+        md->dominant[r] = -1;
+        double best = 0;
+        for (int i = 0; i < SR_SIM_NQ; i++) {
+            bool used = false;
+            for (int u = 0; u < r; u++)
+                used |= md->dominant[u] == i;
+            if (!used && md->share[i] > best) {
+                best = md->share[i];
+                md->dominant[r] = i;
             }
         }
     }
-    out->n = nm;
-    qsort(out->mode, nm, sizeof out->mode[0], cmp_freq);
-    /* Table 4.7's modes: the oscillatory modes with the largest frame bounce
-     * and frame pitch share. */
+}
+
+/* Table 4.7's modes: the oscillatory modes with the largest frame bounce
+ * and frame pitch share, and their shape ratio -Re(z conj(phi)) / abs(phi)^2. */
+static void table_modes(sr_full_modes *out)
+{
+    size_t nm = out->n;
     out->bounce = out->pitch = -1;
     double bz = 0, bp = 0;
     for (size_t j = 0; j < nm; j++) {
@@ -367,6 +340,61 @@ sr_status sr_full_modes_solve(sr_full_model *fm, sr_full_modes *out, sr_error *e
         else
             out->shape_pitch = shape;
     }
+}
+
+sr_status sr_full_modes_solve(sr_full_model *fm, sr_full_modes *out, sr_error *err)
+{
+    memset(out, 0, sizeof *out);
+    sr_sim_config cfg = fm->cfg;
+    cfg.drive.mode = SR_DRIVE_NONE;
+    sr_sim *sim = NULL;
+    sr_status s = sr_sim_new(fm->vehicle, &cfg, &sim, err);
+    if (s != SR_OK)
+        return s;
+    size_t nf = 0;
+    for (int i = 0; i < SR_SIM_NQ; i++)
+        if (!(cfg.lock & (1u << i)))
+            out->free_dof[nf++] = i;
+    out->nfree = nf;
+    size_t n = 2 * nf;
+    gsl_matrix *J = gsl_matrix_alloc(n, n);
+    gsl_vector_complex *eval = gsl_vector_complex_alloc(n);
+    gsl_matrix_complex *evec = gsl_matrix_complex_alloc(n, n);
+    gsl_eigen_nonsymmv_workspace *w = gsl_eigen_nonsymmv_alloc(n);
+    if (!J || !eval || !evec || !w) {
+        s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "linearisation: out of memory");
+        goto done;
+    }
+    if ((s = full_jacobian(sim, fm, out, J, err)))
+        goto done;
+    gsl_eigen_nonsymmv_params(1, w);   /* balance: the state mixes m, rad, m/s */
+    if (gsl_eigen_nonsymmv(J, eval, evec, w) != GSL_SUCCESS) {
+        s = sr_error_set(err, SR_E_NUMERIC, NULL, -1, -1,
+                         "linearisation: the eigensolver did not converge");
+        goto done;
+    }
+    sr_vehicle_summary vs;
+    sr_vehicle_summarise(fm->vehicle, &vs);
+    double k = sqrt(vs.inertia_sprung / vs.mass_sprung);
+    out->k_gyration = k;
+    size_t nm = 0;
+    for (size_t j = 0; j < n; j++) {
+        gsl_complex l = gsl_vector_complex_get(eval, j);
+        double re = GSL_REAL(l), im = GSL_IMAG(l);
+        if (im < 0)
+            continue;   /* keep one of each conjugate pair */
+        sr_full_mode *md = &out->mode[nm++];
+        md->lambda = re + I * im;
+        md->omega_n = hypot(re, im);
+        md->freq = md->omega_n / (2.0 * M_PI);
+        md->zeta = md->omega_n > 0 ? -re / md->omega_n : 0.0;
+        md->oscillatory = im > 0;
+        mode_shares(md, evec, j, out, k);
+        dominant_dofs(md);
+    }
+    out->n = nm;
+    qsort(out->mode, nm, sizeof out->mode[0], cmp_freq);
+    table_modes(out);
 done:
     gsl_eigen_nonsymmv_free(w);
     gsl_matrix_complex_free(evec);
