@@ -60,6 +60,8 @@ static const sr_program PROG = {
     "                    named bare (PATH, or SNOWRIDE_PREFIX at submit time); nothing is\n"
     "                    written outside DIR. `collect DIR` (or OUT) then reports the\n"
     "                    units missing or failed with their logs, or the summary\n"
+    "  --vehicle FILE    the vehicle file of every simulation (default: the built-in\n"
+    "                    mxz800-2004.json), e.g. snowride-calibrate's vehicle.json\n"
     "  --default         use the embedded test day (snowride-testday OUT/day)\n"
     "  --force           run every unit, even the up-to-date ones\n"
     "  -q                nothing on stdout or stderr but errors\n"
@@ -71,7 +73,7 @@ static const sr_program PROG = {
     "  snowride pipeline out                # embedded day, report in out/report/index.html\n"
     "  snowride pipeline /data/day1 out1    # a real day\n"};
 
-enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE, OPT_CLUSTER };
+enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE, OPT_CLUSTER, OPT_VEHICLE };
 
 /* Marker of a folder the pipeline created (or adopted empty). */
 #define OUT_MARKER ".snowride-pipeline"
@@ -129,6 +131,8 @@ typedef struct pipe_opts {
     const char *emit;          /* --emit-jobs DIR, or the --cluster DIR */
     const char *cluster;       /* --cluster KIND DIR: slurm or parallel */
     const char *collect;       /* collect DIR|OUT */
+    const char *vehicle;       /* --vehicle FILE (absolute) */
+    char vehicle_abs[PATH_MAX];
     bool use_default;
     sr_pipe_drive drive;
     const char *day, *out;
@@ -146,6 +150,7 @@ static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
                                          {"default", no_argument, 0, OPT_DEFAULT},
                                          {"drive", required_argument, 0, OPT_DRIVE},
                                          {"cluster", required_argument, 0, OPT_CLUSTER},
+                                         {"vehicle", required_argument, 0, OPT_VEHICLE},
                                          {0, 0, 0, 0}};
     int c, stop;
     while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts,
@@ -160,6 +165,14 @@ static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
                 return sr_cli_usage_error(&o->cli, "--jobs must be 1..256, got %ld", o->jobs);
             break;
         case OPT_EMIT: o->emit = optarg; break;
+        case OPT_VEHICLE:
+            /* absolute: the units run from anywhere */
+            if (!realpath(optarg, o->vehicle_abs)) {
+                sr_log_error("--vehicle %s: %s", optarg, strerror(errno));
+                return SR_EXIT_INPUT;
+            }
+            o->vehicle = o->vehicle_abs;
+            break;
         case OPT_CLUSTER: /* --cluster KIND DIR: the folder is the next argument */
             if (strcmp(optarg, "slurm") && strcmp(optarg, "parallel"))
                 return sr_cli_usage_error(&o->cli, "--cluster '%s': expected slurm or parallel", optarg);
@@ -469,6 +482,7 @@ static int run_pipeline(const pipe_opts *o)
     po.aux = aux;
     po.drive = o->drive;
     po.manifest_from = plan_manifest[0] ? plan_manifest : NULL;
+    po.vehicle = o->vehicle;
     sr_pipeline *p = NULL;
     sr_status st = sr_pipeline_plan(&po, &p, &err);
     if (plan_day[0])

@@ -450,6 +450,11 @@ static sr_unit *plan_sim(plan *pl, cJSON *jsims, const char *unit_name, const ch
         arg(v, "%s", from);
         arg(v, "--on-profile");
     }
+    if (pl->o->vehicle) { /* --vehicle FILE: validate any vehicle file (a calibrated one) */
+        arg(v, "--vehicle");
+        arg(v, "%s", pl->o->vehicle);
+        input(v, pl->o->vehicle);
+    }
     arg(v, "-o");
     arg(v, "%s", path);
     arg(v, "--force");

@@ -19,3 +19,4 @@ snowride_unit_test(pipeline_engine test_pipeline_engine.c LIBS snowride-pipeline
 # The null test (issue 13): the truth vehicle replaying its own logged torque
 # reproduces every truth pass over the validation window.
 snowride_unit_test(null_truth test_null_truth.c LIBS snowride-fixtures snowride-sim-model)
+snowride_cli_test(pipeline_vehicle COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_vehicle.sh)

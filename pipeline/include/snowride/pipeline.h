@@ -75,6 +75,8 @@ typedef struct sr_pipeline_opts {
                                         into aux only and nothing else is written
                                         (--emit-jobs DIR) */
     sr_pipe_drive drive;
+    const char *vehicle;             /* NULL: the built-in vehicle; else the vehicle file
+                                        every simulation uses (--vehicle FILE) */
     const char *manifest_from;       /* NULL: DAY/manifest.json; else where to read it now,
                                         the units still naming DAY/manifest.json (a job
                                         folder plans the embedded day from a copy generated
