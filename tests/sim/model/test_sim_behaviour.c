@@ -9,10 +9,10 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <gsl/gsl_errno.h>
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
 #include "testlib.h"
+#include "sim_test_util.h"
 #include "sim_trail.h"
 #include "sim_protocol_config.h"
 
@@ -42,14 +42,10 @@ static const sr_channel *ch(const sr_run *r, const char *n) { return sr_run_find
 
 int main(void)
 {
-    sr_test_begin("sim_behaviour");
-    gsl_set_error_handler_off();
-    sr_vehicle *v;
     sr_error err;
-    if (sr_vehicle_load_default(&v, &err)) {
-        SR_CHECK(0, "default vehicle: %s", err.what);
+    sr_vehicle *v = sim_test_begin_vehicle("sim_behaviour", &err);
+    if (!v)
         return sr_test_end();
-    }
     double dp_travel;
     sr_vehicle_get(v, "pivot_arm.travel", &dp_travel, &err);
     sr_profile flat;

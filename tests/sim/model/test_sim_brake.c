@@ -13,10 +13,10 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <gsl/gsl_errno.h>
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
 #include "testlib.h"
+#include "sim_test_util.h"
 #include "sim_trail.h"
 
 /* "stopped": the regularised friction (1 rad/s of axle speed, 0.1 m/s of
@@ -97,14 +97,10 @@ static sr_run *run(const sr_vehicle *v, sr_sim_config *c, const char *label)
 
 int main(void)
 {
-    sr_test_begin("sim_brake");
-    gsl_set_error_handler_off();
-    sr_vehicle *v;
     sr_error err;
-    if (sr_vehicle_load_default(&v, &err)) {
-        SR_CHECK(0, "default vehicle: %s", err.what);
+    sr_vehicle *v = sim_test_begin_vehicle("sim_brake", &err);
+    if (!v)
         return sr_test_end();
-    }
     sr_profile flat;
     sim_trail_mogul(&flat, 60.0, 1e9, 1.0, 0.0);
     const double rate = 100.0;

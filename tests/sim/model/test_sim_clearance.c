@@ -12,9 +12,9 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <gsl/gsl_errno.h>
 #include "snowride/sim.h"
 #include "testlib.h"
+#include "sim_test_util.h"
 
 static bool at_rest(const sr_vehicle *v, double q[SR_SIM_NQ])
 {
@@ -40,14 +40,10 @@ static double find(const sr_clearance *c, size_t n, const char *stop)
 
 int main(void)
 {
-    sr_test_begin("sim_clearance");
-    gsl_set_error_handler_off();
-    sr_vehicle *v;
     sr_error err;
-    if (sr_vehicle_load_default(&v, &err)) {
-        SR_CHECK(0, "default vehicle: %s", err.what);
+    sr_vehicle *v = sim_test_begin_vehicle("sim_clearance", &err);
+    if (!v)
         return sr_test_end();
-    }
     double q[SR_SIM_NQ];
     SR_CHECK(at_rest(v, q), "equilibrium at rest on snow");
     sr_clearance c[SR_CLEARANCE_MAX];

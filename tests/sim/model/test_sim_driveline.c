@@ -15,10 +15,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <gsl/gsl_errno.h>
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
 #include "testlib.h"
+#include "sim_test_util.h"
 #include "sim_trail.h"
 #include "sim_protocol_config.h"
 
@@ -48,14 +48,10 @@ static void p_drive(sr_sim_config *c, double v)
 
 int main(void)
 {
-    sr_test_begin("sim_driveline");
-    gsl_set_error_handler_off();
-    sr_vehicle *v;
     sr_error err;
-    if (sr_vehicle_load_default(&v, &err)) {
-        SR_CHECK(0, "default vehicle: %s", err.what);
+    sr_vehicle *v = sim_test_begin_vehicle("sim_driveline", &err);
+    if (!v)
         return sr_test_end();
-    }
     double we, rc, rk, rb, travel;
     sr_vehicle_get(v, "drive.engine.max_speed", &we, &err);
     sr_vehicle_get(v, "drive.cvt.high_ratio", &rc, &err);

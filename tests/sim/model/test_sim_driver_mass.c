@@ -10,20 +10,16 @@
  * follows the seat curve at 70 % of the new driver weight (Fig. 3.2 zone 1). */
 #include <math.h>
 #include <stdio.h>
-#include <gsl/gsl_errno.h>
 #include "snowride/sim.h"
 #include "testlib.h"
+#include "sim_test_util.h"
 
 int main(void)
 {
-    sr_test_begin("sim_driver_mass");
-    gsl_set_error_handler_off();
-    sr_vehicle *v;
     sr_error err;
-    if (sr_vehicle_load_default(&v, &err)) {
-        SR_CHECK(0, "default vehicle: %s", err.what);
+    sr_vehicle *v = sim_test_begin_vehicle("sim_driver_mass", &err);
+    if (!v)
         return sr_test_end();
-    }
     double M, a, md0, xd, g;
     SR_CHECK(!sr_vehicle_get(v, "layout.total_mass", &M, &err) && !sr_vehicle_get(v, "layout.a", &a, &err) &&
                  !sr_vehicle_get(v, "driver.mass", &md0, &err) && !sr_vehicle_get(v, "driver.cm_x", &xd, &err) &&

@@ -11,10 +11,10 @@
  * seed's own measured segment-2 Azb was 8.45 m/s^2 rms (Table 4.3). */
 #include <math.h>
 #include <stdio.h>
-#include <gsl/gsl_errno.h>
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
 #include "testlib.h"
+#include "sim_test_util.h"
 #include "sim_trail.h"
 #include "sim_protocol_config.h"
 
@@ -24,14 +24,10 @@
 
 int main(void)
 {
-    sr_test_begin("sim_protocol");
-    gsl_set_error_handler_off();
-    sr_vehicle *v;
     sr_error err;
-    if (sr_vehicle_load_default(&v, &err)) {
-        SR_CHECK(0, "default vehicle: %s", err.what);
+    sr_vehicle *v = sim_test_begin_vehicle("sim_protocol", &err);
+    if (!v)
         return sr_test_end();
-    }
     for (uint64_t seed = 1; seed <= 1; seed++) {
         sr_profile trail;
         SR_CHECK(sim_trail_medium(&trail, 40.0, 3.0, seed, &err) == SR_OK, "trail %llu", (unsigned long long)seed);

@@ -16,10 +16,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <gsl/gsl_errno.h>
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
 #include "testlib.h"
+#include "sim_test_util.h"
 #include "sim_trail.h"
 #include "sim_protocol_config.h"
 
@@ -36,14 +36,10 @@ static int cmp_double(const void *a, const void *b)
 
 int main(void)
 {
-    sr_test_begin("sim_seat_driver");
-    gsl_set_error_handler_off();
-    sr_vehicle *v;
     sr_error err;
-    if (sr_vehicle_load_default(&v, &err)) {
-        SR_CHECK(0, "default vehicle: %s", err.what);
+    sr_vehicle *v = sim_test_begin_vehicle("sim_seat_driver", &err);
+    if (!v)
         return sr_test_end();
-    }
     double rms_b[NSEEDS], worst_ratio_dev = 0, worst_crest = 0;
     int nok = 0;
     for (int seed = 1; seed <= NSEEDS; seed++) {
