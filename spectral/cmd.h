@@ -51,6 +51,11 @@ void sp_signal_free(sp_signal *s);
 int sp_load_signal(const sr_cli *cli, const char *run, const char *channel, const char *profile,
                    const sr_profile_read_opts *ro, double from, double to, sp_signal *out);
 
+/* Handle the profile-reading options (--dx, --erd-channel). Returns 1 when
+ * handled, 0 when not one of them, -1 on a bad value (message printed;
+ * *exit_code is the usage exit code 2). */
+int sp_profile_read_option(const sr_cli *cli, int c, const char *arg, sr_profile_read_opts *ro, int *exit_code);
+
 /* Handle the Welch options (-N, --overlap PCT, --window, --detrend,
  * --average, --highpass, --highpass-order). Returns 1 when handled, 0 when
  * not a Welch option, -1 on a bad value (message printed: exit 1 for a bad

@@ -104,6 +104,31 @@ void sp_psd_unit(const sp_signal *s, char *buf, size_t size)
         snprintf(buf, size, "1/Hz");
 }
 
+int sp_profile_read_option(const sr_cli *cli, int c, const char *arg, sr_profile_read_opts *ro, int *exit_code)
+{
+    double v;
+    switch (c) {
+    case OPT_DX:
+        if (!sr_cli_parse_double(cli, "--dx", arg, &ro->dx)) {
+            *exit_code = 2;
+            return -1;
+        }
+        return 1;
+    case OPT_ERD_CHANNEL:
+        if (!sr_cli_parse_double(cli, "--erd-channel", arg, &v)) {
+            *exit_code = 2;
+            return -1;
+        }
+        ro->erd_channel = (int)v;
+        if (v != (double)ro->erd_channel || v < 1) {
+            *exit_code = sr_cli_usage_error(cli, "--erd-channel %s: need a channel number >= 1", arg);
+            return -1;
+        }
+        return 1;
+    default: return 0;
+    }
+}
+
 int sp_welch_option(const sr_cli *cli, int c, const char *arg, sr_welch_opts *o, int *exit_code)
 {
     sr_error err;

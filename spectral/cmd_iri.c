@@ -75,25 +75,18 @@ static int iri_parse(int argc, char **argv, iri_options *o)
                             {0, 0, 0, 0}};
     sr_profile_read_opts_default(&o->ro);
     o->interval = 100.0;
-    int c, stop, r;
-    double v;
+    int c, stop, r, pr;
     while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &stop)) !=
            SR_CLI_END) {
         if (c == SR_CLI_STOP)
             return stop;
+        if ((pr = sp_profile_read_option(&o->cli, c, optarg, &o->ro, &r)) != 0) {
+            if (pr < 0)
+                return r;
+            continue;
+        }
         switch (c) {
         case OPT_PROFILE: o->profile = optarg; break;
-        case OPT_DX:
-            if (!sr_cli_parse_double(&o->cli, "--dx", optarg, &o->ro.dx))
-                return 2;
-            break;
-        case OPT_ERD_CHANNEL:
-            if (!sr_cli_parse_double(&o->cli, "--erd-channel", optarg, &v))
-                return 2;
-            o->ro.erd_channel = (int)v;
-            if (v != (double)o->ro.erd_channel || v < 1)
-                return sr_cli_usage_error(&o->cli, "--erd-channel %s: need a channel number >= 1", optarg);
-            break;
         case OPT_INTERVAL:
             if (!sr_cli_parse_double(&o->cli, "--interval", optarg, &o->interval))
                 return 2;

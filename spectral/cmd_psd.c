@@ -104,12 +104,15 @@ static int psd_parse(int argc, char **argv, psd_options *o)
     o->from = -INFINITY;
     o->to = INFINITY;
     int c, code, stop;
-    double v;
     while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS SP_WELCH_SHORTOPTS,
                                    opts, &stop)) != SR_CLI_END) {
         if (c == SR_CLI_STOP)
             return stop;
         int w = sp_welch_option(&o->cli, c, optarg, &o->wo, &code);
+        if (w < 0)
+            return code;
+        if (w == 0)
+            w = sp_profile_read_option(&o->cli, c, optarg, &o->ro, &code);
         if (w < 0)
             return code;
         if (w > 0)
@@ -119,17 +122,6 @@ static int psd_parse(int argc, char **argv, psd_options *o)
         case OPT_CHANNEL: o->channel = optarg; break;
         case OPT_PROFILE: o->profile = optarg; break;
         case OPT_SVG: o->svg = optarg; break;
-        case OPT_DX:
-            if (!sr_cli_parse_double(&o->cli, "--dx", optarg, &o->ro.dx))
-                return 2;
-            break;
-        case OPT_ERD_CHANNEL:
-            if (!sr_cli_parse_double(&o->cli, "--erd-channel", optarg, &v))
-                return 2;
-            o->ro.erd_channel = (int)v;
-            if (v != (double)o->ro.erd_channel || v < 1)
-                return sr_cli_usage_error(&o->cli, "--erd-channel %s: need a channel number >= 1", optarg);
-            break;
         case OPT_FROM:
             if (!sr_cli_parse_double(&o->cli, "--from", optarg, &o->from))
                 return 2;
