@@ -23,4 +23,8 @@ enum { RC_OPT_THETA0 = SR_OPT_FIRST_FREE + 0x80, RC_OPT_THETA1, RC_OPT_NOALIGN, 
 int rc_strapdown_option(const sr_cli *cli, int c, const char *arg, double *theta0,
                         double *theta1, sr_strapdown_opts *sd);
 
+/* The input files in[0..n) exist: 0, else 1 with the first missing one
+ * named on stderr. */
+int rc_inputs_exist(const char *const *in, int n);
+
 #endif

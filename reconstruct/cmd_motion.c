@@ -86,14 +86,7 @@ static int motion_parse(int argc, char **argv, motion_cmd *p)
 static int motion_check(const motion_cmd *p)
 {
     const char *in[2] = {p->run, p->geom};
-    for (int k = 0; k < 2; k++)
-        if (!sr_path_exists(in[k])) {
-            sr_error err;
-            sr_error_set(&err, SR_E_NOTFOUND, in[k], -1, -1, "no such file or directory");
-            sr_error_print(&err);
-            return 1;
-        }
-    return 0;
+    return rc_inputs_exist(in, 2);
 }
 
 static int motion_run(const motion_cmd *p)

@@ -187,14 +187,7 @@ static int profile_parse(int argc, char **argv, profile_cmd *p)
 static int profile_check(const profile_cmd *p)
 {
     const char *in[3] = {p->run, p->geom, p->survey};
-    for (int k = 0; k < 3; k++)
-        if (!sr_path_exists(in[k])) {
-            sr_error err;
-            sr_error_set(&err, SR_E_NOTFOUND, in[k], -1, -1, "no such file or directory");
-            sr_error_print(&err);
-            return 1;
-        }
-    return 0;
+    return rc_inputs_exist(in, 3);
 }
 
 static int profile_run(const profile_cmd *p)
