@@ -4,7 +4,9 @@
 #ifndef SNOWRIDE_SIE_TEST_BLOCKS_H
 #define SNOWRIDE_SIE_TEST_BLOCKS_H
 
+#include <stdbool.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "snowride/sie_write.h"
@@ -29,6 +31,42 @@ static inline size_t add_block(unsigned char *buf, size_t at, unsigned group, co
     put_be32(buf + at + 12 + n, sr_sie_crc32(0, buf + at, 12 + n));
     put_be32(buf + at + 16 + n, size);
     return at + size;
+}
+
+/* Write the n bytes at d to dir/name (a damaged copy for the program to
+ * read); returns the path, in a static buffer. */
+static inline const char *sie_test_write_bytes(const char *dir, const char *name, const void *d, size_t n)
+{
+    static char path[700];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "wb");
+    fwrite(d, 1, n, f);
+    fclose(f);
+    return path;
+}
+
+/* A valid file at path through the library's writer: one int16 channel
+ * "acc" (g, 100 Hz, scale 1e-3) of 1000 samples sample(i), 200 a block. */
+static inline void sie_test_write_acc(const char *path, bool force, double (*sample)(int i))
+{
+    sr_sie_writer_options o = sr_sie_writer_options_default();
+    o.block_samples = 200;
+    sr_sie_writer *w;
+    sr_error err;
+    sr_sie_writer_open(path, force, &o, &w, &err);
+    sr_sie_channel_spec s = sr_sie_channel_spec_default();
+    s.name = "acc";
+    s.units = "g";
+    s.rate = 100;
+    s.type = SR_SIE_INT16;
+    s.scale = 1e-3;
+    int ch;
+    sr_sie_writer_add_channel(w, &s, &ch, &err);
+    for (int i = 0; i < 1000; i++) {
+        double v = sample(i);
+        sr_sie_writer_append(w, ch, &v, 1, &err);
+    }
+    sr_sie_writer_close(w, &err);
 }
 
 #endif

@@ -33,40 +33,14 @@ static size_t blocks(const unsigned char *d, size_t n, blk *out, size_t max)
 }
 
 
-static const char *write_bytes(const char *name, const void *d, size_t n)
-{
-    static char path[700];
-    snprintf(path, sizeof path, "%s/%s", tmp, name);
-    FILE *f = fopen(path, "wb");
-    fwrite(d, 1, n, f);
-    fclose(f);
-    return path;
-}
+static double good_sample(int i) { return (i % 50) * 0.01; }
 
 static unsigned char *good_file(size_t *n)
 {
     char path[700];
     snprintf(path, sizeof path, "%s/good.sie", tmp);
-    if (!sr_path_exists(path)) {
-        sr_sie_writer_options o = sr_sie_writer_options_default();
-        o.block_samples = 200;
-        sr_sie_writer *w;
-        sr_error err;
-        sr_sie_writer_open(path, false, &o, &w, &err);
-        sr_sie_channel_spec s = sr_sie_channel_spec_default();
-        s.name = "acc";
-        s.units = "g";
-        s.rate = 100;
-        s.type = SR_SIE_INT16;
-        s.scale = 1e-3;
-        int ch;
-        sr_sie_writer_add_channel(w, &s, &ch, &err);
-        for (int i = 0; i < 1000; i++) {
-            double v = (i % 50) * 0.01;
-            sr_sie_writer_append(w, ch, &v, 1, &err);
-        }
-        sr_sie_writer_close(w, &err);
-    }
+    if (!sr_path_exists(path))
+        sie_test_write_acc(path, false, good_sample);
     char *d;
     sr_error err;
     sr_read_file(path, &d, n, &err);
@@ -137,7 +111,7 @@ static void sie_cases(void)
 
     /* truncated inside the 4th data block */
     blk t = b[data[3]];
-    const char *p = write_bytes("truncated.sie", g, t.off + t.size / 2);
+    const char *p = sie_test_write_bytes(tmp, "truncated.sie", g, t.off + t.size / 2);
     expect_bad("truncated file", p, (long long)t.off, "truncated", NULL);
     cJSON *j = salvage_ok("truncated file", p);
     const cJSON *dmg = sr_json_path(j, "extra.ingest.damage");
@@ -151,19 +125,19 @@ static void sie_cases(void)
     /* bad sync word of the 2nd data block */
     memcpy(d, g, n);
     d[b[data[1]].off + 8] ^= 0xFF;
-    p = write_bytes("badsync.sie", d, n);
+    p = sie_test_write_bytes(tmp, "badsync.sie", d, n);
     expect_bad("bad sync word", p, (long long)b[data[1]].off + 8, "sync", NULL);
 
     /* size != size2 */
     memcpy(d, g, n);
     d[b[data[2]].off + b[data[2]].size - 1] ^= 0x01;
-    p = write_bytes("size2.sie", d, n);
+    p = sie_test_write_bytes(tmp, "size2.sie", d, n);
     expect_bad("size != size2", p, (long long)(b[data[2]].off + b[data[2]].size - 4), "size", NULL);
 
     /* CRC mismatch in the 3rd data block's payload */
     memcpy(d, g, n);
     d[b[data[2]].off + 40] ^= 0x10;
-    p = write_bytes("crc.sie", d, n);
+    p = sie_test_write_bytes(tmp, "crc.sie", d, n);
     expect_bad("CRC mismatch", p, (long long)(b[data[2]].off + b[data[2]].size - 8), "CRC", NULL);
     j = salvage_ok("CRC mismatch", p);
     const cJSON *pr = sr_json_path(j, "extra.ingest.damage.problems");
@@ -178,7 +152,7 @@ static void sie_cases(void)
     cJSON_Delete(j);
 
     /* empty file, a directory */
-    p = write_bytes("empty.sie", "", 0);
+    p = sie_test_write_bytes(tmp, "empty.sie", "", 0);
     expect_bad("empty file", p, 0, "empty", NULL);
     expect_bad("directory given as a file", tmp, -1, "directory", NULL);
     free(d);
@@ -199,7 +173,7 @@ static const char *handmade(const char *name, const char *xml_body, const void *
     }
     if (payload)
         at = add_block(buf, at, 2, payload, plen);
-    return write_bytes(name, buf, at);
+    return sie_test_write_bytes(tmp, name, buf, at);
 }
 
 #define TH_DECODER                                                                        \
@@ -282,7 +256,7 @@ static void text_cases(void)
         {"dup.csv", "time,a,a\n0,1,2\n", "a\n", "duplicate"},
     };
     for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
-        const char *p = write_bytes(c[i].name, c[i].text, strlen(c[i].text));
+        const char *p = sie_test_write_bytes(tmp, c[i].name, c[i].text, strlen(c[i].text));
         const char *q = strstr(c[i].text, c[i].needle);
         expect_bad(c[i].name, p, (long long)(q - c[i].text), c[i].word, NULL);
     }

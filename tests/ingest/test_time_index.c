@@ -48,39 +48,15 @@ static size_t data_blocks(const unsigned char *d, size_t n, blk *out, size_t max
     return k;
 }
 
-static const char *write_bytes(const char *name, const void *d, size_t n)
-{
-    static char path[700];
-    snprintf(path, sizeof path, "%s/%s", tmp, name);
-    FILE *f = fopen(path, "wb");
-    fwrite(d, 1, n, f);
-    fclose(f);
-    return path;
-}
+static double good_sample(int i) { return 0.2 * ((i * 37) % 101) * 0.01 - 0.1; }
 
 static unsigned char *good_file(size_t *n)
 {
     char path[700];
     snprintf(path, sizeof path, "%s/good.sie", tmp);
-    sr_sie_writer_options o = sr_sie_writer_options_default();
-    o.block_samples = 200;
-    sr_sie_writer *w;
-    sr_error err;
-    sr_sie_writer_open(path, true, &o, &w, &err);
-    sr_sie_channel_spec s = sr_sie_channel_spec_default();
-    s.name = "acc";
-    s.units = "g";
-    s.rate = 100;
-    s.type = SR_SIE_INT16;
-    s.scale = 1e-3;
-    int ch;
-    sr_sie_writer_add_channel(w, &s, &ch, &err);
-    for (int i = 0; i < 1000; i++) {
-        double v = 0.2 * ((i * 37) % 101) * 0.01 - 0.1;
-        sr_sie_writer_append(w, ch, &v, 1, &err);
-    }
-    sr_sie_writer_close(w, &err);
+    sie_test_write_acc(path, true, good_sample);
     char *d;
+    sr_error err;
     sr_read_file(path, &d, n, &err);
     return (unsigned char *)d;
 }
@@ -156,7 +132,7 @@ int main(void)
 
     memcpy(d, g, n);
     shift_index(d, &b[2], 1ull << 26, 0);
-    const char *p = write_bytes("bitflip.sie", d, n);
+    const char *p = sie_test_write_bytes(tmp, "bitflip.sie", d, n);
     expect_bad("one flipped index bit", p, (long long)b[2].off, "time index");
     cJSON *j = convert_ok("flipped bit with --salvage", p, "--salvage");
     SR_CHECK(samples_of(j) == 1000, "salvage: 1000 samples, not a 67 M fill (%g)", samples_of(j));
@@ -174,7 +150,7 @@ int main(void)
     memcpy(d, g, n);
     shift_index(d, &b[3], 0, 100);
     shift_index(d, &b[4], 0, 100);
-    p = write_bytes("gap.sie", d, n);
+    p = sie_test_write_bytes(tmp, "gap.sie", d, n);
     j = convert_ok("a consistent 1 s gap", p, NULL);
     gap = cJSON_GetArrayItem(sr_json_path(j, "extra.ingest.gaps.acc"), 0);
     SR_CHECK(samples_of(j) == 1100 && sr_json_number_or(gap, "samples", -1) == 100 &&
@@ -186,19 +162,19 @@ int main(void)
     memcpy(d, g, n);
     shift_index(d, &b[3], 0, 60100);
     shift_index(d, &b[4], 0, 60100);
-    p = write_bytes("biggap.sie", d, n);
+    p = sie_test_write_bytes(tmp, "biggap.sie", d, n);
     expect_bad("a gap beyond 600 s", p, (long long)b[3].off, "beyond the bound");
 
     /* the last block: no neighbour after it to compare with */
     memcpy(d, g, n);
     shift_index(d, &b[4], 1ull << 40, 0);
-    p = write_bytes("lastflip.sie", d, n);
+    p = sie_test_write_bytes(tmp, "lastflip.sie", d, n);
     expect_bad("last block's index flipped", p, (long long)b[4].off, "time index");
 
     /* backwards (bit cleared): block 3 claims samples 0.. again */
     memcpy(d, g, n);
     shift_index(d, &b[2], 0, -400);
-    p = write_bytes("backwards.sie", d, n);
+    p = sie_test_write_bytes(tmp, "backwards.sie", d, n);
     expect_bad("block index going back", p, (long long)b[2].off, "time index");
 
     /* core:sample_rate 1e308 */
@@ -221,7 +197,7 @@ int main(void)
             pay[8 + 2 * i] = (unsigned char)i;
         size_t at = add_block(buf, 0, 0, xml, strlen(xml));
         at = add_block(buf, at, 2, pay, sizeof pay);
-        p = write_bytes("rate1e308.sie", buf, at);
+        p = sie_test_write_bytes(tmp, "rate1e308.sie", buf, at);
         expect_bad("sample rate 1e308", p, -1, "beyond 1e+09 Hz");
     }
     /* cut exactly at every block boundary before the test's end (the
@@ -240,7 +216,7 @@ int main(void)
             if (off > 0) {
                 char name[64];
                 snprintf(name, sizeof name, "cut_%zu.sie", off);
-                const char *cp = write_bytes(name, g, off);
+                const char *cp = sie_test_write_bytes(tmp, name, g, off);
                 char out[800];
                 snprintf(out, sizeof out, "%s/cut_%zu", tmp, off);
                 char *o = NULL;
@@ -273,7 +249,7 @@ int main(void)
         SR_CHECK(cuts >= 6 && exit1 + warn == cuts,
                  "%d block-boundary cuts: %d exit 1, %d flagged possibly_truncated in the QA, "
                  "none silent", cuts, exit1, warn);
-        const char *cp = write_bytes("cut_data3.sie", g, b[2].off + b[2].size);
+        const char *cp = sie_test_write_bytes(tmp, "cut_data3.sie", g, b[2].off + b[2].size);
         cJSON *jc = convert_ok("cut after the 3rd data block", cp, NULL);
         SR_CHECK(samples_of(jc) == 600 &&
                      cJSON_IsString(sr_json_path(jc, "extra.ingest.possibly_truncated")),
