@@ -23,4 +23,23 @@ static inline sr_vehicle *sim_test_begin_vehicle(const char *name, sr_error *err
     return v;
 }
 
+/* A run on profile p from x = 5 m at v0 m/s, the rest sr_sim_config_init's
+ * defaults: the start the behaviour tests share. */
+static inline void sim_test_config(sr_sim_config *c, const sr_profile *p, double v0)
+{
+    sr_sim_config_init(c);
+    c->ground.profile = p;
+    c->x_start = 5.0;
+    c->v0 = v0;
+}
+
+/* Drive by the axle-torque table (t[i], tau[i]), i < n. */
+static inline void sim_test_torque_table(sr_sim_config *c, const double *t, const double *tau, size_t n)
+{
+    c->drive.mode = SR_DRIVE_TORQUE_TABLE;
+    c->drive.table_t = t;
+    c->drive.table_tau = tau;
+    c->drive.table_n = n;
+}
+
 #endif

@@ -54,16 +54,10 @@ int main(void)
     /* 1. full-throttle torque step at 5 m/s: 0 -> 600 N m at 0.3 s */
     static const double tt[2] = {0.30, 0.35}, tq[2] = {0.0, 600.0};
     sr_sim_config c;
-    sr_sim_config_init(&c);
-    c.ground.profile = &flat;
-    c.x_start = 5.0;
-    c.v0 = 5.0;
+    sim_test_config(&c, &flat, 5.0);
     c.duration = 1.5;
     c.rate = 100;
-    c.drive.mode = SR_DRIVE_TORQUE_TABLE;
-    c.drive.table_t = tt;
-    c.drive.table_tau = tq;
-    c.drive.table_n = 2;
+    sim_test_torque_table(&c, tt, tq, 2);
     sr_run *r = run_case(v, &c, "torque step");
     if (r) {
         const sr_channel *ph = ch(r, "phi_c"), *dp = ch(r, "Dp");
@@ -76,10 +70,7 @@ int main(void)
     }
 
     /* 2. braking at 15 m/s: 600 N m from 0.3 s */
-    sr_sim_config_init(&c);
-    c.ground.profile = &flat;
-    c.x_start = 5.0;
-    c.v0 = 15.0;
+    sim_test_config(&c, &flat, 15.0);
     c.duration = 1.5;
     c.rate = 100;
     c.drive.mode = SR_DRIVE_NONE;
@@ -102,10 +93,7 @@ int main(void)
     /* 3. 0.6 m mogul (6 m long) at 12 m/s under the P controller */
     sr_profile mog;
     sim_trail_mogul(&mog, 60.0, 10.0, 6.0, 0.6);
-    sr_sim_config_init(&c);
-    c.ground.profile = &mog;
-    c.x_start = 5.0;
-    c.v0 = 12.0;
+    sim_test_config(&c, &mog, 12.0);
     c.distance = 30.0;
     c.rate = 200;
     c.drive.mode = SR_DRIVE_SPEED_P;

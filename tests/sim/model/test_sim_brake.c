@@ -107,10 +107,7 @@ int main(void)
 
     /* 1. the brake from 15 m/s */
     sr_sim_config c;
-    sr_sim_config_init(&c);
-    c.ground.profile = &flat;
-    c.x_start = 5.0;
-    c.v0 = 15.0;
+    sim_test_config(&c, &flat, 15.0);
     c.duration = 8.0;
     c.rate = rate;
     c.drive.mode = SR_DRIVE_NONE;
@@ -124,16 +121,10 @@ int main(void)
 
     /* 2. a replayed negative axle torque from 3 m/s */
     static const double tt[2] = {0.0, 0.2}, tq[2] = {0.0, -300.0};
-    sr_sim_config_init(&c);
-    c.ground.profile = &flat;
-    c.x_start = 5.0;
-    c.v0 = 3.0;
+    sim_test_config(&c, &flat, 3.0);
     c.duration = 5.0;
     c.rate = rate;
-    c.drive.mode = SR_DRIVE_TORQUE_TABLE;
-    c.drive.table_t = tt;
-    c.drive.table_tau = tq;
-    c.drive.table_n = 2;
+    sim_test_torque_table(&c, tt, tq, 2);
     r = run(v, &c, "replayed -300 N m from 3 m/s");
     if (r)
         check_stop("negative torque", r, 0.2, 3.0, rate);

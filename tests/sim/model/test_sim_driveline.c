@@ -66,10 +66,7 @@ int main(void)
     sr_profile mog;
     sim_trail_mogul(&mog, 80.0, 10.0, 6.0, 0.52);
     sr_sim_config c;
-    sr_sim_config_init(&c);
-    c.ground.profile = &mog;
-    c.x_start = 5.0;
-    c.v0 = 11.0;
+    sim_test_config(&c, &mog, 11.0);
     c.distance = 40.0;
     p_drive(&c, 11.0);
     sr_run *r;
@@ -89,10 +86,7 @@ int main(void)
     /* 2. level snow, 20 -> 22 m/s: the limit leaves the model's range */
     sr_profile flat;
     sim_trail_mogul(&flat, 400.0, 1e9, 1.0, 0.0);
-    sr_sim_config_init(&c);
-    c.ground.profile = &flat;
-    c.x_start = 5.0;
-    c.v0 = 20.0;
+    sim_test_config(&c, &flat, 20.0);
     c.distance = 200.0;
     c.rate = 50;
     p_drive(&c, 22.0);
@@ -113,10 +107,7 @@ int main(void)
         double x = 0.05 * (double)i;
         wall.z[i] = x < 20.0 ? 0.0 : (x < 20.1 ? 20.0 * (x - 20.0) : 2.0);
     }
-    sr_sim_config_init(&c);
-    c.ground.profile = &wall;
-    c.x_start = 5.0;
-    c.v0 = 11.0;
+    sim_test_config(&c, &wall, 11.0);
     c.distance = 60.0;
     c.rate = 100;
     p_drive(&c, 11.0);

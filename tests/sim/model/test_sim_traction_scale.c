@@ -16,6 +16,7 @@
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
 #include "testlib.h"
+#include "sim_test_util.h"
 
 /* Relative agreement of the model's F_lon with scale x eq. 3.16 at the
  * state's own slip and load: the same double operations, a few ulps. */
@@ -60,16 +61,10 @@ static double launch_slip(const sr_vehicle *v, const sr_profile *flat)
 {
     static const double tt[2] = {0.1, 0.15}, tq[2] = {0.0, 140.0};
     sr_sim_config c;
-    sr_sim_config_init(&c);
-    c.ground.profile = flat;
-    c.x_start = 5.0;
-    c.v0 = 0.0;
+    sim_test_config(&c, flat, 0.0);
     c.duration = 1.15;
     c.rate = 100;
-    c.drive.mode = SR_DRIVE_TORQUE_TABLE;
-    c.drive.table_t = tt;
-    c.drive.table_tau = tq;
-    c.drive.table_n = 2;
+    sim_test_torque_table(&c, tt, tq, 2);
     sr_sim *s = NULL;
     sr_error err;
     double mean = NAN;
