@@ -120,8 +120,9 @@ typedef struct impulse_opts {
     sr_modal_target tg;
 } impulse_opts;
 
-static bool impulse_option(impulse_opts *o, int c, int *rc)
+static bool impulse_option(void *vo, int c, int *rc)
 {
+    impulse_opts *o = vo;
     long lv;
     sr_cli *cli = &o->cli;
     switch (c) {
@@ -166,19 +167,9 @@ static int impulse_parse(impulse_opts *o, int argc, char **argv)
     sr_impulse_opts_default(&o->io);
     if (!sr_modal_args_init(&o->ma, argc))
         return SR_EXIT_INTERNAL;
-    int c, rc = -1;
-    while (rc < 0 && (c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &rc)) !=
-                         SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            break;
-        if (sr_modal_args_option(&o->cli, c, optarg, &o->ma, &o->fo, &rc))
-            continue;
-        if (!impulse_option(o, c, &rc))
-            rc = SR_EXIT_USAGE;
-    }
+    int rc = sr_modal_parse_options(&o->cli, argc, argv, opts, &o->ma, &o->fo, impulse_option, o);
     if (rc >= 0)
         return rc;
-    sr_cli_finish(&o->cli);
     if (o->ma.linear && optind < argc)
         return sr_cli_usage_error(&o->cli, "--linear takes no vehicle file ('%s')", argv[optind]);
     if (optind + 1 < argc)

@@ -6,6 +6,7 @@
 #ifndef SNOWRIDE_CMD_MODAL_OPTS_H
 #define SNOWRIDE_CMD_MODAL_OPTS_H
 
+#include <getopt.h>
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
@@ -62,6 +63,30 @@ static inline bool sr_modal_args_option(const sr_cli *cli, int c, const char *ar
         return true;
     default: return false;
     }
+}
+
+/* The option loop of impulse and sine: the common options, then
+ * SR_MODAL_LONGOPTS, then the command's own through own(o, c, rc) (false:
+ * a malformed value, exit 2). Returns the exit code to stop with, or -1 to
+ * go on (sr_cli_finish done). */
+static inline int sr_modal_parse_options(sr_cli *cli, int argc, char **argv, const struct option *opts,
+                                         sr_modal_args *a, sr_full_opts *fo,
+                                         bool (*own)(void *o, int c, int *rc), void *o)
+{
+    int c, rc = -1;
+    while (rc < 0 && (c = sr_cli_next_option(cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &rc)) !=
+                         SR_CLI_END) {
+        if (c == SR_CLI_STOP)
+            break;
+        if (sr_modal_args_option(cli, c, optarg, a, fo, &rc))
+            continue;
+        if (!own(o, c, &rc))
+            rc = SR_EXIT_USAGE;
+    }
+    if (rc >= 0)
+        return rc;
+    sr_cli_finish(cli);
+    return -1;
 }
 
 #endif

@@ -93,8 +93,9 @@ static void sine_free(sine_opts *o)
     sr_modal_target_close(&o->tg);
 }
 
-static bool sine_option(sine_opts *o, int c, int *rc)
+static bool sine_option(void *vo, int c, int *rc)
 {
+    sine_opts *o = vo;
     long lv;
     sr_cli *cli = &o->cli;
     switch (c) {
@@ -157,19 +158,9 @@ static int sine_parse(sine_opts *o, int argc, char **argv)
     sr_sine_opts_default(&o->so);
     if (!sr_modal_args_init(&o->ma, argc))
         return SR_EXIT_INTERNAL;
-    int c, rc = -1;
-    while (rc < 0 && (c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &rc)) !=
-                         SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            break;
-        if (sr_modal_args_option(&o->cli, c, optarg, &o->ma, &o->fo, &rc))
-            continue;
-        if (!sine_option(o, c, &rc))
-            rc = SR_EXIT_USAGE;
-    }
+    int rc = sr_modal_parse_options(&o->cli, argc, argv, opts, &o->ma, &o->fo, sine_option, o);
     if (rc >= 0)
         return rc;
-    sr_cli_finish(&o->cli);
     if (optind + 1 < argc || (o->ma.linear && optind < argc))
         return sr_cli_usage_error(&o->cli, "at most one vehicle file, none with --linear");
     o->fo.vehicle = optind < argc ? argv[optind] : NULL;
