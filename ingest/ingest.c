@@ -23,6 +23,7 @@
 #include "snowride/sie.h"
 #include "snowride/textlog.h"
 #include "snowride/units.h"
+#include "ingest_str.h"
 
 #define DEFAULT_DEBOUNCE_S 0.05   /* mechanical switch bounce lasts a few ms */
 
@@ -85,15 +86,6 @@ static const cJSON *manifest_channel(const cJSON *m, const char *logger)
 {
     const cJSON *chs = cJSON_GetObjectItemCaseSensitive(m, "channels");
     return cJSON_GetObjectItemCaseSensitive(chs, logger);
-}
-
-static void copy_str(char *dst, size_t n, const char *src)
-{
-    size_t len = strlen(src);
-    if (len >= n)
-        len = n - 1;
-    memcpy(dst, src, len);
-    dst[len] = 0;
 }
 
 /* Geographic latitude/longitude: kept in degrees (every GPS tool expects

@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "snowride/json.h"
+#include "ingest_str.h"
 
 #define SIE_MAX_GAP_S 600.0      /* a gap between blocks may last up to 10 min of the
                                     channel's own rate (docs/ingest.md "Time index") */
@@ -294,16 +295,6 @@ static sr_status acc_all_cb(void *user, size_t i, const sr_sie_values *c, sr_err
 {
     acc *accs = user;
     return accs[i].used ? acc_cb(&accs[i], c, err) : SR_OK;
-}
-
-/* Copy with truncation (no snprintf: its truncation warnings are noise). */
-static void copy_str(char *dst, size_t n, const char *src)
-{
-    size_t len = strlen(src);
-    if (len >= n)
-        len = n - 1;
-    memcpy(dst, src, len);
-    dst[len] = 0;
 }
 
 static void file_stem(const char *path, char *out, size_t n)

@@ -16,6 +16,7 @@
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
 #include "snowride/units.h"
+#include "ingest_str.h"
 
 #include <stdarg.h>
 
@@ -43,16 +44,6 @@ static sr_status tl_err(sr_error *err, sr_status st, const char *file, int64_t o
     if (no >= 0)
         return sr_error_set(err, st, file, off, -1, "line %lld: %s", (long long)no, msg);
     return sr_error_set(err, st, file, off, -1, "%s", msg);
-}
-
-/* Copy with truncation (snprintf "%s" draws truncation warnings). */
-static void copy_str(char *dst, size_t n, const char *src)
-{
-    size_t len = strlen(src);
-    if (len >= n)
-        len = n - 1;
-    memcpy(dst, src, len);
-    dst[len] = 0;
 }
 
 typedef struct line {
