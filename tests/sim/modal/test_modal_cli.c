@@ -28,6 +28,14 @@ static void expect(const char *args, int code, const char *needle)
     free(out);
 }
 
+/* expect() for the command line `base extra`. */
+static void expect_with(const char *base, const char *extra, int code, const char *needle)
+{
+    char args[1024];
+    snprintf(args, sizeof args, "%s %s", base, extra);
+    expect(args, code, needle);
+}
+
 int main(void)
 {
     sr_test_begin("modal_cli");
@@ -65,20 +73,13 @@ int main(void)
     expect("modes --linear --config nosuch", 1, "unknown 2-DOF configuration");
     expect("modes --linear --set q=1", 1, "unknown key");
     const char *sine = "sine --linear --set cf=700 --set cr=900";
-    snprintf(args, sizeof args, "%s --freqs ''", sine);
-    expect(args, 1, "empty");
-    snprintf(args, sizeof args, "%s --freqs 1,300", sine);
-    expect(args, 1, "above half the output rate");
-    snprintf(args, sizeof args, "%s --freqs 1,2 --rate 3", sine);
-    expect(args, 1, "above half the output rate");
-    snprintf(args, sizeof args, "%s --amplitudes 0", sine);
-    expect(args, 1, "must be > 0");
-    snprintf(args, sizeof args, "%s --amplitudes -0.5", sine);
-    expect(args, 1, "must be > 0");
-    snprintf(args, sizeof args, "%s --amplitudes ''", sine);
-    expect(args, 1, "empty");
-    snprintf(args, sizeof args, "%s --freqs 1,x", sine);
-    expect(args, 2, "not a number");   /* malformed option value: usage error */
+    expect_with(sine, "--freqs ''", 1, "empty");
+    expect_with(sine, "--freqs 1,300", 1, "above half the output rate");
+    expect_with(sine, "--freqs 1,2 --rate 3", 1, "above half the output rate");
+    expect_with(sine, "--amplitudes 0", 1, "must be > 0");
+    expect_with(sine, "--amplitudes -0.5", 1, "must be > 0");
+    expect_with(sine, "--amplitudes ''", 1, "empty");
+    expect_with(sine, "--freqs 1,x", 2, "not a number"); /* malformed option value: usage error */
     expect("sine --linear --freqs 1", 1, "no steady state");
     expect("sine --linear --set kf=0 --set kr=0 --set cf=1 --freqs 1", 1, "no static equilibrium");
     expect("impulse --linear --amplitudes 0", 1, "must be > 0");
