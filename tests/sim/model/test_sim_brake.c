@@ -13,10 +13,10 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <gsl/gsl_errno.h>
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
 #include "testlib.h"
+#include "sim_test_util.h"
 #include "sim_trail.h"
 
 /* "stopped": the regularised friction (1 rad/s of axle speed, 0.1 m/s of
@@ -97,24 +97,17 @@ static sr_run *run(const sr_vehicle *v, sr_sim_config *c, const char *label)
 
 int main(void)
 {
-    sr_test_begin("sim_brake");
-    gsl_set_error_handler_off();
-    sr_vehicle *v;
     sr_error err;
-    if (sr_vehicle_load_default(&v, &err)) {
-        SR_CHECK(0, "default vehicle: %s", err.what);
+    sr_vehicle *v = sim_test_begin_vehicle("sim_brake", &err);
+    if (!v)
         return sr_test_end();
-    }
     sr_profile flat;
     sim_trail_mogul(&flat, 60.0, 1e9, 1.0, 0.0);
     const double rate = 100.0;
 
     /* 1. the brake from 15 m/s */
     sr_sim_config c;
-    sr_sim_config_init(&c);
-    c.ground.profile = &flat;
-    c.x_start = 5.0;
-    c.v0 = 15.0;
+    sim_test_config(&c, &flat, 15.0);
     c.duration = 8.0;
     c.rate = rate;
     c.drive.mode = SR_DRIVE_NONE;
@@ -128,16 +121,10 @@ int main(void)
 
     /* 2. a replayed negative axle torque from 3 m/s */
     static const double tt[2] = {0.0, 0.2}, tq[2] = {0.0, -300.0};
-    sr_sim_config_init(&c);
-    c.ground.profile = &flat;
-    c.x_start = 5.0;
-    c.v0 = 3.0;
+    sim_test_config(&c, &flat, 3.0);
     c.duration = 5.0;
     c.rate = rate;
-    c.drive.mode = SR_DRIVE_TORQUE_TABLE;
-    c.drive.table_t = tt;
-    c.drive.table_tau = tq;
-    c.drive.table_n = 2;
+    sim_test_torque_table(&c, tt, tq, 2);
     r = run(v, &c, "replayed -300 N m from 3 m/s");
     if (r)
         check_stop("negative torque", r, 0.2, 3.0, rate);
