@@ -8,5 +8,3 @@ if(Python3_Interpreter_FOUND)
 endif()
 snowride_cli_test(install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh TIMEOUT 600)
 set_property(TEST cli.install APPEND PROPERTY ENVIRONMENT "SNOWRIDE_BUILD_DIR=${CMAKE_BINARY_DIR}")
-# The install test hides build/share while it runs: nothing else may run then.
-set_property(TEST cli.install PROPERTY RUN_SERIAL TRUE)

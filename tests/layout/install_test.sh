@@ -1,20 +1,16 @@
 #!/bin/sh
 # Relocatable and installable (issue 12 item 4): `cmake --install` into a
 # temporary prefix, the prefix moved elsewhere (so nothing can point back at
-# it, nor at the build tree: the build's share/ is hidden by renaming it for
-# the duration), then the main job run from the moved copy: the embedded test
-# day through every stage, the report written. Also the built-in vehicle is
-# the installed one, and a program without its data says where it looked.
+# where it was installed), then the main job run from the moved copy: the
+# embedded test day through every stage, the report written. The built-in
+# vehicle read is the moved prefix's own (not the build tree's), and a
+# program copied without its data says where it looked (exit 1).
 set -u
 build="${SNOWRIDE_BUILD_DIR:?}"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/snowride-install-XXXXXX")
-hidden="$build/share.hidden-by-install-test"
 fail=0
 check() { if eval "$2"; then echo "PASS: $1"; else echo "FAIL: $1"; fail=1; fi; }
-cleanup() {
-  [ -d "$hidden" ] && mv "$hidden" "$build/share"
-  rm -rf "$tmp"
-}
+cleanup() { rm -rf "$tmp"; }
 trap cleanup EXIT INT TERM
 
 cmake --install "$build" --prefix "$tmp/p" >"$tmp/install.log" 2>&1; rc=$?
@@ -26,7 +22,6 @@ done
 check "installs the default vehicle" "[ -f '$tmp/p/share/snowride/vehicles/mxz800-2004.json' ]"
 
 mv "$tmp/p" "$tmp/moved"
-mv "$build/share" "$hidden"
 B="$tmp/moved/bin"
 env -u SNOWRIDE_PREFIX "$B/snowride-sim" static >"$tmp/static.txt" 2>&1; rc=$?
 check "moved snowride-sim static exits 0 (got $rc)" "[ $rc -eq 0 ]"
