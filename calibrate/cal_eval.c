@@ -12,6 +12,7 @@
 #include <time.h>
 
 #include "cal_internal.h"
+#include "snowride/proc.h"
 
 sr_status cal_apply(const sr_cal_problem *c, sr_vehicle *v, const double *x, sr_error *err)
 {
@@ -61,13 +62,6 @@ typedef struct pool {
     sr_error err;
 } pool;
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* One task: vector q, run k. A failed simulation is a penalty block: the
  * trust region then rejects the step (cost up) and shrinks. */
 static void task(pool *P, size_t q, size_t k)
@@ -77,7 +71,7 @@ static void task(pool *P, size_t q, size_t k)
     double *row = P->R + q * c->nres;
     sr_error err;
     sr_error_clear(&err);
-    double t0 = now();
+    double t0 = sr_monotonic_s();
     sr_vehicle *v = sr_vehicle_copy(c->base);
     sr_run *sim = sr_run_new(run->id);
     sr_status st = v && sim ? cal_apply(c, v, P->X + q * c->np, &err)
@@ -87,7 +81,7 @@ static void task(pool *P, size_t q, size_t k)
         row[i] = ok ? cal_weighted(&c->res[i], sr_cal_feature(&c->res[i], sim)) : SR_CAL_PENALTY;
     sr_run_free(sim);
     sr_vehicle_free(v);
-    double dt = now() - t0;
+    double dt = sr_monotonic_s() - t0;
     pthread_mutex_lock(&P->lock);
     c->nsims++;
     c->nsim_failed += ok ? 0 : 1;

@@ -16,6 +16,7 @@
 #include "snowride/fsutil.h"
 #include "snowride/log.h"
 #include "snowride/pipeline.h"
+#include "snowride/proc.h"
 
 static const sr_program PROG = {
     "snowride-pipeline",
@@ -78,13 +79,6 @@ enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE, OPT_CLUSTER, OPT_VE
 /* Marker of a folder the pipeline created (or adopted empty). */
 #define OUT_MARKER ".snowride-pipeline"
 #define OUT_MARKER_TEXT "snowride-pipeline output folder (created by the pipeline; safe to regenerate)"
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static long long mtime(const char *path)
 {
     struct stat sb;
@@ -106,7 +100,7 @@ static int make_default_day(const char *bindir, const char *dir, bool progress, 
             fprintf(stderr, "[day] %s up to date\n", dir);
         return 0;
     }
-    double t = now();
+    double t = sr_monotonic_s();
     fflush(NULL);
     pid_t pid = fork();
     if (pid == 0) {
@@ -120,7 +114,7 @@ static int make_default_day(const char *bindir, const char *dir, bool progress, 
         return SR_EXIT_INPUT;
     }
     if (progress)
-        fprintf(stderr, "[day] embedded test day generated in %s (%.2f s)\n", dir, now() - t);
+        fprintf(stderr, "[day] embedded test day generated in %s (%.2f s)\n", dir, sr_monotonic_s() - t);
     return 0;
 }
 
@@ -454,7 +448,7 @@ static int run_pipeline(const pipe_opts *o)
             return rc ? rc : SR_EXIT_INPUT;
     }
     char daybuf[PATH_MAX + 8];
-    double t_start = now();
+    double t_start = sr_monotonic_s();
     char plan_day[PATH_MAX + 16] = "", plan_manifest[PATH_MAX + 32] = "";
     if (o->use_default) {
         snprintf(daybuf, sizeof daybuf, "%s/day", outabs);
@@ -501,7 +495,7 @@ static int run_pipeline(const pipe_opts *o)
         fprintf(stderr, "snowride-pipeline: %zu units, %ld at a time, logs in %s/logs\n",
                 p->nunits, o->jobs, outabs);
     int failed = sr_pipeline_run(p, (int)o->jobs, progress);
-    print_summary(o, p, progress, now() - t_start, failed, outabs);
+    print_summary(o, p, progress, sr_monotonic_s() - t_start, failed, outabs);
     sr_pipeline_free(p);
     return failed ? SR_EXIT_INPUT : SR_EXIT_OK;
 }

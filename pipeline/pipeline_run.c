@@ -16,13 +16,7 @@
 
 #include "snowride/json.h"
 #include "snowride/pipeline.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "snowride/proc.h"
 
 /* mtime in ns, -1 when missing; a folder counts by its run.json. */
 static long long mtime_ns(const char *path)
@@ -52,22 +46,6 @@ static bool up_to_date(const sr_unit *u)
     return true;
 }
 
-static void shell_quote(FILE *f, const char *s)
-{
-    if (*s && !strpbrk(s, " \t\n'\"\\$`*?[]{}()<>|&;#~!")) {
-        fputs(s, f);
-        return;
-    }
-    fputc('\'', f);
-    for (; *s; s++) {
-        if (*s == '\'')
-            fputs("'\\''", f);
-        else
-            fputc(*s, f);
-    }
-    fputc('\'', f);
-}
-
 /* Dependency level of each unit (0: no deps). */
 void sr_pipeline_levels(const sr_pipeline *p, int *lev)
 {
@@ -91,17 +69,17 @@ static void emit_unit(FILE *f, const sr_unit *u, bool bare)
         if (a)
             fputc(' ', f);
         const char *slash = a == 0 && bare ? strrchr(u->argv[0], '/') : NULL;
-        shell_quote(f, slash ? slash + 1 : u->argv[a]);
+        sr_shell_quote(f, slash ? slash + 1 : u->argv[a]);
     }
     if (u->out[0]) {
         fputs(" > ", f);
-        shell_quote(f, u->out);
+        sr_shell_quote(f, u->out);
     }
     fputs(" 2> ", f);
-    shell_quote(f, u->log);
+    sr_shell_quote(f, u->log);
     if (u->stamp[0]) {
         fputs(" && touch ", f);
-        shell_quote(f, u->stamp);
+        sr_shell_quote(f, u->stamp);
     }
 }
 
@@ -291,7 +269,7 @@ int sr_pipeline_run(sr_pipeline *p, int jobs, bool progress)
             }
             if (u->soft)
                 write_status(p);
-            t0[i] = now();
+            t0[i] = sr_monotonic_s();
             pids[i] = start(u);
             if (pids[i] < 0) {
                 u->state = SR_UNIT_FAILED;
@@ -320,7 +298,7 @@ int sr_pipeline_run(sr_pipeline *p, int jobs, bool progress)
                 continue;
             running--;
             finished++;
-            u->seconds = now() - t0[i];
+            u->seconds = sr_monotonic_s() - t0[i];
             u->status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
             if (u->status == 0) {
                 u->state = SR_UNIT_DONE;

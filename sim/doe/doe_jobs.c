@@ -14,21 +14,15 @@
 #include "snowride/fsutil.h"
 #include "snowride/jobarray.h"
 #include "snowride/json.h"
+#include "snowride/proc.h"
 #include "snowride/log.h"
 #include "snowride/runstore.h"
 
-/* POSIX shell single quoting. */
+/* One argument of a job line: a space, then the word, quoted when needed. */
 static void shell_arg(FILE *f, const char *s)
 {
     fputc(' ', f);
-    fputc('\'', f);
-    for (; *s; s++) {
-        if (*s == '\'')
-            fputs("'\\''", f);
-        else
-            fputc(*s, f);
-    }
-    fputc('\'', f);
+    sr_shell_quote(f, s);
 }
 
 static void absolute(const char *path, char *buf, size_t size)

@@ -11,6 +11,7 @@
 #include <time.h>
 #include "snowride/doe.h"
 #include "snowride/log.h"
+#include "snowride/proc.h"
 
 typedef struct {
     const sr_doe_design *d;
@@ -21,13 +22,6 @@ typedef struct {
     pthread_mutex_t lock;
     size_t next, done, failed;
 } pool;
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static void report_failure(const pool *P, size_t i, const sr_error *e)
 {
@@ -59,12 +53,12 @@ static void *worker(void *arg)
             nat[j] = sr_doe_natural(&P->fs->f[j], P->d->x[i * k + j]);
         sr_error e;
         sr_error_clear(&e);
-        double y = NAN, t0 = now_s();
+        double y = NAN, t0 = sr_monotonic_s();
         sr_status s = P->fn(P->ctx, i, nat, &y, &e);
         if (!s && !isfinite(y))
             s = sr_error_set(&e, SR_E_NUMERIC, NULL, -1, -1, "response is not finite (%g)", y);
         sr_doe_outcome *o = &P->out[i];
-        o->seconds = now_s() - t0;
+        o->seconds = sr_monotonic_s() - t0;
         o->status = s;
         o->y = s ? NAN : y;
         if (s)

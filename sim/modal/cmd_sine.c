@@ -11,6 +11,7 @@
 #include "snowride/modal_io.h"
 #include "snowride/modal_target.h"
 #include "cmd_modal_opts.h"
+#include "snowride/proc.h"
 
 static const sr_program prog = {
     "snowride-sim sine",
@@ -50,13 +51,6 @@ static const sr_program prog = {
 
 enum { OPT_SPEED = SR_OPT_FIRST_FREE, OPT_KP, OPT_KD, OPT_AMPS, OPT_FREQS, OPT_RANGE, OPT_COUNT, OPT_RATE, OPT_SETTLE,
        OPT_SETTLE_CYCLES, OPT_CYCLES, OPT_JOBS };
-
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void print_peaks(const char *what, const double *f, const double *h, size_t n)
 {
@@ -298,12 +292,12 @@ static sr_status sine_run(sine_opts *o, sr_error *err)
         s = sr_adir_begin(o->cli.output, o->cli.force, &dir, err);
     if (s == SR_OK && !(pts = calloc(o->namps * o->nf, sizeof *pts)))
         s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
-    double t_start = wall_now();
+    double t_start = sr_monotonic_s();
     for (size_t a = 0; s == SR_OK && a < o->namps; a++) {
         o->so.amplitude = o->amps[a];
         s = sr_sine_sweep(&o->tg.sys, o->freqs, o->nf, &o->so, pts + a * o->nf, err);
     }
-    double wall = wall_now() - t_start;
+    double wall = sr_monotonic_s() - t_start;
     if (s == SR_OK && !o->cli.quiet) {
         printf("sine-sweep transmissibility (seed section 4.3.4, eq. 4.3): %s\n", o->tg.title);
         if (!o->tg.linear)

@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include "snowride/proc.h"
 
 void sr_sine_opts_default(sr_sine_opts *o)
 {
@@ -85,18 +86,11 @@ static double rms_about_mean(const double *x, size_t n)
     return sqrt(s / (double)n);
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* One frequency. */
 static sr_status sine_point(const sr_modal_system *sys, double f, const sr_sine_opts *o,
                             sr_sine_point *pt, sr_error *err)
 {
-    double t_start = now_s();
+    double t_start = sr_monotonic_s();
     double period = 1.0 / f;
     /* Settle: at least `settle` seconds and `settle_cycles` cycles, rounded
      * up to whole cycles so the measured ones start at phase zero. */
@@ -133,7 +127,7 @@ static sr_status sine_point(const sr_modal_system *sys, double f, const sr_sine_
         pt->t_measure = t1;
     }
     free(buf);
-    pt->wall = now_s() - t_start;
+    pt->wall = sr_monotonic_s() - t_start;
     return s;
 }
 

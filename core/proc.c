@@ -1,0 +1,28 @@
+/* proc.c — the monotonic clock and shell quoting (proc.h). */
+#include "snowride/proc.h"
+
+#include <string.h>
+#include <time.h>
+
+double sr_monotonic_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void sr_shell_quote(FILE *f, const char *s)
+{
+    if (*s && !strpbrk(s, " \t\n'\"\\$`*?[]{}()<>|&;#~!=%^,")) {
+        fputs(s, f);
+        return;
+    }
+    fputc('\'', f);
+    for (; *s; s++) {
+        if (*s == '\'')
+            fputs("'\\''", f);
+        else
+            fputc(*s, f);
+    }
+    fputc('\'', f);
+}
