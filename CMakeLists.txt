@@ -29,6 +29,15 @@ if(SNOWRIDE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Position-dependent executables: a PIE program relocates its image at every
+# start (about 0.5 ms for snowride-sim on the reference VM, a sixth of the
+# 3 ms start budget of issue 12: bench/process_start.c). ON restores PIE
+# (ASLR of the executable image); the sanitizer and fuzz builds keep the
+# compiler's default.
+option(SNOWRIDE_PIE "Link the programs as position-independent executables" OFF)
+if(NOT SNOWRIDE_PIE AND NOT SNOWRIDE_SANITIZE AND NOT SNOWRIDE_FUZZ)
+  string(APPEND CMAKE_EXE_LINKER_FLAGS " -no-pie")
+endif()
 if(SNOWRIDE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
