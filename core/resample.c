@@ -5,8 +5,7 @@
 
 #include "snowride/numerics.h"
 
-/* Index i with x[i] <= xq < x[i+1], clamped to [0, n-2]. */
-static size_t bracket(const double *x, size_t n, double xq)
+size_t sr_bracket(const double *x, size_t n, double xq)
 {
     size_t lo = 0, hi = n - 1;
     while (hi - lo > 1) {
@@ -29,7 +28,7 @@ static double interp_one(const double *x, const double *y, size_t n, double xq, 
         if (ex == SR_EXTRAP_CLAMP)
             return xq < x[0] ? y[0] : y[n - 1];
     }
-    size_t i = bracket(x, n, xq);
+    size_t i = sr_bracket(x, n, xq);
     double t = (xq - x[i]) / (x[i + 1] - x[i]);
     return y[i] + t * (y[i + 1] - y[i]);
 }

@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "snowride/numerics.h"
 #include "snowride/sim.h"
 
 void sr_drive_track_init(sr_drive *d, const double *t, const double *x, const double *v, size_t n)
@@ -23,20 +24,6 @@ void sr_drive_track_init(sr_drive *d, const double *t, const double *x, const do
     d->tau_ff = 0.0;
     d->tau_max = SR_TRACK_TAU_MAX_DEFAULT;
     d->tau_min = SR_TRACK_TAU_MIN_DEFAULT;
-}
-
-/* Index lo with t[lo] <= tq < t[lo + 1], for t[0] < tq < t[n - 1]. */
-static size_t bracket(const double *t, size_t n, double tq)
-{
-    size_t lo = 0, hi = n - 1;
-    while (hi - lo > 1) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (t[mid] <= tq)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    return lo;
 }
 
 void sr_drive_track_ref(const sr_drive *d, double t, double *x, double *v)
@@ -54,7 +41,7 @@ void sr_drive_track_ref(const sr_drive *d, double t, double *x, double *v)
         *v = 0.0; /* after it: hold the last position */
         return;
     }
-    size_t lo = bracket(tt, n, t);
+    size_t lo = sr_bracket(tt, n, t); /* t[0] < t < t[n-1] here */
     double h = tt[lo + 1] - tt[lo], w = (t - tt[lo]) / h;
     *x = xx[lo] + w * (xx[lo + 1] - xx[lo]) - x0;
     *v = vv ? vv[lo] + w * (vv[lo + 1] - vv[lo]) : (xx[lo + 1] - xx[lo]) / h;

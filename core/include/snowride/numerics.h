@@ -28,6 +28,9 @@ sr_status sr_resample_uniform(const double *x, const double *y, size_t n, double
                               size_t nq, sr_extrap ex, double *out, sr_error *err);
 /* Interpolate one value (x increasing; binary search). */
 double sr_interp1(const double *x, const double *y, size_t n, double xq);
+/* Index i with x[i] <= xq < x[i+1] (x increasing, n >= 2), clamped to
+ * [0, n-2]: the segment a linear interpolation uses (bisection). */
+size_t sr_bracket(const double *x, size_t n, double xq);
 
 /* ---- Butterworth, second-order sections ---- */
 typedef enum { SR_LOWPASS, SR_HIGHPASS } sr_filter_kind;
