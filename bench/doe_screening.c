@@ -10,17 +10,11 @@
 #include <string.h>
 #include <time.h>
 #include "snowride/doe_study.h"
+#include "snowride/proc.h"
 #include "snowride/log.h"
 
 #define TARGET_S 3.0          /* issue 9: the 64-run screening <= 3 s wall on 2 cores */
 #define SEED_S_PER_RUN 260.0  /* seed section 5.2 */
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 int main(int argc, char **argv)
 {
@@ -42,9 +36,9 @@ int main(int argc, char **argv)
     sr_doe_simctx ctx = {.base = v, .fs = &fs, .response = o.response, .protocol = &o.protocol,
                          .trail = &trail};
     size_t nfailed = 0;
-    double t0 = now_s();
+    double t0 = sr_monotonic_s();
     sr_status s = sr_doe_run(&d, &fs, sr_doe_sim_eval, &ctx, threads, out, &nfailed, &e);
-    double wall = now_s() - t0;
+    double wall = sr_monotonic_s() - t0;
     if (s) {
         sr_error_print(&e);
         return 1;

@@ -14,16 +14,10 @@
 #include <time.h>
 
 #include "snowride/modal.h"
+#include "snowride/proc.h"
 #include "snowride/modal_full.h"
 
 #define TARGET_S 10.0
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int sweep(const sr_modal_system *sys, int jobs, double *wall, double *sim_s)
 {
@@ -34,7 +28,7 @@ static int sweep(const sr_modal_system *sys, int jobs, double *wall, double *sim
     o.jobs = jobs;
     sr_sine_point pts[40];
     sr_error err;
-    double t0 = now_s();
+    double t0 = sr_monotonic_s();
     *sim_s = 0;
     for (int a = 0; a < 2; a++) {
         o.amplitude = amps[a];
@@ -45,7 +39,7 @@ static int sweep(const sr_modal_system *sys, int jobs, double *wall, double *sim
         for (int k = 0; k < 40; k++)
             *sim_s += pts[k].t_measure + o.cycles / pts[k].freq;
     }
-    *wall = now_s() - t0;
+    *wall = sr_monotonic_s() - t0;
     return 0;
 }
 

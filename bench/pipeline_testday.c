@@ -15,18 +15,12 @@
 #include <unistd.h>
 
 #include "snowride/fsutil.h"
+#include "snowride/proc.h"
 
 #define TARGET_S 10.0       /* issue 13: the main job <= 10 s after build on 2 cores */
 #define PAGE_MAX_MB 2.0     /* issue 13: the report's main page */
 #define PAGE_LOAD_MS 1500.0 /* ... loaded in headless Chromium */
 #define CHROMIUM "/usr/bin/chromium"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* The report's main page: size and median load time of 3 headless loads. */
 static void page_figures(const char *dir)
@@ -89,9 +83,9 @@ static double run(const char *bin, int jobs, int *rc)
     snprintf(cmd, sizeof cmd,
              "%s/snowride-pipeline %s/out -j %d --progress > %s/stdout.txt 2> %s/stderr.txt",
              bin, dir, jobs, dir, dir);
-    double t0 = now();
+    double t0 = sr_monotonic_s();
     *rc = system(cmd);
-    double wall = now() - t0;
+    double wall = sr_monotonic_s() - t0;
     /* the stage table: the lines from "stage" on in the pipeline's stderr */
     char path[4200];
     snprintf(path, sizeof path, "%s/stderr.txt", dir);

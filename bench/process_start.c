@@ -23,6 +23,7 @@
 #include <unistd.h>
 #include <gsl/gsl_errno.h>
 #include "snowride/datapath.h"
+#include "snowride/proc.h"
 #include "snowride/fsutil.h"
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
@@ -36,13 +37,6 @@
 #define N_RUN 31
 
 extern char **environ;
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int cmp(const void *a, const void *b)
 {
@@ -61,7 +55,7 @@ static double spawn_once(char *const *argv)
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
     posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    double t0 = now();
+    double t0 = sr_monotonic_s();
     pid_t pid;
     int rc = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);
     posix_spawn_file_actions_destroy(&fa);
@@ -71,7 +65,7 @@ static double spawn_once(char *const *argv)
     struct rusage ru;
     if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
         return -1;
-    double wall = now() - t0;
+    double wall = sr_monotonic_s() - t0;
     last_cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
                (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
     return wall;
@@ -122,9 +116,9 @@ static double in_process_ms(const sr_vehicle *v, const sr_profile *trail, double
         sim_protocol_config(&c, trail, 33.0);
         sr_error err;
         sr_sim_stats st;
-        double t0 = now();
+        double t0 = sr_monotonic_s();
         sr_run *r = sim_protocol_run(v, &c, "bench", &st, &err);
-        t[i] = now() - t0;
+        t[i] = sr_monotonic_s() - t0;
         if (!r) {
             sr_error_print(&err);
             return NAN;

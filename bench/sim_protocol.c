@@ -11,41 +11,16 @@
 #include <time.h>
 #include <gsl/gsl_errno.h>
 #include "snowride/numerics.h"
+#include "snowride/proc.h"
 #include "snowride/sim.h"
 #include "../tests/sim/model/sim_trail.h"
 #include "../tests/sim/model/sim_protocol_config.h"
+#include "bench_protocol_run.h"
 
 #define ADAMS_S_PER_RUN 260.0  /* §5.2: "the simulation time is kept around 260 s per run" */
 #define TARGET_MS 25.0
 #define TARGET_RT 100.0
 #define REPEATS 21
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double cpu_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* The 1-minute load average: wall times on a shared machine depend on it. */
-static double loadavg(void)
-{
-    double l = NAN;
-    FILE *f = fopen("/proc/loadavg", "r");
-    if (f) {
-        if (fscanf(f, "%lf", &l) != 1)
-            l = NAN;
-        fclose(f);
-    }
-    return l;
-}
 
 static int cmp(const void *a, const void *b)
 {
@@ -58,18 +33,12 @@ static int run(const sr_vehicle *v, const sr_profile *p, double dist, double *wa
 {
     sr_sim_config c;
     sim_protocol_config(&c, p, dist);
-    sr_error err;
-    double t0 = now(), c0 = cpu_now();
-    sr_run *r = sim_protocol_run(v, &c, "bench", st, &err);
-    *wall = now() - t0;
-    *cpu = cpu_now() - c0;
-    if (!r) {
-        sr_error_print(&err);
+    bench_protocol_result r;
+    if (bench_protocol_run(v, &c, st, &r))
         return 1;
-    }
-    const sr_channel *azb = sr_run_find(r, "Azb");
-    *rms = sr_rms(azb->data, (size_t)azb->n);
-    sr_run_free(r);
+    *wall = r.wall;
+    *cpu = r.cpu;
+    *rms = r.rms;
     return 0;
 }
 
@@ -89,7 +58,7 @@ int main(void)
     }
     double w[REPEATS], c[REPEATS], rms = 0;
     sr_sim_stats st;
-    double load0 = loadavg();
+    double load0 = sr_load_average();
     for (int i = 0; i < REPEATS; i++)
         if (run(v, &p33, 33.0, &w[i], &c[i], &st, &rms))
             return 1;

@@ -8,16 +8,11 @@
 #include <time.h>
 #include <gsl/gsl_errno.h>
 #include "snowride/numerics.h"
+#include "snowride/proc.h"
 #include "snowride/sim.h"
 #include "../tests/sim/model/sim_trail.h"
 #include "../tests/sim/model/sim_protocol_config.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "bench_protocol_run.h"
 
 static int one(const sr_vehicle *v, const sr_profile *p, sr_stepper stp, double rtol, double atol, double *rms,
                double *peak, double *wall, sr_sim_stats *st)
@@ -27,18 +22,12 @@ static int one(const sr_vehicle *v, const sr_profile *p, sr_stepper stp, double 
     c.stepper = stp;
     c.rtol = rtol;
     c.atol = atol;
-    sr_error err;
-    double t0 = now();
-    sr_run *r = sim_protocol_run(v, &c, "b", st, &err);
-    *wall = now() - t0;
-    if (!r) {
-        sr_error_print(&err);
+    bench_protocol_result r;
+    if (bench_protocol_run(v, &c, st, &r))
         return 1;
-    }
-    const sr_channel *a = sr_run_find(r, "Azb");
-    *rms = sr_rms(a->data, (size_t)a->n);
-    *peak = fmax(fabs(sr_min(a->data, (size_t)a->n)), sr_max(a->data, (size_t)a->n));
-    sr_run_free(r);
+    *rms = r.rms;
+    *peak = r.peak;
+    *wall = r.wall;
     return 0;
 }
 

@@ -11,17 +11,11 @@
 #include <time.h>
 #include <unistd.h>
 #include "snowride/welch.h"
+#include "snowride/proc.h"
 
 #define REPEAT 3
 #define FS 500.0
 #define NPERSEG 2048
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int write_raw(const char *path, const double *v, size_t n)
 {
@@ -58,12 +52,12 @@ int main(int argc, char **argv)
     double best = INFINITY;
     for (int r = 0; r < REPEAT; r++) {
         sr_psd_free(&p);
-        double t0 = now();
+        double t0 = sr_monotonic_s();
         if (sr_welch_psd(x, n, FS, &o, "bench", &p, &err) != SR_OK) {
             sr_error_print(&err);
             return 3;
         }
-        best = fmin(best, now() - t0);
+        best = fmin(best, sr_monotonic_s() - t0);
     }
     printf("snowride sr_welch_psd: n = %zu, nperseg %d, noverlap %zu, %zu segments: %.4f s (best of %d)\n",
            n, NPERSEG, p.noverlap, p.nseg, best, REPEAT);

@@ -45,3 +45,33 @@ int sr_cli_next_option(sr_cli *cli, int argc, char **argv, const char *shortopts
         return SR_CLI_STOP;
     }
 }
+
+int sr_cli_parse_options(sr_cli *cli, int argc, char **argv, const char *shortopts,
+                         const struct option *longopts, sr_cli_apply_fn apply, void *opts,
+                         int max_operands)
+{
+    int c, stop;
+    while ((c = sr_cli_next_option(cli, argc, argv, shortopts, longopts, &stop)) != SR_CLI_END) {
+        if (c == SR_CLI_STOP)
+            return stop;
+        int r = apply(cli, c, optarg, opts);
+        if (r == SR_CLI_UNKNOWN)
+            return sr_cli_usage_error(cli, NULL);
+        if (r != SR_CLI_TAKEN)
+            return r;
+    }
+    sr_cli_finish(cli);
+    if (max_operands >= 0 && argc - optind > max_operands)
+        return sr_cli_usage_error(cli, "unexpected argument '%s'", argv[optind + max_operands]);
+    return SR_CLI_GO_ON;
+}
+
+int sr_cli_take_double(const sr_cli *cli, const char *opt, const char *arg, double *out)
+{
+    return sr_cli_parse_double(cli, opt, arg, out) ? SR_CLI_TAKEN : SR_EXIT_USAGE;
+}
+
+int sr_cli_take_long(const sr_cli *cli, const char *opt, const char *arg, long *out)
+{
+    return sr_cli_parse_long(cli, opt, arg, out) ? SR_CLI_TAKEN : SR_EXIT_USAGE;
+}

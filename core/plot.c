@@ -164,6 +164,21 @@ static double *dup_array(const double *v, size_t n)
     return c;
 }
 
+/* Counts a series whose data were copied, or drops it and marks the plot
+ * failed when a copy could not be made (z is NULL for line and histogram
+ * series, so only their two arrays are checked). */
+static void commit_series(sr_plot *p, series *s, bool need_z)
+{
+    if (!s->x || !s->y || (need_z && !s->z)) {
+        free(s->x);
+        free(s->y);
+        free(s->z);
+        p->failed = true;
+        return;
+    }
+    p->ns++;
+}
+
 void sr_plot_line(sr_plot *p, const double *x, const double *y, size_t n, const char *label,
                   sr_plot_style style)
 {
@@ -176,13 +191,7 @@ void sr_plot_line(sr_plot *p, const double *x, const double *y, size_t n, const 
     s->x = dup_array(x, n);
     s->y = dup_array(y, n);
     s->n = n;
-    if (!s->x || !s->y) {
-        free(s->x);
-        free(s->y);
-        p->failed = true;
-        return;
-    }
-    p->ns++;
+    commit_series(p, s, false);
 }
 
 void sr_plot_histogram(sr_plot *p, const double *edges, const double *counts, size_t nbins,
@@ -196,13 +205,7 @@ void sr_plot_histogram(sr_plot *p, const double *edges, const double *counts, si
     s->x = dup_array(edges, nbins + 1);
     s->y = dup_array(counts, nbins);
     s->n = nbins;
-    if (!s->x || !s->y) {
-        free(s->x);
-        free(s->y);
-        p->failed = true;
-        return;
-    }
-    p->ns++;
+    commit_series(p, s, false);
 }
 
 void sr_plot_contour(sr_plot *p, const double *x, size_t nx, const double *y, size_t ny,
@@ -219,14 +222,7 @@ void sr_plot_contour(sr_plot *p, const double *x, size_t nx, const double *y, si
     s->nx = nx;
     s->ny = ny;
     s->nlev = nlev < 2 ? 2 : nlev;
-    if (!s->x || !s->y || !s->z) {
-        free(s->x);
-        free(s->y);
-        free(s->z);
-        p->failed = true;
-        return;
-    }
-    p->ns++;
+    commit_series(p, s, true);
 }
 
 /* ---- rendering ---- */

@@ -51,16 +51,17 @@ void sp_signal_free(sp_signal *s);
 int sp_load_signal(const sr_cli *cli, const char *run, const char *channel, const char *profile,
                    const sr_profile_read_opts *ro, double from, double to, sp_signal *out);
 
-/* Handle the profile-reading options (--dx, --erd-channel). Returns 1 when
- * handled, 0 when not one of them, -1 on a bad value (message printed;
- * *exit_code is the usage exit code 2). */
-int sp_profile_read_option(const sr_cli *cli, int c, const char *arg, sr_profile_read_opts *ro, int *exit_code);
+/* Handle the profile-reading options (--dx, --erd-channel), as an apply
+ * function of sr_cli_parse_options does: SR_CLI_TAKEN, SR_CLI_UNKNOWN when
+ * not one of them, or the exit code 2 after the usage message. */
+int sp_profile_read_option(const sr_cli *cli, int c, const char *arg, sr_profile_read_opts *ro);
 
 /* Handle the Welch options (-N, --overlap PCT, --window, --detrend,
- * --average, --highpass, --highpass-order). Returns 1 when handled, 0 when
- * not a Welch option, -1 on a bad value (message printed: exit 1 for a bad
- * name (input), 2 for a malformed number). */
-int sp_welch_option(const sr_cli *cli, int c, const char *arg, sr_welch_opts *o, int *exit_code);
+ * --average, --highpass, --highpass-order, --highpass-convention), as an
+ * apply function does: SR_CLI_TAKEN, SR_CLI_UNKNOWN when not a Welch
+ * option, or the exit code after the message (1 for a bad name or a value
+ * out of range, 2 for a malformed number). */
+int sp_welch_option(const sr_cli *cli, int c, const char *arg, sr_welch_opts *o);
 #define SP_WELCH_SHORTOPTS "N:"
 #define SP_WELCH_LONGOPTS                                         \
     {"nperseg", required_argument, 0, 'N'},                      \

@@ -54,55 +54,71 @@ static void comfort_print(const sp_signal *s, const sr_comfort_metrics *m, const
 
 }
 
-int sr_spectral_cmd_comfort(int argc, char **argv)
-{
+typedef struct {
     sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            {"run", required_argument, 0, OPT_RUN},
-                            {"channel", required_argument, 0, OPT_CHANNEL},
-                            {"from", required_argument, 0, OPT_FROM},
-                            {"to", required_argument, 0, OPT_TO},
-                            {"weighting", required_argument, 0, OPT_WEIGHTING},
-                            {"k", required_argument, 0, OPT_K},
-                            {"hours", required_argument, 0, OPT_HOURS},
-                            {0, 0, 0, 0}};
-    const char *run = NULL, *channel = NULL;
-    double from = -INFINITY, to = INFINITY, k = 1.0, hours = 8.0;
-    sr_weighting w = SR_WEIGHT_WK;
+    const char *run, *channel;
+    double from, to, k, hours;
+    sr_weighting w;
+} comfort_options;
+
+static int comfort_apply(sr_cli *cli, int c, const char *arg, void *opts)
+{
+    comfort_options *o = opts;
     sr_error err;
-    sr_error_clear(&err);
-    int c, code, stop;
-    while ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts,
-                                   &stop)) != SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            return stop;
-        bool ok = true;
-        switch (c) {
-        case OPT_RUN: run = optarg; break;
-        case OPT_CHANNEL: channel = optarg; break;
-        case OPT_FROM: ok = sr_cli_parse_double(&cli, "--from", optarg, &from); break;
-        case OPT_TO: ok = sr_cli_parse_double(&cli, "--to", optarg, &to); break;
-        case OPT_K: ok = sr_cli_parse_double(&cli, "--k", optarg, &k); break;
-        case OPT_HOURS: ok = sr_cli_parse_double(&cli, "--hours", optarg, &hours); break;
-        case OPT_WEIGHTING:
-            if (sr_weighting_parse(optarg, &w, &err) != SR_OK)
-                return sp_fail_input(&err);
-            break;
-        default: return sr_cli_usage_error(&cli, NULL);
-        }
-        if (!ok)
-            return 2;
+    switch (c) {
+    case OPT_RUN: o->run = arg; return SR_CLI_TAKEN;
+    case OPT_CHANNEL: o->channel = arg; return SR_CLI_TAKEN;
+    case OPT_FROM: return sr_cli_take_double(cli, "--from", arg, &o->from);
+    case OPT_TO: return sr_cli_take_double(cli, "--to", arg, &o->to);
+    case OPT_K: return sr_cli_take_double(cli, "--k", arg, &o->k);
+    case OPT_HOURS: return sr_cli_take_double(cli, "--hours", arg, &o->hours);
+    case OPT_WEIGHTING:
+        return sr_weighting_parse(arg, &o->w, &err) == SR_OK ? SR_CLI_TAKEN : sp_fail_input(&err);
+    default: return SR_CLI_UNKNOWN;
     }
-    sr_cli_finish(&cli);
-    if (optind < argc)
-        return sr_cli_usage_error(&cli, "unexpected argument '%s'", argv[optind]);
-    if (!run || !channel)
-        return sr_cli_usage_error(&cli, "--run and --channel are required");
-    if (!(hours > 0.0)) {
-        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--hours %g must be > 0", hours);
+}
+
+/* argv -> options, checked. Returns SR_CLI_GO_ON, else the exit code. */
+static int comfort_parse(int argc, char **argv, comfort_options *o)
+{
+    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
+                                         {"run", required_argument, 0, OPT_RUN},
+                                         {"channel", required_argument, 0, OPT_CHANNEL},
+                                         {"from", required_argument, 0, OPT_FROM},
+                                         {"to", required_argument, 0, OPT_TO},
+                                         {"weighting", required_argument, 0, OPT_WEIGHTING},
+                                         {"k", required_argument, 0, OPT_K},
+                                         {"hours", required_argument, 0, OPT_HOURS},
+                                         {0, 0, 0, 0}};
+    *o = (comfort_options){.from = -INFINITY, .to = INFINITY, .k = 1.0, .hours = 8.0,
+                           .w = SR_WEIGHT_WK};
+    sr_cli_init(&o->cli, &prog, argc, argv);
+    int r = sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, comfort_apply,
+                                 o, 0);
+    if (r != SR_CLI_GO_ON)
+        return r;
+    if (!o->run || !o->channel)
+        return sr_cli_usage_error(&o->cli, "--run and --channel are required");
+    if (!(o->hours > 0.0)) {
+        sr_error err;
+        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--hours %g must be > 0", o->hours);
         return sp_fail(&err);
     }
+    return SR_CLI_GO_ON;
+}
+
+int sr_spectral_cmd_comfort(int argc, char **argv)
+{
+    comfort_options o;
+    int code = comfort_parse(argc, argv, &o);
+    if (code != SR_CLI_GO_ON)
+        return code;
+    sr_cli cli = o.cli;
+    const char *run = o.run, *channel = o.channel;
+    double from = o.from, to = o.to, k = o.k, hours = o.hours;
+    sr_weighting w = o.w;
+    sr_error err;
+    sr_error_clear(&err);
     sp_signal s;
     if ((code = sp_load_signal(&cli, run, channel, NULL, NULL, from, to, &s)) != 0)
         return code;

@@ -104,32 +104,30 @@ void sp_psd_unit(const sp_signal *s, char *buf, size_t size)
         snprintf(buf, size, "1/Hz");
 }
 
-int sp_profile_read_option(const sr_cli *cli, int c, const char *arg, sr_profile_read_opts *ro, int *exit_code)
+int sp_profile_read_option(const sr_cli *cli, int c, const char *arg, sr_profile_read_opts *ro)
 {
     double v;
     switch (c) {
-    case OPT_DX:
-        if (!sr_cli_parse_double(cli, "--dx", arg, &ro->dx)) {
-            *exit_code = 2;
-            return -1;
-        }
-        return 1;
+    case OPT_DX: return sr_cli_take_double(cli, "--dx", arg, &ro->dx);
     case OPT_ERD_CHANNEL:
-        if (!sr_cli_parse_double(cli, "--erd-channel", arg, &v)) {
-            *exit_code = 2;
-            return -1;
-        }
+        if (!sr_cli_parse_double(cli, "--erd-channel", arg, &v))
+            return SR_EXIT_USAGE;
         ro->erd_channel = (int)v;
-        if (v != (double)ro->erd_channel || v < 1) {
-            *exit_code = sr_cli_usage_error(cli, "--erd-channel %s: need a channel number >= 1", arg);
-            return -1;
-        }
-        return 1;
-    default: return 0;
+        if (v != (double)ro->erd_channel || v < 1)
+            return sr_cli_usage_error(cli, "--erd-channel %s: need a channel number >= 1", arg);
+        return SR_CLI_TAKEN;
+    default: return SR_CLI_UNKNOWN;
     }
 }
 
-int sp_welch_option(const sr_cli *cli, int c, const char *arg, sr_welch_opts *o, int *exit_code)
+/* A name parsed into an option (window, detrend, ...): taken, or exit 1
+ * after the message (an unknown name is bad input). */
+static int name_taken(sr_status st, const sr_error *err)
+{
+    return st == SR_OK ? SR_CLI_TAKEN : sp_fail_input(err);
+}
+
+int sp_welch_option(const sr_cli *cli, int c, const char *arg, sr_welch_opts *o)
 {
     sr_error err;
     sr_error_clear(&err);
@@ -137,79 +135,47 @@ int sp_welch_option(const sr_cli *cli, int c, const char *arg, sr_welch_opts *o,
     long l;
     switch (c) {
     case 'N':
-        if (!sr_cli_parse_long(cli, "--nperseg", arg, &l)) {
-            *exit_code = SR_EXIT_USAGE;
-            return -1;
-        }
+        if (!sr_cli_parse_long(cli, "--nperseg", arg, &l))
+            return SR_EXIT_USAGE;
         if (l < 2) {
             sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--nperseg %ld: need at least 2", l);
-            *exit_code = sp_fail(&err);
-            return -1;
+            return sp_fail(&err);
         }
         o->nperseg = (size_t)l;
-        return 1;
+        return SR_CLI_TAKEN;
     case OPT_OVERLAP:
-        if (!sr_cli_parse_double(cli, "--overlap", arg, &v)) {
-            *exit_code = SR_EXIT_USAGE;
-            return -1;
-        }
+        if (!sr_cli_parse_double(cli, "--overlap", arg, &v))
+            return SR_EXIT_USAGE;
         if (!(v >= 0.0) || !(v < 100.0)) {
             sr_error_set(&err, SR_E_RANGE, NULL, -1, -1,
                          "--overlap %g %%: must be at least 0 and below 100 %%", v);
-            *exit_code = sp_fail(&err);
-            return -1;
+            return sp_fail(&err);
         }
         o->overlap = v / 100.0;
-        return 1;
-    case OPT_WINDOW:
-        if (sr_window_parse(arg, &o->window, &err) != SR_OK) {
-            *exit_code = sp_fail_input(&err);
-            return -1;
-        }
-        return 1;
-    case OPT_DETREND:
-        if (sr_detrend_parse(arg, &o->detrend, &err) != SR_OK) {
-            *exit_code = sp_fail_input(&err);
-            return -1;
-        }
-        return 1;
-    case OPT_AVERAGE:
-        if (sr_average_parse(arg, &o->average, &err) != SR_OK) {
-            *exit_code = sp_fail_input(&err);
-            return -1;
-        }
-        return 1;
+        return SR_CLI_TAKEN;
+    case OPT_WINDOW: return name_taken(sr_window_parse(arg, &o->window, &err), &err);
+    case OPT_DETREND: return name_taken(sr_detrend_parse(arg, &o->detrend, &err), &err);
+    case OPT_AVERAGE: return name_taken(sr_average_parse(arg, &o->average, &err), &err);
+    case OPT_HP_CONVENTION:
+        return name_taken(sr_highpass_convention_parse(arg, &o->hp_convention, &err), &err);
     case OPT_HIGHPASS:
-        if (!sr_cli_parse_double(cli, "--highpass", arg, &v)) {
-            *exit_code = SR_EXIT_USAGE;
-            return -1;
-        }
+        if (!sr_cli_parse_double(cli, "--highpass", arg, &v))
+            return SR_EXIT_USAGE;
         if (!(v > 0.0)) {
             sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--highpass %g: must be > 0", v);
-            *exit_code = sp_fail(&err);
-            return -1;
+            return sp_fail(&err);
         }
         o->highpass = v;
-        return 1;
-    case OPT_HP_CONVENTION:
-        if (sr_highpass_convention_parse(arg, &o->hp_convention, &err) != SR_OK) {
-            *exit_code = sp_fail_input(&err);
-            return -1;
-        }
-        return 1;
+        return SR_CLI_TAKEN;
     case OPT_HP_ORDER:
-        if (!sr_cli_parse_long(cli, "--highpass-order", arg, &l)) {
-            *exit_code = SR_EXIT_USAGE;
-            return -1;
-        }
+        if (!sr_cli_parse_long(cli, "--highpass-order", arg, &l))
+            return SR_EXIT_USAGE;
         if (l < 1 || l > 16) {
             sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--highpass-order %ld: need 1..16", l);
-            *exit_code = sp_fail(&err);
-            return -1;
+            return sp_fail(&err);
         }
         o->highpass_order = (int)l;
-        return 1;
-    default:
-        return 0;
+        return SR_CLI_TAKEN;
+    default: return SR_CLI_UNKNOWN;
     }
 }

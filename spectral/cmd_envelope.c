@@ -44,33 +44,36 @@ typedef struct envelope_options {
     size_t m;
 } envelope_options;
 
-/* argv -> options. Returns -1 to go on, else the exit code. */
+static int envelope_apply(sr_cli *cli, int c, const char *arg, void *opts)
+{
+    (void)cli;
+    envelope_options *o = opts;
+    switch (c) {
+    case OPT_COLUMN: o->column = arg; return SR_CLI_TAKEN;
+    case OPT_SVG: o->svg = arg; return SR_CLI_TAKEN;
+    default: return SR_CLI_UNKNOWN;
+    }
+}
+
+/* argv -> options. Returns -1 (SR_CLI_GO_ON) to go on, else the exit code. */
 static int envelope_parse(int argc, char **argv, envelope_options *o)
 {
+    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
+                                         {"column", required_argument, 0, OPT_COLUMN},
+                                         {"svg", required_argument, 0, OPT_SVG},
+                                         {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            {"column", required_argument, 0, OPT_COLUMN},
-                            {"svg", required_argument, 0, OPT_SVG},
-                            {0, 0, 0, 0}};
     o->column = "psd";
-    int c, stop;
-    while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts,
-                                   &stop)) != SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            return stop;
-        switch (c) {
-        case OPT_COLUMN: o->column = optarg; break;
-        case OPT_SVG: o->svg = optarg; break;
-        default: return sr_cli_usage_error(&o->cli, NULL);
-        }
-    }
-    sr_cli_finish(&o->cli);
+    int r = sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, envelope_apply,
+                                 o, -1);
+    if (r != SR_CLI_GO_ON)
+        return r;
     o->files = argv + optind;
     o->m = (size_t)(argc - optind);
     if (o->m < 2)
         return sr_cli_usage_error(&o->cli, "need at least two PSD files (got %zu)", o->m);
-    return -1;
+    return SR_CLI_GO_ON;
 }
 
 /* Header lines of the envelope: the inputs' units and names, the grid. */

@@ -42,52 +42,47 @@ static const sr_program prog = {
     "the w = 2 line to the PSD bins in 0.011..2.83 cycle/m (linear averaging); classes A..H\n"
     "(A < 32e-6 m^3, x4 per class, lower limit inclusive).\n"};
 
-/* argv -> options. Returns -1 to go on, else the exit code. */
+static int fit_apply(sr_cli *cli, int c, const char *arg, void *opts)
+{
+    fit_options *o = opts;
+    sr_error err;
+    switch (c) {
+    case OPT_COLUMN: o->columns = arg; return SR_CLI_TAKEN;
+    case OPT_METHOD: o->method_name = arg; return SR_CLI_TAKEN;
+    case OPT_JOINT: o->joint = true; return SR_CLI_TAKEN;
+    case OPT_SVG: o->svg = arg; return SR_CLI_TAKEN;
+    case OPT_CSV: o->csv = arg; return SR_CLI_TAKEN;
+    case OPT_OMEGA1: return sr_cli_take_double(cli, "--omega1", arg, &o->fo.omega1);
+    case OPT_BANDS:
+        return sr_fit_bands_parse(arg, &o->fo, &err) == SR_OK ? SR_CLI_TAKEN : sp_fail(&err);
+    default: return SR_CLI_UNKNOWN;
+    }
+}
+
+/* argv -> options. Returns -1 (SR_CLI_GO_ON) to go on, else the exit code. */
 static int fit_parse(int argc, char **argv, fit_options *o)
 {
+    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
+                                         {"column", required_argument, 0, OPT_COLUMN},
+                                         {"method", required_argument, 0, OPT_METHOD},
+                                         {"joint", no_argument, 0, OPT_JOINT},
+                                         {"omega1", required_argument, 0, OPT_OMEGA1},
+                                         {"bands", required_argument, 0, OPT_BANDS},
+                                         {"svg", required_argument, 0, OPT_SVG},
+                                         {"csv", required_argument, 0, OPT_CSV},
+                                         {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            {"column", required_argument, 0, OPT_COLUMN},
-                            {"method", required_argument, 0, OPT_METHOD},
-                            {"joint", no_argument, 0, OPT_JOINT},
-                            {"omega1", required_argument, 0, OPT_OMEGA1},
-                            {"bands", required_argument, 0, OPT_BANDS},
-                            {"svg", required_argument, 0, OPT_SVG},
-                            {"csv", required_argument, 0, OPT_CSV},
-                            {0, 0, 0, 0}};
     o->method_name = "whittle";
     sr_fit_opts_default(&o->fo);
-    sr_error err;
-    sr_error_clear(&err);
-    int c, stop;
-    while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &stop)) !=
-           SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            return stop;
-        switch (c) {
-        case OPT_COLUMN: o->columns = optarg; break;
-        case OPT_METHOD: o->method_name = optarg; break;
-        case OPT_JOINT: o->joint = true; break;
-        case OPT_SVG: o->svg = optarg; break;
-        case OPT_CSV: o->csv = optarg; break;
-        case OPT_OMEGA1:
-            if (!sr_cli_parse_double(&o->cli, "--omega1", optarg, &o->fo.omega1))
-                return 2;
-            break;
-        case OPT_BANDS:
-            if (sr_fit_bands_parse(optarg, &o->fo, &err) != SR_OK)
-                return sp_fail(&err);
-            break;
-        default: return sr_cli_usage_error(&o->cli, NULL);
-        }
-    }
-    sr_cli_finish(&o->cli);
+    int r = sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, fit_apply, o, -1);
+    if (r != SR_CLI_GO_ON)
+        return r;
     o->files = argv + optind;
     o->nfiles = (size_t)(argc - optind);
     if (o->nfiles < 1)
         return sr_cli_usage_error(&o->cli, "no PSD file given");
-    return -1;
+    return SR_CLI_GO_ON;
 }
 
 /* Values consistent. Returns -1 to go on, else the exit code. */

@@ -80,75 +80,94 @@ static void frf_table(sr_spectrum *s, const sr_frf *f, const sp_signal *x, const
         sr_spectrum_set_meta(s, "undefined", "%zu values without input energy written as 0", nan);
 }
 
-int sr_spectral_cmd_frf(int argc, char **argv)
-{
+typedef struct {
     sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            SP_WELCH_LONGOPTS,
-                            {"run", required_argument, 0, OPT_RUN},
-                            {"input-run", required_argument, 0, OPT_INPUT_RUN},
-                            {"input", required_argument, 0, OPT_INPUT},
-                            {"output-channel", required_argument, 0, OPT_OUTPUT_CH},
-                            {"from", required_argument, 0, OPT_FROM},
-                            {"to", required_argument, 0, OPT_TO},
-                            {"method", required_argument, 0, OPT_METHOD},
-                            {"nfft", required_argument, 0, OPT_NFFT},
-                            {"out-window", required_argument, 0, OPT_OUT_WINDOW},
-                            {0, 0, 0, 0}};
     sr_welch_opts wo;
-    sr_welch_opts_default(&wo);
     sr_frf_impulse_opts io;
-    sr_frf_impulse_opts_default(&io);
-    const char *run = NULL, *irun = NULL, *in = NULL, *outc = NULL, *method = "h1";
-    double from = -INFINITY, to = INFINITY;
-    long nfft = SR_FRF_IMPULSE_NFFT;
+    const char *run, *irun, *in, *outc, *method;
+    double from, to;
+    long nfft;
+    bool impulse;
+} frf_options;
+
+static int frf_apply(sr_cli *cli, int c, const char *arg, void *opts)
+{
+    frf_options *o = opts;
+    int r = sp_welch_option(cli, c, arg, &o->wo);
+    if (r != SR_CLI_UNKNOWN)
+        return r;
     sr_error err;
-    sr_error_clear(&err);
-    int c, code, stop;
-    while ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS SP_WELCH_SHORTOPTS, opts,
-                                   &stop)) != SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            return stop;
-        int w = sp_welch_option(&cli, c, optarg, &wo, &code);
-        if (w < 0)
-            return code;
-        if (w > 0)
-            continue;
-        bool ok = true;
-        switch (c) {
-        case OPT_RUN: run = optarg; break;
-        case OPT_INPUT_RUN: irun = optarg; break;
-        case OPT_INPUT: in = optarg; break;
-        case OPT_OUTPUT_CH: outc = optarg; break;
-        case OPT_METHOD: method = optarg; break;
-        case OPT_FROM: ok = sr_cli_parse_double(&cli, "--from", optarg, &from); break;
-        case OPT_TO: ok = sr_cli_parse_double(&cli, "--to", optarg, &to); break;
-        case OPT_NFFT: ok = sr_cli_parse_long(&cli, "--nfft", optarg, &nfft); break;
-        case OPT_OUT_WINDOW:
-            if (sr_window_parse(optarg, &io.out_window, &err) != SR_OK)
-                return sp_fail_input(&err);
-            break;
-        default: return sr_cli_usage_error(&cli, NULL);
-        }
-        if (!ok)
-            return 2;
+    switch (c) {
+    case OPT_RUN: o->run = arg; return SR_CLI_TAKEN;
+    case OPT_INPUT_RUN: o->irun = arg; return SR_CLI_TAKEN;
+    case OPT_INPUT: o->in = arg; return SR_CLI_TAKEN;
+    case OPT_OUTPUT_CH: o->outc = arg; return SR_CLI_TAKEN;
+    case OPT_METHOD: o->method = arg; return SR_CLI_TAKEN;
+    case OPT_FROM: return sr_cli_take_double(cli, "--from", arg, &o->from);
+    case OPT_TO: return sr_cli_take_double(cli, "--to", arg, &o->to);
+    case OPT_NFFT: return sr_cli_take_long(cli, "--nfft", arg, &o->nfft);
+    case OPT_OUT_WINDOW:
+        return sr_window_parse(arg, &o->io.out_window, &err) == SR_OK ? SR_CLI_TAKEN
+                                                                       : sp_fail_input(&err);
+    default: return SR_CLI_UNKNOWN;
     }
-    sr_cli_finish(&cli);
-    if (optind < argc)
-        return sr_cli_usage_error(&cli, "unexpected argument '%s'", argv[optind]);
-    bool impulse = strcmp(method, "impulse") == 0;
-    if (!impulse && strcmp(method, "h1") != 0) {
-        sr_error_set(&err, SR_E_INVALID, NULL, -1, -1, "unknown method '%s' (expected h1, impulse)", method);
+}
+
+/* argv -> options, checked. Returns SR_CLI_GO_ON, else the exit code. */
+static int frf_parse(int argc, char **argv, frf_options *o)
+{
+    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
+                                         SP_WELCH_LONGOPTS,
+                                         {"run", required_argument, 0, OPT_RUN},
+                                         {"input-run", required_argument, 0, OPT_INPUT_RUN},
+                                         {"input", required_argument, 0, OPT_INPUT},
+                                         {"output-channel", required_argument, 0, OPT_OUTPUT_CH},
+                                         {"from", required_argument, 0, OPT_FROM},
+                                         {"to", required_argument, 0, OPT_TO},
+                                         {"method", required_argument, 0, OPT_METHOD},
+                                         {"nfft", required_argument, 0, OPT_NFFT},
+                                         {"out-window", required_argument, 0, OPT_OUT_WINDOW},
+                                         {0, 0, 0, 0}};
+    *o = (frf_options){.method = "h1", .from = -INFINITY, .to = INFINITY,
+                       .nfft = SR_FRF_IMPULSE_NFFT};
+    sr_welch_opts_default(&o->wo);
+    sr_frf_impulse_opts_default(&o->io);
+    sr_cli_init(&o->cli, &prog, argc, argv);
+    int r = sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS SP_WELCH_SHORTOPTS,
+                                 opts, frf_apply, o, 0);
+    if (r != SR_CLI_GO_ON)
+        return r;
+    sr_error err;
+    o->impulse = strcmp(o->method, "impulse") == 0;
+    if (!o->impulse && strcmp(o->method, "h1") != 0) {
+        sr_error_set(&err, SR_E_INVALID, NULL, -1, -1, "unknown method '%s' (expected h1, impulse)",
+                     o->method);
         return sp_fail_input(&err);
     }
-    if (!run || !in || !outc)
-        return sr_cli_usage_error(&cli, "--run, --input and --output-channel are required");
-    if (nfft < 2) {
-        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--nfft %ld must be >= 2", nfft);
+    if (!o->run || !o->in || !o->outc)
+        return sr_cli_usage_error(&o->cli, "--run, --input and --output-channel are required");
+    if (o->nfft < 2) {
+        sr_error_set(&err, SR_E_RANGE, NULL, -1, -1, "--nfft %ld must be >= 2", o->nfft);
         return sp_fail(&err);
     }
-    io.nfft = (size_t)nfft;
+    o->io.nfft = (size_t)o->nfft;
+    return SR_CLI_GO_ON;
+}
+
+int sr_spectral_cmd_frf(int argc, char **argv)
+{
+    frf_options o;
+    int code = frf_parse(argc, argv, &o);
+    if (code != SR_CLI_GO_ON)
+        return code;
+    const sr_cli cli = o.cli;
+    const sr_welch_opts wo = o.wo;
+    const sr_frf_impulse_opts io = o.io;
+    const char *run = o.run, *irun = o.irun, *in = o.in, *outc = o.outc;
+    const double from = o.from, to = o.to;
+    const bool impulse = o.impulse;
+    sr_error err;
+    sr_error_clear(&err);
     sp_signal x, y;
     if ((code = sp_load_signal(&cli, irun ? irun : run, in, NULL, NULL, from, to, &x)) != 0)
         return code;

@@ -62,48 +62,39 @@ static int parse_segments(iri_options *o, const char *spec)
     return -1;
 }
 
+static int iri_apply(sr_cli *cli, int c, const char *arg, void *opts)
+{
+    iri_options *o = opts;
+    int r = sp_profile_read_option(cli, c, arg, &o->ro);
+    if (r != SR_CLI_UNKNOWN)
+        return r;
+    switch (c) {
+    case OPT_PROFILE: o->profile = arg; return SR_CLI_TAKEN;
+    case OPT_INTERVAL: return sr_cli_take_double(cli, "--interval", arg, &o->interval);
+    case OPT_SEGMENTS: r = parse_segments(o, arg); return r >= 0 ? r : SR_CLI_TAKEN;
+    default: return SR_CLI_UNKNOWN;
+    }
+}
+
 static int iri_parse(int argc, char **argv, iri_options *o)
 {
+    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
+                                         {"profile", required_argument, 0, OPT_PROFILE},
+                                         {"dx", required_argument, 0, OPT_DX},
+                                         {"erd-channel", required_argument, 0, OPT_ERD_CHANNEL},
+                                         {"interval", required_argument, 0, OPT_INTERVAL},
+                                         {"segments", required_argument, 0, OPT_SEGMENTS},
+                                         {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            {"profile", required_argument, 0, OPT_PROFILE},
-                            {"dx", required_argument, 0, OPT_DX},
-                            {"erd-channel", required_argument, 0, OPT_ERD_CHANNEL},
-                            {"interval", required_argument, 0, OPT_INTERVAL},
-                            {"segments", required_argument, 0, OPT_SEGMENTS},
-                            {0, 0, 0, 0}};
     sr_profile_read_opts_default(&o->ro);
     o->interval = 100.0;
-    int c, stop, r, pr;
-    while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &stop)) !=
-           SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            return stop;
-        if ((pr = sp_profile_read_option(&o->cli, c, optarg, &o->ro, &r)) != 0) {
-            if (pr < 0)
-                return r;
-            continue;
-        }
-        switch (c) {
-        case OPT_PROFILE: o->profile = optarg; break;
-        case OPT_INTERVAL:
-            if (!sr_cli_parse_double(&o->cli, "--interval", optarg, &o->interval))
-                return 2;
-            break;
-        case OPT_SEGMENTS:
-            if ((r = parse_segments(o, optarg)) >= 0)
-                return r;
-            break;
-        default: return sr_cli_usage_error(&o->cli, NULL);
-        }
-    }
-    sr_cli_finish(&o->cli);
-    if (optind < argc)
-        return sr_cli_usage_error(&o->cli, "unexpected argument '%s'", argv[optind]);
+    int r = sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, iri_apply, o, 0);
+    if (r != SR_CLI_GO_ON)
+        return r;
     if (!o->profile)
         return sr_cli_usage_error(&o->cli, "no --profile given");
-    return -1;
+    return SR_CLI_GO_ON;
 }
 
 static int iri_check(const iri_options *o)

@@ -47,61 +47,84 @@ static void add_bands(cJSON *root, const sr_band *bands, size_t nb, bool quiet, 
     }
 }
 
-int sr_spectral_cmd_peaks(int argc, char **argv)
-{
+typedef struct {
     sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            {"column", required_argument, 0, OPT_COLUMN},
-                            {"prominence", required_argument, 0, OPT_PROMINENCE},
-                            {"fmin", required_argument, 0, OPT_FMIN},
-                            {"fmax", required_argument, 0, OPT_FMAX},
-                            {"max", required_argument, 0, OPT_MAX},
-                            {"gap", required_argument, 0, OPT_GAP},
-                            {"min-lists", required_argument, 0, OPT_MIN_LISTS},
-                            {0, 0, 0, 0}};
     sr_peak_opts po;
-    sr_peak_opts_default(&po);
-    po.fmax = 20.0;
-    const char *column = "psd";
-    double gap = 0.2;
-    long maxp = 8, minl = 2;
-    int c, stop;
-    while ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts,
-                                   &stop)) != SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            return stop;
-        bool ok = true;
-        switch (c) {
-        case OPT_COLUMN: column = optarg; break;
-        case OPT_PROMINENCE: ok = sr_cli_parse_double(&cli, "--prominence", optarg, &po.prominence_db); break;
-        case OPT_FMIN: ok = sr_cli_parse_double(&cli, "--fmin", optarg, &po.fmin); break;
-        case OPT_FMAX: ok = sr_cli_parse_double(&cli, "--fmax", optarg, &po.fmax); break;
-        case OPT_GAP: ok = sr_cli_parse_double(&cli, "--gap", optarg, &gap); break;
-        case OPT_MAX: ok = sr_cli_parse_long(&cli, "--max", optarg, &maxp); break;
-        case OPT_MIN_LISTS: ok = sr_cli_parse_long(&cli, "--min-lists", optarg, &minl); break;
-        default: return sr_cli_usage_error(&cli, NULL);
-        }
-        if (!ok)
-            return 2;
+    const char *column;
+    double gap;               /* Hz: peaks closer than this form one band */
+    long maxp, minl;
+    char **files;             /* the PSD files, argv's operands */
+    size_t nfiles;
+} peaks_options;
+
+static int peaks_apply(sr_cli *cli, int c, const char *arg, void *opts)
+{
+    peaks_options *o = opts;
+    switch (c) {
+    case OPT_COLUMN: o->column = arg; return SR_CLI_TAKEN;
+    case OPT_PROMINENCE: return sr_cli_take_double(cli, "--prominence", arg, &o->po.prominence_db);
+    case OPT_FMIN: return sr_cli_take_double(cli, "--fmin", arg, &o->po.fmin);
+    case OPT_FMAX: return sr_cli_take_double(cli, "--fmax", arg, &o->po.fmax);
+    case OPT_GAP: return sr_cli_take_double(cli, "--gap", arg, &o->gap);
+    case OPT_MAX: return sr_cli_take_long(cli, "--max", arg, &o->maxp);
+    case OPT_MIN_LISTS: return sr_cli_take_long(cli, "--min-lists", arg, &o->minl);
+    default: return SR_CLI_UNKNOWN;
     }
-    sr_cli_finish(&cli);
-    sr_error err;
-    sr_error_clear(&err);
-    if (maxp < 0 || minl < 1 || !(po.prominence_db >= 0.0) || !(gap >= 0.0)) {
+}
+
+/* argv -> options, checked. Returns SR_CLI_GO_ON, else the exit code. */
+static int peaks_parse(int argc, char **argv, peaks_options *o)
+{
+    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
+                                         {"column", required_argument, 0, OPT_COLUMN},
+                                         {"prominence", required_argument, 0, OPT_PROMINENCE},
+                                         {"fmin", required_argument, 0, OPT_FMIN},
+                                         {"fmax", required_argument, 0, OPT_FMAX},
+                                         {"max", required_argument, 0, OPT_MAX},
+                                         {"gap", required_argument, 0, OPT_GAP},
+                                         {"min-lists", required_argument, 0, OPT_MIN_LISTS},
+                                         {0, 0, 0, 0}};
+    *o = (peaks_options){.column = "psd", .gap = 0.2, .maxp = 8, .minl = 2};
+    sr_peak_opts_default(&o->po);
+    o->po.fmax = 20.0;
+    sr_cli_init(&o->cli, &prog, argc, argv);
+    int r = sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, peaks_apply, o,
+                                 -1);
+    if (r != SR_CLI_GO_ON)
+        return r;
+    if (o->maxp < 0 || o->minl < 1 || !(o->po.prominence_db >= 0.0) || !(o->gap >= 0.0)) {
+        sr_error err;
         sr_error_set(&err, SR_E_RANGE, NULL, -1, -1,
                      "need --max >= 0, --min-lists >= 1, --prominence >= 0, --gap >= 0");
         return sp_fail(&err);
     }
-    po.max_peaks = (size_t)maxp;
-    size_t m = (size_t)(argc - optind);
-    if (m < 1)
-        return sr_cli_usage_error(&cli, "no PSD file given");
+    o->po.max_peaks = (size_t)o->maxp;
+    o->files = argv + optind;
+    o->nfiles = (size_t)(argc - optind);
+    if (o->nfiles < 1)
+        return sr_cli_usage_error(&o->cli, "no PSD file given");
+    return SR_CLI_GO_ON;
+}
+
+int sr_spectral_cmd_peaks(int argc, char **argv)
+{
+    peaks_options o;
+    int code = peaks_parse(argc, argv, &o);
+    if (code != SR_CLI_GO_ON)
+        return code;
+    code = 0;
+    const sr_cli cli = o.cli;
+    const sr_peak_opts po = o.po;
+    const char *column = o.column;
+    const double gap = o.gap;
+    const long minl = o.minl;
+    const size_t m = o.nfiles;
+    sr_error err;
+    sr_error_clear(&err);
     sr_peak **lists = calloc(m, sizeof *lists);
     size_t *counts = calloc(m, sizeof *counts);
-    int code = 0;
     for (size_t j = 0; j < m && !code; j++) {
-        const char *path = argv[optind + (int)j];
+        const char *path = o.files[j];
         sr_spectrum s;
         if (sr_spectrum_read(path, &s, &err) != SR_OK) {
             code = sp_fail(&err);
@@ -130,10 +153,10 @@ int sr_spectral_cmd_peaks(int argc, char **argv)
         cJSON *sp = cJSON_AddArrayToObject(root, "spectra");
         for (size_t j = 0; j < m; j++) {
             if (!cli.quiet)
-                printf("%s: %zu peaks\n%10s %10s %14s %9s\n", argv[optind + (int)j], counts[j],
+                printf("%s: %zu peaks\n%10s %10s %14s %9s\n", o.files[j], counts[j],
                        "freq", "interp", "psd", "prom_dB");
             cJSON *so = cJSON_CreateObject();
-            cJSON_AddStringToObject(so, "source", argv[optind + (int)j]);
+            cJSON_AddStringToObject(so, "source", o.files[j]);
             cJSON *pa = cJSON_AddArrayToObject(so, "peaks");
             for (size_t i = 0; i < counts[j]; i++) {
                 const sr_peak *p = &lists[j][i];

@@ -83,60 +83,47 @@ typedef struct psd_options {
     double from, to;
 } psd_options;
 
-/* argv -> options. Returns -1 to go on, else the exit code. */
+static int psd_apply(sr_cli *cli, int c, const char *arg, void *opts)
+{
+    psd_options *o = opts;
+    int r = sp_welch_option(cli, c, arg, &o->wo);
+    if (r == SR_CLI_UNKNOWN)
+        r = sp_profile_read_option(cli, c, arg, &o->ro);
+    if (r != SR_CLI_UNKNOWN)
+        return r;
+    switch (c) {
+    case OPT_RUN: o->run = arg; return SR_CLI_TAKEN;
+    case OPT_CHANNEL: o->channel = arg; return SR_CLI_TAKEN;
+    case OPT_PROFILE: o->profile = arg; return SR_CLI_TAKEN;
+    case OPT_SVG: o->svg = arg; return SR_CLI_TAKEN;
+    case OPT_FROM: return sr_cli_take_double(cli, "--from", arg, &o->from);
+    case OPT_TO: return sr_cli_take_double(cli, "--to", arg, &o->to);
+    default: return SR_CLI_UNKNOWN;
+    }
+}
+
+/* argv -> options. Returns -1 (SR_CLI_GO_ON) to go on, else the exit code. */
 static int psd_parse(int argc, char **argv, psd_options *o)
 {
+    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
+                                         SP_WELCH_LONGOPTS,
+                                         {"run", required_argument, 0, OPT_RUN},
+                                         {"channel", required_argument, 0, OPT_CHANNEL},
+                                         {"profile", required_argument, 0, OPT_PROFILE},
+                                         {"dx", required_argument, 0, OPT_DX},
+                                         {"erd-channel", required_argument, 0, OPT_ERD_CHANNEL},
+                                         {"from", required_argument, 0, OPT_FROM},
+                                         {"to", required_argument, 0, OPT_TO},
+                                         {"svg", required_argument, 0, OPT_SVG},
+                                         {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            SP_WELCH_LONGOPTS,
-                            {"run", required_argument, 0, OPT_RUN},
-                            {"channel", required_argument, 0, OPT_CHANNEL},
-                            {"profile", required_argument, 0, OPT_PROFILE},
-                            {"dx", required_argument, 0, OPT_DX},
-                            {"erd-channel", required_argument, 0, OPT_ERD_CHANNEL},
-                            {"from", required_argument, 0, OPT_FROM},
-                            {"to", required_argument, 0, OPT_TO},
-                            {"svg", required_argument, 0, OPT_SVG},
-                            {0, 0, 0, 0}};
     sr_welch_opts_default(&o->wo);
     sr_profile_read_opts_default(&o->ro);
     o->from = -INFINITY;
     o->to = INFINITY;
-    int c, code, stop;
-    while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS SP_WELCH_SHORTOPTS,
-                                   opts, &stop)) != SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            return stop;
-        int w = sp_welch_option(&o->cli, c, optarg, &o->wo, &code);
-        if (w < 0)
-            return code;
-        if (w == 0)
-            w = sp_profile_read_option(&o->cli, c, optarg, &o->ro, &code);
-        if (w < 0)
-            return code;
-        if (w > 0)
-            continue;
-        switch (c) {
-        case OPT_RUN: o->run = optarg; break;
-        case OPT_CHANNEL: o->channel = optarg; break;
-        case OPT_PROFILE: o->profile = optarg; break;
-        case OPT_SVG: o->svg = optarg; break;
-        case OPT_FROM:
-            if (!sr_cli_parse_double(&o->cli, "--from", optarg, &o->from))
-                return 2;
-            break;
-        case OPT_TO:
-            if (!sr_cli_parse_double(&o->cli, "--to", optarg, &o->to))
-                return 2;
-            break;
-        default: return sr_cli_usage_error(&o->cli, NULL);
-        }
-    }
-    sr_cli_finish(&o->cli);
-    if (optind < argc)
-        return sr_cli_usage_error(&o->cli, "unexpected argument '%s'", argv[optind]);
-    return -1;
+    return sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS SP_WELCH_SHORTOPTS,
+                                opts, psd_apply, o, 0);
 }
 
 /* Values consistent. Returns -1 to go on, else the exit code. */

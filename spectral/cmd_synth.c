@@ -48,29 +48,53 @@ typedef struct synth_options {
     sr_synth_opts so;
 } synth_options;
 
-/* argv -> options. Returns -1 to go on, else the exit code. */
+static int synth_apply(sr_cli *cli, int c, const char *arg, void *opts)
+{
+    synth_options *o = opts;
+    switch (c) {
+    case OPT_LAW: o->lawname = arg; return SR_CLI_TAKEN;
+    case OPT_TABLE: o->table = arg; return SR_CLI_TAKEN;
+    case OPT_TIME: o->time_domain = true; return SR_CLI_TAKEN;
+    case OPT_CHANNEL: o->chname = arg; return SR_CLI_TAKEN;
+    case OPT_UNIT: o->unit = arg; return SR_CLI_TAKEN;
+    case OPT_QUANTITY: o->quantity = arg; return SR_CLI_TAKEN;
+    case OPT_C0: return sr_cli_take_double(cli, "--c0", arg, &o->c0);
+    case OPT_S1: return sr_cli_take_double(cli, "--s1", arg, &o->s1);
+    case OPT_S2: return sr_cli_take_double(cli, "--s2", arg, &o->s2);
+    case OPT_OMEGA1: return sr_cli_take_double(cli, "--omega1", arg, &o->omega1);
+    case OPT_FMIN: return sr_cli_take_double(cli, "--fmin", arg, &o->so.fmin);
+    case OPT_FMAX: return sr_cli_take_double(cli, "--fmax", arg, &o->so.fmax);
+    case OPT_SPACING: return sr_cli_take_double(cli, "--spacing", arg, &o->d);
+    case OPT_LENGTH: return sr_cli_take_double(cli, "--length", arg, &o->length);
+    case 'n': return sr_cli_take_long(cli, "--samples", arg, &o->nsamp);
+    case OPT_SEED: return sr_cli_take_long(cli, "--seed", arg, &o->seed);
+    default: return SR_CLI_UNKNOWN;
+    }
+}
+
+/* argv -> options. Returns -1 (SR_CLI_GO_ON) to go on, else the exit code. */
 static int synth_parse(int argc, char **argv, synth_options *o)
 {
+    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
+                                         {"law", required_argument, 0, OPT_LAW},
+                                         {"c0", required_argument, 0, OPT_C0},
+                                         {"s1", required_argument, 0, OPT_S1},
+                                         {"s2", required_argument, 0, OPT_S2},
+                                         {"omega1", required_argument, 0, OPT_OMEGA1},
+                                         {"table", required_argument, 0, OPT_TABLE},
+                                         {"fmin", required_argument, 0, OPT_FMIN},
+                                         {"fmax", required_argument, 0, OPT_FMAX},
+                                         {"spacing", required_argument, 0, OPT_SPACING},
+                                         {"length", required_argument, 0, OPT_LENGTH},
+                                         {"samples", required_argument, 0, 'n'},
+                                         {"seed", required_argument, 0, OPT_SEED},
+                                         {"time", no_argument, 0, OPT_TIME},
+                                         {"channel", required_argument, 0, OPT_CHANNEL},
+                                         {"unit", required_argument, 0, OPT_UNIT},
+                                         {"quantity", required_argument, 0, OPT_QUANTITY},
+                                         {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            {"law", required_argument, 0, OPT_LAW},
-                            {"c0", required_argument, 0, OPT_C0},
-                            {"s1", required_argument, 0, OPT_S1},
-                            {"s2", required_argument, 0, OPT_S2},
-                            {"omega1", required_argument, 0, OPT_OMEGA1},
-                            {"table", required_argument, 0, OPT_TABLE},
-                            {"fmin", required_argument, 0, OPT_FMIN},
-                            {"fmax", required_argument, 0, OPT_FMAX},
-                            {"spacing", required_argument, 0, OPT_SPACING},
-                            {"length", required_argument, 0, OPT_LENGTH},
-                            {"samples", required_argument, 0, 'n'},
-                            {"seed", required_argument, 0, OPT_SEED},
-                            {"time", no_argument, 0, OPT_TIME},
-                            {"channel", required_argument, 0, OPT_CHANNEL},
-                            {"unit", required_argument, 0, OPT_UNIT},
-                            {"quantity", required_argument, 0, OPT_QUANTITY},
-                            {0, 0, 0, 0}};
     o->chname = "x";
     o->unit = "m";
     o->quantity = "displacement";
@@ -80,39 +104,8 @@ static int synth_parse(int argc, char **argv, synth_options *o)
     o->nsamp = -1;
     o->seed = 1;
     sr_synth_opts_default(&o->so);
-    sr_cli *cli = &o->cli;
-    int c, stop;
-    while ((c = sr_cli_next_option(cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "n:", opts, &stop)) !=
-           SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            return stop;
-        bool ok = true;
-        switch (c) {
-        case OPT_LAW: o->lawname = optarg; break;
-        case OPT_TABLE: o->table = optarg; break;
-        case OPT_TIME: o->time_domain = true; break;
-        case OPT_CHANNEL: o->chname = optarg; break;
-        case OPT_UNIT: o->unit = optarg; break;
-        case OPT_QUANTITY: o->quantity = optarg; break;
-        case OPT_C0: ok = sr_cli_parse_double(cli, "--c0", optarg, &o->c0); break;
-        case OPT_S1: ok = sr_cli_parse_double(cli, "--s1", optarg, &o->s1); break;
-        case OPT_S2: ok = sr_cli_parse_double(cli, "--s2", optarg, &o->s2); break;
-        case OPT_OMEGA1: ok = sr_cli_parse_double(cli, "--omega1", optarg, &o->omega1); break;
-        case OPT_FMIN: ok = sr_cli_parse_double(cli, "--fmin", optarg, &o->so.fmin); break;
-        case OPT_FMAX: ok = sr_cli_parse_double(cli, "--fmax", optarg, &o->so.fmax); break;
-        case OPT_SPACING: ok = sr_cli_parse_double(cli, "--spacing", optarg, &o->d); break;
-        case OPT_LENGTH: ok = sr_cli_parse_double(cli, "--length", optarg, &o->length); break;
-        case 'n': ok = sr_cli_parse_long(cli, "--samples", optarg, &o->nsamp); break;
-        case OPT_SEED: ok = sr_cli_parse_long(cli, "--seed", optarg, &o->seed); break;
-        default: return sr_cli_usage_error(cli, NULL);
-        }
-        if (!ok)
-            return 2;
-    }
-    sr_cli_finish(cli);
-    if (optind < argc)
-        return sr_cli_usage_error(cli, "unexpected argument '%s'", argv[optind]);
-    return -1;
+    return sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "n:", opts, synth_apply,
+                                o, 0);
 }
 
 /* Values consistent; sets nsamp from --length. Returns -1 to go on, else the exit code. */

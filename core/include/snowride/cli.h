@@ -105,6 +105,26 @@ int sr_cli_dispatch(const sr_program *prog, const sr_subcommand *cmds, size_t nc
 enum { SR_CLI_END = -1, SR_CLI_STOP = -2 };
 int sr_cli_next_option(sr_cli *cli, int argc, char **argv, const char *shortopts,
                        const struct option *longopts, int *exit_code);
+
+/* The whole option loop of a command in one call, for a command shaped as
+ * GMT's modules are (an options struct, a parse function, a check, a run):
+ * the common options are handled here, every other option is given to
+ * apply(cli, opt, optarg, opts), which returns SR_CLI_TAKEN, SR_CLI_UNKNOWN
+ * (a usage error is printed here) or the exit code to end with (2 after its
+ * own usage message, 1 after a bad-input message). Then sr_cli_finish, and
+ * at most max_operands operands may follow (-1: any number; one more is a
+ * usage error naming it); optind is left at the first operand.
+ * Returns SR_CLI_GO_ON, or the exit code to end the program with (0 after
+ * --help/--version). */
+enum { SR_CLI_TAKEN = -3, SR_CLI_GO_ON = -1 };
+typedef int (*sr_cli_apply_fn)(sr_cli *cli, int opt, const char *arg, void *opts);
+int sr_cli_parse_options(sr_cli *cli, int argc, char **argv, const char *shortopts,
+                         const struct option *longopts, sr_cli_apply_fn apply, void *opts,
+                         int max_operands);
+/* An option value that must parse as a finite number: SR_CLI_TAKEN, or 2
+ * after the usage message naming the option (for apply functions). */
+int sr_cli_take_double(const sr_cli *cli, const char *opt, const char *arg, double *out);
+int sr_cli_take_long(const sr_cli *cli, const char *opt, const char *arg, long *out);
 /* ---- end of subcommand dispatch and option loop -------------------------- */
 
 #endif
