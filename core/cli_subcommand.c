@@ -75,3 +75,8 @@ int sr_cli_take_long(const sr_cli *cli, const char *opt, const char *arg, long *
 {
     return sr_cli_parse_long(cli, opt, arg, out) ? SR_CLI_TAKEN : SR_EXIT_USAGE;
 }
+
+int sr_cli_take_pair(const sr_cli *cli, const char *opt, const char *arg, double *a, double *b)
+{
+    return sr_cli_parse_pair(cli, opt, arg, a, b) ? SR_CLI_TAKEN : SR_EXIT_USAGE;
+}

@@ -81,15 +81,11 @@ static int comfort_apply(sr_cli *cli, int c, const char *arg, void *opts)
 /* argv -> options, checked. Returns SR_CLI_GO_ON, else the exit code. */
 static int comfort_parse(int argc, char **argv, comfort_options *o)
 {
-    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                                         {"run", required_argument, 0, OPT_RUN},
-                                         {"channel", required_argument, 0, OPT_CHANNEL},
-                                         {"from", required_argument, 0, OPT_FROM},
-                                         {"to", required_argument, 0, OPT_TO},
-                                         {"weighting", required_argument, 0, OPT_WEIGHTING},
-                                         {"k", required_argument, 0, OPT_K},
-                                         {"hours", required_argument, 0, OPT_HOURS},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SR_OPT("run", OPT_RUN), SR_OPT("channel", OPT_CHANNEL), SR_OPT("from", OPT_FROM),
+        SR_OPT("to", OPT_TO), SR_OPT("weighting", OPT_WEIGHTING), SR_OPT("k", OPT_K),
+        SR_OPT("hours", OPT_HOURS), SR_OPTS_END};
     *o = (comfort_options){.from = -INFINITY, .to = INFINITY, .k = 1.0, .hours = 8.0,
                            .w = SR_WEIGHT_WK};
     sr_cli_init(&o->cli, &prog, argc, argv);

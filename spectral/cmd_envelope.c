@@ -58,10 +58,9 @@ static int envelope_apply(sr_cli *cli, int c, const char *arg, void *opts)
 /* argv -> options. Returns -1 (SR_CLI_GO_ON) to go on, else the exit code. */
 static int envelope_parse(int argc, char **argv, envelope_options *o)
 {
-    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                                         {"column", required_argument, 0, OPT_COLUMN},
-                                         {"svg", required_argument, 0, OPT_SVG},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SR_OPT("column", OPT_COLUMN), SR_OPT("svg", OPT_SVG), SR_OPTS_END};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
     o->column = "psd";

@@ -62,15 +62,11 @@ static int fit_apply(sr_cli *cli, int c, const char *arg, void *opts)
 /* argv -> options. Returns -1 (SR_CLI_GO_ON) to go on, else the exit code. */
 static int fit_parse(int argc, char **argv, fit_options *o)
 {
-    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                                         {"column", required_argument, 0, OPT_COLUMN},
-                                         {"method", required_argument, 0, OPT_METHOD},
-                                         {"joint", no_argument, 0, OPT_JOINT},
-                                         {"omega1", required_argument, 0, OPT_OMEGA1},
-                                         {"bands", required_argument, 0, OPT_BANDS},
-                                         {"svg", required_argument, 0, OPT_SVG},
-                                         {"csv", required_argument, 0, OPT_CSV},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SR_OPT("column", OPT_COLUMN), SR_OPT("method", OPT_METHOD), SR_FLAG("joint", OPT_JOINT),
+        SR_OPT("omega1", OPT_OMEGA1), SR_OPT("bands", OPT_BANDS), SR_OPT("svg", OPT_SVG),
+        SR_OPT("csv", OPT_CSV), SR_OPTS_END};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
     o->method_name = "whittle";

@@ -116,18 +116,13 @@ static int frf_apply(sr_cli *cli, int c, const char *arg, void *opts)
 /* argv -> options, checked. Returns SR_CLI_GO_ON, else the exit code. */
 static int frf_parse(int argc, char **argv, frf_options *o)
 {
-    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                                         SP_WELCH_LONGOPTS,
-                                         {"run", required_argument, 0, OPT_RUN},
-                                         {"input-run", required_argument, 0, OPT_INPUT_RUN},
-                                         {"input", required_argument, 0, OPT_INPUT},
-                                         {"output-channel", required_argument, 0, OPT_OUTPUT_CH},
-                                         {"from", required_argument, 0, OPT_FROM},
-                                         {"to", required_argument, 0, OPT_TO},
-                                         {"method", required_argument, 0, OPT_METHOD},
-                                         {"nfft", required_argument, 0, OPT_NFFT},
-                                         {"out-window", required_argument, 0, OPT_OUT_WINDOW},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SP_WELCH_LONGOPTS,
+        SR_OPT("run", OPT_RUN), SR_OPT("input-run", OPT_INPUT_RUN), SR_OPT("input", OPT_INPUT),
+        SR_OPT("output-channel", OPT_OUTPUT_CH), SR_OPT("from", OPT_FROM), SR_OPT("to", OPT_TO),
+        SR_OPT("method", OPT_METHOD), SR_OPT("nfft", OPT_NFFT),
+        SR_OPT("out-window", OPT_OUT_WINDOW), SR_OPTS_END};
     *o = (frf_options){.method = "h1", .from = -INFINITY, .to = INFINITY,
                        .nfft = SR_FRF_IMPULSE_NFFT};
     sr_welch_opts_default(&o->wo);

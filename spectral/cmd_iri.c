@@ -78,13 +78,11 @@ static int iri_apply(sr_cli *cli, int c, const char *arg, void *opts)
 
 static int iri_parse(int argc, char **argv, iri_options *o)
 {
-    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                                         {"profile", required_argument, 0, OPT_PROFILE},
-                                         {"dx", required_argument, 0, OPT_DX},
-                                         {"erd-channel", required_argument, 0, OPT_ERD_CHANNEL},
-                                         {"interval", required_argument, 0, OPT_INTERVAL},
-                                         {"segments", required_argument, 0, OPT_SEGMENTS},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SR_OPT("profile", OPT_PROFILE), SR_OPT("dx", OPT_DX),
+        SR_OPT("erd-channel", OPT_ERD_CHANNEL), SR_OPT("interval", OPT_INTERVAL),
+        SR_OPT("segments", OPT_SEGMENTS), SR_OPTS_END};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
     sr_profile_read_opts_default(&o->ro);

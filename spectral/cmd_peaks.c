@@ -75,15 +75,11 @@ static int peaks_apply(sr_cli *cli, int c, const char *arg, void *opts)
 /* argv -> options, checked. Returns SR_CLI_GO_ON, else the exit code. */
 static int peaks_parse(int argc, char **argv, peaks_options *o)
 {
-    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                                         {"column", required_argument, 0, OPT_COLUMN},
-                                         {"prominence", required_argument, 0, OPT_PROMINENCE},
-                                         {"fmin", required_argument, 0, OPT_FMIN},
-                                         {"fmax", required_argument, 0, OPT_FMAX},
-                                         {"max", required_argument, 0, OPT_MAX},
-                                         {"gap", required_argument, 0, OPT_GAP},
-                                         {"min-lists", required_argument, 0, OPT_MIN_LISTS},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SR_OPT("column", OPT_COLUMN), SR_OPT("prominence", OPT_PROMINENCE),
+        SR_OPT("fmin", OPT_FMIN), SR_OPT("fmax", OPT_FMAX), SR_OPT("max", OPT_MAX),
+        SR_OPT("gap", OPT_GAP), SR_OPT("min-lists", OPT_MIN_LISTS), SR_OPTS_END};
     *o = (peaks_options){.column = "psd", .gap = 0.2, .maxp = 8, .minl = 2};
     sr_peak_opts_default(&o->po);
     o->po.fmax = 20.0;

@@ -105,17 +105,12 @@ static int psd_apply(sr_cli *cli, int c, const char *arg, void *opts)
 /* argv -> options. Returns -1 (SR_CLI_GO_ON) to go on, else the exit code. */
 static int psd_parse(int argc, char **argv, psd_options *o)
 {
-    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                                         SP_WELCH_LONGOPTS,
-                                         {"run", required_argument, 0, OPT_RUN},
-                                         {"channel", required_argument, 0, OPT_CHANNEL},
-                                         {"profile", required_argument, 0, OPT_PROFILE},
-                                         {"dx", required_argument, 0, OPT_DX},
-                                         {"erd-channel", required_argument, 0, OPT_ERD_CHANNEL},
-                                         {"from", required_argument, 0, OPT_FROM},
-                                         {"to", required_argument, 0, OPT_TO},
-                                         {"svg", required_argument, 0, OPT_SVG},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SP_WELCH_LONGOPTS,
+        SR_OPT("run", OPT_RUN), SR_OPT("channel", OPT_CHANNEL), SR_OPT("profile", OPT_PROFILE),
+        SR_OPT("dx", OPT_DX), SR_OPT("erd-channel", OPT_ERD_CHANNEL), SR_OPT("from", OPT_FROM),
+        SR_OPT("to", OPT_TO), SR_OPT("svg", OPT_SVG), SR_OPTS_END};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
     sr_welch_opts_default(&o->wo);

@@ -75,24 +75,14 @@ static int synth_apply(sr_cli *cli, int c, const char *arg, void *opts)
 /* argv -> options. Returns -1 (SR_CLI_GO_ON) to go on, else the exit code. */
 static int synth_parse(int argc, char **argv, synth_options *o)
 {
-    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                                         {"law", required_argument, 0, OPT_LAW},
-                                         {"c0", required_argument, 0, OPT_C0},
-                                         {"s1", required_argument, 0, OPT_S1},
-                                         {"s2", required_argument, 0, OPT_S2},
-                                         {"omega1", required_argument, 0, OPT_OMEGA1},
-                                         {"table", required_argument, 0, OPT_TABLE},
-                                         {"fmin", required_argument, 0, OPT_FMIN},
-                                         {"fmax", required_argument, 0, OPT_FMAX},
-                                         {"spacing", required_argument, 0, OPT_SPACING},
-                                         {"length", required_argument, 0, OPT_LENGTH},
-                                         {"samples", required_argument, 0, 'n'},
-                                         {"seed", required_argument, 0, OPT_SEED},
-                                         {"time", no_argument, 0, OPT_TIME},
-                                         {"channel", required_argument, 0, OPT_CHANNEL},
-                                         {"unit", required_argument, 0, OPT_UNIT},
-                                         {"quantity", required_argument, 0, OPT_QUANTITY},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SR_OPT("law", OPT_LAW), SR_OPT("c0", OPT_C0), SR_OPT("s1", OPT_S1), SR_OPT("s2", OPT_S2),
+        SR_OPT("omega1", OPT_OMEGA1), SR_OPT("table", OPT_TABLE), SR_OPT("fmin", OPT_FMIN),
+        SR_OPT("fmax", OPT_FMAX), SR_OPT("spacing", OPT_SPACING), SR_OPT("length", OPT_LENGTH),
+        SR_OPT("samples", 'n'), SR_OPT("seed", OPT_SEED), SR_FLAG("time", OPT_TIME),
+        SR_OPT("channel", OPT_CHANNEL), SR_OPT("unit", OPT_UNIT), SR_OPT("quantity", OPT_QUANTITY),
+        SR_OPTS_END};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
     o->chname = "x";

@@ -120,28 +120,30 @@ typedef struct impulse_opts {
     sr_modal_target tg;
 } impulse_opts;
 
-static bool impulse_option(void *vo, int c, int *rc)
+static int impulse_apply(sr_cli *cli, int c, const char *arg, void *vo)
 {
     impulse_opts *o = vo;
+    int r = sr_modal_args_option(cli, c, arg, &o->ma, &o->fo);
+    if (r != SR_CLI_UNKNOWN)
+        return r;
     long lv;
-    sr_cli *cli = &o->cli;
     switch (c) {
-    case OPT_DAMPED: o->fo.damped = true; return true;
-    case OPT_AMPS: o->amps_text = optarg; return true;
-    case OPT_STUDY: o->amps_text = "0.2,0.5,1,2,5,10,20,40,55"; return true;
-    case OPT_WIDTH: return sr_cli_parse_double(cli, "--width", optarg, &o->io.width);
-    case OPT_T0: return sr_cli_parse_double(cli, "--t0", optarg, &o->io.t0);
-    case OPT_DURATION: return sr_cli_parse_double(cli, "--duration", optarg, &o->io.duration);
-    case OPT_RATE: return sr_cli_parse_double(cli, "--rate", optarg, &o->io.rate);
+    case OPT_DAMPED: o->fo.damped = true; return SR_CLI_TAKEN;
+    case OPT_AMPS: o->amps_text = arg; return SR_CLI_TAKEN;
+    case OPT_STUDY: o->amps_text = "0.2,0.5,1,2,5,10,20,40,55"; return SR_CLI_TAKEN;
+    case OPT_WIDTH: return sr_cli_take_double(cli, "--width", arg, &o->io.width);
+    case OPT_T0: return sr_cli_take_double(cli, "--t0", arg, &o->io.t0);
+    case OPT_DURATION: return sr_cli_take_double(cli, "--duration", arg, &o->io.duration);
+    case OPT_RATE: return sr_cli_take_double(cli, "--rate", arg, &o->io.rate);
     case OPT_NFFT:
-        if (!sr_cli_parse_long(cli, "--nfft", optarg, &lv))
-            return false;
+        if (!sr_cli_parse_long(cli, "--nfft", arg, &lv))
+            return SR_EXIT_USAGE;
         if (lv < 16 || lv > (1L << 24))
-            *rc = sr_cli_usage_error(cli, "--nfft %ld outside 16 .. 16777216", lv);
+            return sr_cli_usage_error(cli, "--nfft %ld outside 16 .. 16777216", lv);
         o->io.nfft = (size_t)lv;
-        return true;
-    case OPT_BAND: return sr_cli_parse_pair(cli, "--band", optarg, &o->io.fmin, &o->io.fmax);
-    default: *rc = sr_cli_usage_error(cli, NULL); return true;
+        return SR_CLI_TAKEN;
+    case OPT_BAND: return sr_cli_take_pair(cli, "--band", arg, &o->io.fmin, &o->io.fmax);
+    default: return SR_CLI_UNKNOWN;
     }
 }
 
@@ -150,32 +152,21 @@ static int impulse_parse(impulse_opts *o, int argc, char **argv)
 {
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            SR_MODAL_LONGOPTS,
-                            {"damped", no_argument, 0, OPT_DAMPED},
-                            {"amplitudes", required_argument, 0, OPT_AMPS},
-                            {"study", no_argument, 0, OPT_STUDY},
-                            {"width", required_argument, 0, OPT_WIDTH},
-                            {"t0", required_argument, 0, OPT_T0},
-                            {"duration", required_argument, 0, OPT_DURATION},
-                            {"rate", required_argument, 0, OPT_RATE},
-                            {"nfft", required_argument, 0, OPT_NFFT},
-                            {"band", required_argument, 0, OPT_BAND},
-                            {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SR_MODAL_LONGOPTS,
+        SR_FLAG("damped", OPT_DAMPED), SR_OPT("amplitudes", OPT_AMPS), SR_FLAG("study", OPT_STUDY),
+        SR_OPT("width", OPT_WIDTH), SR_OPT("t0", OPT_T0), SR_OPT("duration", OPT_DURATION),
+        SR_OPT("rate", OPT_RATE), SR_OPT("nfft", OPT_NFFT), SR_OPT("band", OPT_BAND), SR_OPTS_END};
     o->amps_text = "10";
     sr_full_opts_default(&o->fo);
     sr_impulse_opts_default(&o->io);
     if (!sr_modal_args_init(&o->ma, argc))
         return SR_EXIT_INTERNAL;
-    int rc = sr_modal_parse_options(&o->cli, argc, argv, opts, &o->ma, &o->fo, impulse_option, o);
-    if (rc >= 0)
+    int rc = sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, impulse_apply, o, -1);
+    if (rc != SR_CLI_GO_ON)
         return rc;
-    if (o->ma.linear && optind < argc)
-        return sr_cli_usage_error(&o->cli, "--linear takes no vehicle file ('%s')", argv[optind]);
-    if (optind + 1 < argc)
-        return sr_cli_usage_error(&o->cli, "one vehicle file at most");
-    o->fo.vehicle = optind < argc ? argv[optind] : NULL;
-    return -1;
+    return sr_modal_vehicle_operand(&o->cli, argc, argv, &o->ma, &o->fo);
 }
 
 /* Values consistent (amplitudes, pulse, record, FFT) and the model opens. */

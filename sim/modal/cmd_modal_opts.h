@@ -45,48 +45,36 @@ static inline void sr_modal_args_free(sr_modal_args *a)
     a->sets = NULL;
 }
 
-/* Handle option c when it is one of SR_MODAL_LONGOPTS (true) — --driver
- * into fo->driver_locked; a bad --driver value sets *rc to the usage exit
- * code — or leave it to the caller (false). */
-static inline bool sr_modal_args_option(const sr_cli *cli, int c, const char *arg,
-                                        sr_modal_args *a, sr_full_opts *fo, int *rc)
+/* Option c when it is one of SR_MODAL_LONGOPTS, as an apply function of
+ * sr_cli_parse_options takes it: SR_CLI_TAKEN (--driver into
+ * fo->driver_locked), the usage exit code for a bad --driver value, or
+ * SR_CLI_UNKNOWN for the command's own options. */
+static inline int sr_modal_args_option(const sr_cli *cli, int c, const char *arg, sr_modal_args *a,
+                                       sr_full_opts *fo)
 {
     switch (c) {
-    case SR_MODAL_OPT_LINEAR: a->linear = true; return true;
-    case SR_MODAL_OPT_CONFIG: a->config = arg; return true;
-    case SR_MODAL_OPT_SET: a->sets[a->nsets++] = arg; return true;
+    case SR_MODAL_OPT_LINEAR: a->linear = true; return SR_CLI_TAKEN;
+    case SR_MODAL_OPT_CONFIG: a->config = arg; return SR_CLI_TAKEN;
+    case SR_MODAL_OPT_SET: a->sets[a->nsets++] = arg; return SR_CLI_TAKEN;
     case SR_MODAL_OPT_DRIVER:
-        if (!strcmp(arg, "locked") || !strcmp(arg, "free"))
-            fo->driver_locked = !strcmp(arg, "locked");
-        else
-            *rc = sr_cli_usage_error(cli, "--driver expects locked or free, got '%s'", arg);
-        return true;
-    default: return false;
+        if (strcmp(arg, "locked") && strcmp(arg, "free"))
+            return sr_cli_usage_error(cli, "--driver expects locked or free, got '%s'", arg);
+        fo->driver_locked = !strcmp(arg, "locked");
+        return SR_CLI_TAKEN;
+    default: return SR_CLI_UNKNOWN;
     }
 }
 
-/* The option loop of impulse and sine: the common options, then
- * SR_MODAL_LONGOPTS, then the command's own through own(o, c, rc) (false:
- * a malformed value, exit 2). Returns the exit code to stop with, or -1 to
- * go on (sr_cli_finish done). */
-static inline int sr_modal_parse_options(sr_cli *cli, int argc, char **argv, const struct option *opts,
-                                         sr_modal_args *a, sr_full_opts *fo,
-                                         bool (*own)(void *o, int c, int *rc), void *o)
+/* The operand after the options: the full model's vehicle file (at most
+ * one; none with --linear). SR_CLI_GO_ON, or the usage exit code. */
+static inline int sr_modal_vehicle_operand(const sr_cli *cli, int argc, char **argv,
+                                           const sr_modal_args *a, sr_full_opts *fo)
 {
-    int c, rc = -1;
-    while (rc < 0 && (c = sr_cli_next_option(cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &rc)) !=
-                         SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            break;
-        if (sr_modal_args_option(cli, c, optarg, a, fo, &rc))
-            continue;
-        if (!own(o, c, &rc))
-            rc = SR_EXIT_USAGE;
-    }
-    if (rc >= 0)
-        return rc;
-    sr_cli_finish(cli);
-    return -1;
+    if (optind + 1 < argc || (a->linear && optind < argc))
+        return sr_cli_usage_error(cli, "at most one vehicle file, none with --linear ('%s')",
+                                  argv[optind]);
+    fo->vehicle = optind < argc ? argv[optind] : NULL;
+    return SR_CLI_GO_ON;
 }
 
 #endif

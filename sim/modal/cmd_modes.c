@@ -361,67 +361,71 @@ static int full_modes(const sr_cli *cli, const char *vehicle, bool locked, bool 
 
 enum { OPT_LINEAR = SR_OPT_FIRST_FREE, OPT_CONFIG, OPT_ALL, OPT_SET, OPT_DRIVER, OPT_DAMPED };
 
+typedef struct {
+    sr_cli cli;
+    bool linear, all, config_given, driver_locked, damped;
+    const char *config;
+    char **sets;          /* --set KEY=VALUE in the order given; room for argc */
+    int nsets;
+    const char *vehicle;  /* the full model's vehicle file, NULL: the default */
+} modes_options;
+
+static const struct option modes_longopts[] = {
+    SR_CLI_COMMON_LONGOPTS,
+    SR_FLAG("linear", OPT_LINEAR), SR_OPT("config", OPT_CONFIG), SR_FLAG("all", OPT_ALL),
+    SR_OPT("set", OPT_SET), SR_OPT("driver", OPT_DRIVER), SR_FLAG("damped", OPT_DAMPED), SR_OPTS_END};
+
+static int modes_apply(sr_cli *cli, int c, const char *arg, void *opts)
+{
+    modes_options *o = opts;
+    switch (c) {
+    case OPT_LINEAR: o->linear = true; return SR_CLI_TAKEN;
+    case OPT_CONFIG: o->config = arg; o->config_given = true; return SR_CLI_TAKEN;
+    case OPT_ALL: o->all = true; return SR_CLI_TAKEN;
+    case OPT_DAMPED: o->damped = true; return SR_CLI_TAKEN;
+    case OPT_SET: o->sets[o->nsets++] = (char *)arg; return SR_CLI_TAKEN;
+    case OPT_DRIVER:
+        if (strcmp(arg, "locked") && strcmp(arg, "free"))
+            return sr_cli_usage_error(cli, "--driver expects 'locked' or 'free', got '%s'", arg);
+        o->driver_locked = !strcmp(arg, "locked");
+        return SR_CLI_TAKEN;
+    default: return SR_CLI_UNKNOWN;
+    }
+}
+
+/* argv -> options, their combinations checked. SR_CLI_GO_ON or the exit code. */
+static int modes_parse(int argc, char **argv, modes_options *o)
+{
+    sr_cli_init(&o->cli, &prog, argc, argv);
+    int rc = sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, modes_longopts, modes_apply, o,
+                                  -1);
+    if (rc != SR_CLI_GO_ON)
+        return rc;
+    if (o->linear) {
+        if (optind < argc)
+            return sr_cli_usage_error(&o->cli, "--linear takes no vehicle file ('%s')", argv[optind]);
+        if (o->all && o->config_given)
+            return sr_cli_usage_error(&o->cli, "--all and --config exclude each other");
+    } else if (o->config_given || o->all) {
+        return sr_cli_usage_error(&o->cli, "--config and --all need --linear");
+    } else if (optind + 1 < argc) {
+        return sr_cli_usage_error(&o->cli, "one vehicle file at most");
+    }
+    o->vehicle = optind < argc ? argv[optind] : NULL;
+    return SR_CLI_GO_ON;
+}
+
 int sr_sim_cmd_modes(int argc, char **argv)
 {
-    sr_cli cli;
-    sr_cli_init(&cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            {"linear", no_argument, 0, OPT_LINEAR},
-                            {"config", required_argument, 0, OPT_CONFIG},
-                            {"all", no_argument, 0, OPT_ALL},
-                            {"set", required_argument, 0, OPT_SET},
-                            {"driver", required_argument, 0, OPT_DRIVER},
-                            {"damped", no_argument, 0, OPT_DAMPED},
-                            {0, 0, 0, 0}};
-    bool linear = false, all = false, config_given = false;
-    const char *config = "original";
-    bool driver_locked = true, damped = false;
-    char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0;
-    if (!sets)
+    modes_options o = {.config = "original", .driver_locked = true};
+    o.sets = calloc((size_t)argc + 1, sizeof *o.sets);
+    if (!o.sets)
         return SR_EXIT_INTERNAL;
-    int c, rc = -1;
-    while (rc < 0 && (c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts,
-                                             &rc)) != SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            break;
-        switch (c) {
-        case OPT_LINEAR: linear = true; break;
-        case OPT_CONFIG: config = optarg; config_given = true; break;
-        case OPT_ALL: all = true; break;
-        case OPT_DAMPED: damped = true; break;
-        case OPT_SET: sets[nsets++] = optarg; break;
-        case OPT_DRIVER:
-            if (!strcmp(optarg, "locked"))
-                driver_locked = true;
-            else if (!strcmp(optarg, "free"))
-                driver_locked = false;
-            else
-                rc = sr_cli_usage_error(&cli, "--driver expects 'locked' or 'free', got '%s'",
-                                        optarg);
-            break;
-        default: rc = sr_cli_usage_error(&cli, NULL); break;
-        }
-    }
-    if (rc < 0) {
-        sr_cli_finish(&cli);
-        if (linear) {
-            if (optind < argc)
-                rc = sr_cli_usage_error(&cli, "--linear takes no vehicle file ('%s')",
-                                        argv[optind]);
-            else if (all && config_given)
-                rc = sr_cli_usage_error(&cli, "--all and --config exclude each other");
-            else
-                rc = run_linear(&cli, config, all, sets, nsets);
-        } else if (config_given || all) {
-            rc = sr_cli_usage_error(&cli, "--config and --all need --linear");
-        } else if (optind + 1 < argc) {
-            rc = sr_cli_usage_error(&cli, "one vehicle file at most");
-        } else {
-            rc = full_modes(&cli, optind < argc ? argv[optind] : NULL, driver_locked, damped,
-                            (const char *const *)sets, nsets);
-        }
-    }
-    free(sets);
+    int rc = modes_parse(argc, argv, &o);
+    if (rc == SR_CLI_GO_ON)
+        rc = o.linear ? run_linear(&o.cli, o.config, o.all, o.sets, o.nsets)
+                      : full_modes(&o.cli, o.vehicle, o.driver_locked, o.damped,
+                                   (const char *const *)o.sets, o.nsets);
+    free(o.sets);
     return rc;
 }

@@ -87,37 +87,39 @@ static void sine_free(sine_opts *o)
     sr_modal_target_close(&o->tg);
 }
 
-static bool sine_option(void *vo, int c, int *rc)
+static int sine_apply(sr_cli *cli, int c, const char *arg, void *vo)
 {
     sine_opts *o = vo;
+    int r = sr_modal_args_option(cli, c, arg, &o->ma, &o->fo);
+    if (r != SR_CLI_UNKNOWN)
+        return r;
     long lv;
-    sr_cli *cli = &o->cli;
     switch (c) {
-    case OPT_SPEED: return sr_cli_parse_double(cli, "--speed", optarg, &o->fo.speed);
-    case OPT_KP: return sr_cli_parse_double(cli, "--kp", optarg, &o->fo.kp);
-    case OPT_KD: return sr_cli_parse_double(cli, "--kd", optarg, &o->fo.kd);
-    case OPT_AMPS: o->amps_text = optarg; return true;
-    case OPT_FREQS: o->freqs_text = optarg; return true;
-    case OPT_RANGE: return sr_cli_parse_pair(cli, "--range", optarg, &o->f0, &o->f1);
-    case OPT_COUNT: return sr_cli_parse_long(cli, "--count", optarg, &o->count);
-    case OPT_RATE: return sr_cli_parse_double(cli, "--rate", optarg, &o->so.rate);
-    case OPT_SETTLE: return sr_cli_parse_double(cli, "--settle", optarg, &o->so.settle);
+    case OPT_SPEED: return sr_cli_take_double(cli, "--speed", arg, &o->fo.speed);
+    case OPT_KP: return sr_cli_take_double(cli, "--kp", arg, &o->fo.kp);
+    case OPT_KD: return sr_cli_take_double(cli, "--kd", arg, &o->fo.kd);
+    case OPT_AMPS: o->amps_text = arg; return SR_CLI_TAKEN;
+    case OPT_FREQS: o->freqs_text = arg; return SR_CLI_TAKEN;
+    case OPT_RANGE: return sr_cli_take_pair(cli, "--range", arg, &o->f0, &o->f1);
+    case OPT_COUNT: return sr_cli_take_long(cli, "--count", arg, &o->count);
+    case OPT_RATE: return sr_cli_take_double(cli, "--rate", arg, &o->so.rate);
+    case OPT_SETTLE: return sr_cli_take_double(cli, "--settle", arg, &o->so.settle);
     case OPT_SETTLE_CYCLES:
-        if (!sr_cli_parse_long(cli, "--settle-cycles", optarg, &lv))
-            return false;
+        if (!sr_cli_parse_long(cli, "--settle-cycles", arg, &lv))
+            return SR_EXIT_USAGE;
         o->so.settle_cycles = (int)(lv < 0 ? -1 : lv > 10000 ? 10000 : lv);
-        return true;
+        return SR_CLI_TAKEN;
     case OPT_CYCLES:
-        if (!sr_cli_parse_long(cli, "--cycles", optarg, &lv))
-            return false;
+        if (!sr_cli_parse_long(cli, "--cycles", arg, &lv))
+            return SR_EXIT_USAGE;
         o->so.cycles = (int)(lv < 0 ? 0 : lv > 10000 ? 10000 : lv);
-        return true;
+        return SR_CLI_TAKEN;
     case OPT_JOBS:
-        if (!sr_cli_parse_long(cli, "--jobs", optarg, &lv))
-            return false;
+        if (!sr_cli_parse_long(cli, "--jobs", arg, &lv))
+            return SR_EXIT_USAGE;
         o->so.jobs = (int)(lv < 0 ? 0 : lv > 256 ? 256 : lv);
-        return true;
-    default: *rc = sr_cli_usage_error(cli, NULL); return true;
+        return SR_CLI_TAKEN;
+    default: return SR_CLI_UNKNOWN;
     }
 }
 
@@ -126,21 +128,14 @@ static int sine_parse(sine_opts *o, int argc, char **argv)
 {
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            SR_MODAL_LONGOPTS,
-                            {"speed", required_argument, 0, OPT_SPEED},
-                            {"kp", required_argument, 0, OPT_KP},
-                            {"kd", required_argument, 0, OPT_KD},
-                            {"amplitudes", required_argument, 0, OPT_AMPS},
-                            {"freqs", required_argument, 0, OPT_FREQS},
-                            {"range", required_argument, 0, OPT_RANGE},
-                            {"count", required_argument, 0, OPT_COUNT},
-                            {"rate", required_argument, 0, OPT_RATE},
-                            {"settle", required_argument, 0, OPT_SETTLE},
-                            {"settle-cycles", required_argument, 0, OPT_SETTLE_CYCLES},
-                            {"cycles", required_argument, 0, OPT_CYCLES},
-                            {"jobs", required_argument, 0, OPT_JOBS},
-                            {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SR_MODAL_LONGOPTS,
+        SR_OPT("speed", OPT_SPEED), SR_OPT("kp", OPT_KP), SR_OPT("kd", OPT_KD),
+        SR_OPT("amplitudes", OPT_AMPS), SR_OPT("freqs", OPT_FREQS), SR_OPT("range", OPT_RANGE),
+        SR_OPT("count", OPT_COUNT), SR_OPT("rate", OPT_RATE), SR_OPT("settle", OPT_SETTLE),
+        SR_OPT("settle-cycles", OPT_SETTLE_CYCLES), SR_OPT("cycles", OPT_CYCLES),
+        SR_OPT("jobs", OPT_JOBS), SR_OPTS_END};
     o->amps_text = "0.5,10";
     o->f0 = 0.1;
     o->f1 = 20.0;
@@ -152,13 +147,10 @@ static int sine_parse(sine_opts *o, int argc, char **argv)
     sr_sine_opts_default(&o->so);
     if (!sr_modal_args_init(&o->ma, argc))
         return SR_EXIT_INTERNAL;
-    int rc = sr_modal_parse_options(&o->cli, argc, argv, opts, &o->ma, &o->fo, sine_option, o);
-    if (rc >= 0)
+    int rc = sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, sine_apply, o, -1);
+    if (rc != SR_CLI_GO_ON)
         return rc;
-    if (optind + 1 < argc || (o->ma.linear && optind < argc))
-        return sr_cli_usage_error(&o->cli, "at most one vehicle file, none with --linear");
-    o->fo.vehicle = optind < argc ? argv[optind] : NULL;
-    return -1;
+    return sr_modal_vehicle_operand(&o->cli, argc, argv, &o->ma, &o->fo);
 }
 
 /* Values consistent (amplitudes, frequencies, rate), the model opens, and a

@@ -42,37 +42,33 @@ typedef struct static_opts {
     bool check;
 } static_opts;
 
-/* argv -> options; usage errors exit 2. Returns -1 to go on. */
+enum { OPT_VEHICLE = SR_OPT_FIRST_FREE, OPT_SET, OPT_CHECK };
+
+static int static_apply(sr_cli *cli, int c, const char *arg, void *opts)
+{
+    static_opts *o = opts;
+    switch (c) {
+    case OPT_VEHICLE: o->vo.file = arg; return SR_CLI_TAKEN;
+    case OPT_SET:
+        if (o->vo.nsets == SR_SIM_MAX_SETS)
+            return sr_cli_usage_error(cli, "too many --set options");
+        o->vo.sets[o->vo.nsets++] = arg;
+        return SR_CLI_TAKEN;
+    case OPT_CHECK: o->check = true; return SR_CLI_TAKEN;
+    default: return SR_CLI_UNKNOWN;
+    }
+}
+
+/* argv -> options; usage errors exit 2. Returns -1 (SR_CLI_GO_ON) to go on. */
 static int static_parse(static_opts *o, int argc, char **argv)
 {
+    static const struct option opts[] = {
+        SR_CLI_COMMON_LONGOPTS,
+        SR_OPT("vehicle", OPT_VEHICLE), SR_OPT("set", OPT_SET), SR_FLAG("check", OPT_CHECK),
+        SR_OPTS_END};
     memset(o, 0, sizeof *o);
     sr_cli_init(&o->cli, &prog, argc, argv);
-    enum { OPT_VEHICLE = SR_OPT_FIRST_FREE, OPT_SET, OPT_CHECK };
-    struct option opts[] = {SR_CLI_COMMON_LONGOPTS,
-                            {"vehicle", required_argument, 0, OPT_VEHICLE},
-                            {"set", required_argument, 0, OPT_SET},
-                            {"check", no_argument, 0, OPT_CHECK},
-                            {0, 0, 0, 0}};
-    int c, stop;
-    while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &stop)) !=
-           SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            return stop;
-        switch (c) {
-        case OPT_VEHICLE: o->vo.file = optarg; break;
-        case OPT_SET:
-            if (o->vo.nsets == SR_SIM_MAX_SETS)
-                return sr_cli_usage_error(&o->cli, "too many --set options");
-            o->vo.sets[o->vo.nsets++] = optarg;
-            break;
-        case OPT_CHECK: o->check = true; break;
-        default: return sr_cli_usage_error(&o->cli, NULL);
-        }
-    }
-    if (optind < argc)
-        return sr_cli_usage_error(&o->cli, "unexpected argument '%s'", argv[optind]);
-    sr_cli_finish(&o->cli);
-    return -1;
+    return sr_cli_parse_options(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, static_apply, o, 0);
 }
 
 /* Options consistent; the vehicle file loads and takes the overrides. */

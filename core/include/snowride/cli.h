@@ -39,6 +39,12 @@ typedef struct sr_cli {
 /* Long-option ids above the char range, for options without a short form. */
 enum { SR_OPT_FORCE = 0x1000, SR_OPT_PROGRESS, SR_OPT_VERSION, SR_OPT_FIRST_FREE = 0x1100 };
 
+/* Rows of a command's long-option table, several to a line:
+ *   SR_OPT("run", OPT_RUN), SR_FLAG("joint", OPT_JOINT), SR_OPTS_END */
+#define SR_OPT(name, id) {name, required_argument, 0, id}
+#define SR_FLAG(name, id) {name, no_argument, 0, id}
+#define SR_OPTS_END {0, 0, 0, 0}
+
 #define SR_CLI_COMMON_SHORTOPTS "hvqo:V"
 #define SR_CLI_COMMON_LONGOPTS                                   \
     {"help", no_argument, 0, 'h'},                               \
@@ -125,6 +131,7 @@ int sr_cli_parse_options(sr_cli *cli, int argc, char **argv, const char *shortop
  * after the usage message naming the option (for apply functions). */
 int sr_cli_take_double(const sr_cli *cli, const char *opt, const char *arg, double *out);
 int sr_cli_take_long(const sr_cli *cli, const char *opt, const char *arg, long *out);
+int sr_cli_take_pair(const sr_cli *cli, const char *opt, const char *arg, double *a, double *b);
 /* ---- end of subcommand dispatch and option loop -------------------------- */
 
 #endif
