@@ -8,3 +8,5 @@ if(Python3_Interpreter_FOUND)
 endif()
 snowride_cli_test(install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh TIMEOUT 600)
 set_property(TEST cli.install APPEND PROPERTY ENVIRONMENT "SNOWRIDE_BUILD_DIR=${CMAKE_BINARY_DIR}")
+# Every program's and subcommand's --help, -V and usage errors alike (issue 12 item 5).
+snowride_cli_test(programs_help COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/programs_help.sh)
