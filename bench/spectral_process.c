@@ -4,10 +4,17 @@
  * that reads the same WAV with soundfile and calls scipy.signal.welch
  * (spectral_process_peer.py; target >= 5x), best of 3 wall times each; and
  * in process, sr_welch_psd against FFTW's own time for the same transforms
- * (the same plan kind, FFTW_ESTIMATE r2c of 2048, executed on every segment;
- * target within 1.3x). Prints every figure and ratio, and the largest
+ * (the same plan kind, FFTW_ESTIMATE r2c of 2048, executed on every segment
+ * after a copy of the segment into the plan's input; target within 1.3x).
+ * The in-process pair is timed REPEAT_IN times, alternating which goes
+ * first, best of each; both wall and CPU time (the CPU ratio is the one a
+ * loaded shared machine does not distort; the target is judged on wall).
+ * sr_welch_psd's time includes making its engine (plan, window) and the
+ * checks of the input; the FFTW loop's plan is made outside the clock.
+ * Prints every figure and ratio, the load average, and the largest
  * relative difference between the two PSD files.
- * Usage: bench_spectral_process [n] (default 10000000). */
+ * Usage: bench_spectral_process [n [in-process]] (n default 10000000; a
+ * second argument "in-process" skips the whole-process pair). */
 #include <fftw3.h>
 #include <math.h>
 #include <stdio.h>
@@ -18,13 +25,31 @@
 #include "snowride/welch.h"
 
 #define REPEAT 3
+#define REPEAT_IN 5
 #define NPERSEG 2048
+#define TARGET_IN 1.3
+
+static double clock_s(clockid_t id)
+{
+    struct timespec ts;
+    clock_gettime(id, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static double now(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    return clock_s(CLOCK_MONOTONIC);
+}
+
+/* Best wall and CPU seconds over the repetitions. */
+typedef struct {
+    double wall, cpu;
+} best_time;
+
+static void best_update(best_time *b, double wall0, double cpu0)
+{
+    b->wall = fmin(b->wall, now() - wall0);
+    b->cpu = fmin(b->cpu, clock_s(CLOCK_PROCESS_CPUTIME_ID) - cpu0);
 }
 
 static double best_of(const char *cmd)
@@ -66,6 +91,20 @@ done:
     return rows ? worst : NAN;
 }
 
+/* FFTW alone: the same transforms as sr_welch_psd, each after a copy of its
+ * segment into the plan's input (how data gets into FFTW at all). */
+static double fftw_alone(fftw_plan plan, double *in, fftw_complex *out, const double *x,
+                         size_t nseg, size_t step)
+{
+    double sink = 0.0;
+    for (size_t j = 0; j < nseg; j++) {
+        memcpy(in, x + j * step, NPERSEG * sizeof *in);
+        fftw_execute(plan);
+        sink += out[1][0];
+    }
+    return sink;
+}
+
 static void in_process(const char *run)
 {
     double *x = NULL, t0;
@@ -78,39 +117,63 @@ static void in_process(const char *run)
     sr_welch_opts o;
     sr_welch_opts_default(&o);
     o.nperseg = NPERSEG;
-    double tw = INFINITY, tf = INFINITY;
+    best_time tw = {INFINITY, INFINITY}, tf = {INFINITY, INFINITY};
     size_t step = NPERSEG / 4, nseg = ((size_t)n - 3 * step) / step;
     double *in = fftw_malloc(NPERSEG * sizeof *in);
     fftw_complex *out = fftw_malloc((NPERSEG / 2 + 1) * sizeof *out);
     fftw_plan plan = fftw_plan_dft_r2c_1d(NPERSEG, in, out, FFTW_ESTIMATE);
     double sink = 0.0;
-    for (int r = 0; r < REPEAT; r++) {
-        sr_psd p;
-        double t = now();
-        if (sr_welch_psd(x, (size_t)n, 500.0, &o, "bench", &p, &err) != SR_OK)
-            return;
-        tw = fmin(tw, now() - t);
-        sink += p.psd[1];
-        sr_psd_free(&p);
-        t = now();
-        for (size_t j = 0; j < nseg; j++) {
-            memcpy(in, x + j * step, NPERSEG * sizeof *in);
-            fftw_execute(plan);
-            sink += out[1][0];
+    /* Order W F F W W F ...: neither side always runs on a warm cache. */
+    for (int r = 0; r < 2 * REPEAT_IN; r++) {
+        double w0 = now(), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+        if ((r % 2 == 0) == (r / 2 % 2 == 0)) {
+            sr_psd p;
+            if (sr_welch_psd(x, (size_t)n, 500.0, &o, "bench", &p, &err) != SR_OK)
+                return;
+            best_update(&tw, w0, c0);
+            sink += p.psd[1];
+            sr_psd_free(&p);
+        } else {
+            sink += fftw_alone(plan, in, out, x, nseg, step);
+            best_update(&tf, w0, c0);
         }
-        tf = fmin(tf, now() - t);
     }
-    printf("in process: sr_welch_psd %.4f s, FFTW alone (%zu r2c of %d + copy) %.4f s: ratio %.2f "
-           "(target <= 1.3) [%g]\n", tw, nseg, NPERSEG, tf, tw / tf, sink * 0.0);
+    double load[3] = {NAN, NAN, NAN};
+    if (getloadavg(load, 3) < 1)
+        load[0] = NAN;
+    printf("in process (load average %.2f), best of %d: sr_welch_psd %.4f s wall (%.4f s CPU), "
+           "FFTW alone (%zu r2c of %d + copy) %.4f s wall (%.4f s CPU): ratio %.2f wall, %.2f CPU "
+           "(target <= %.1f: %s) [%g]\n",
+           load[0], REPEAT_IN, tw.wall, tw.cpu, nseg, NPERSEG, tf.wall, tf.cpu, tw.wall / tf.wall,
+           tw.cpu / tf.cpu, TARGET_IN, tw.wall / tf.wall <= TARGET_IN ? "met" : "NOT met",
+           sink * 0.0);
     fftw_destroy_plan(plan);
     fftw_free(in);
     fftw_free(out);
     free(x);
 }
 
+/* snowride-spectral psd against soundfile + scipy.signal.welch, best of
+ * REPEAT wall times each, on the run store in dir. */
+static void whole_process(const char *dir, unsigned long long n)
+{
+    char cmd[4096], a[4200], b[4200];
+    snprintf(cmd, sizeof cmd, "%s psd --run %s/run --channel Azs -N 2048 --overlap 75 "
+             "--window hann -o %s/c.csv --force -q", SR_BENCH_SPECTRAL, dir, dir);
+    double tc = best_of(cmd);
+    snprintf(cmd, sizeof cmd, "/usr/bin/python3 %s %s/run/500Hz.wav %s/py.csv", SR_BENCH_PEER, dir, dir);
+    double tp = best_of(cmd);
+    snprintf(a, sizeof a, "%s/c.csv", dir);
+    snprintf(b, sizeof b, "%s/py.csv", dir);
+    printf("whole process, %llu samples: snowride-spectral psd %.3f s, python soundfile + "
+           "scipy.signal.welch %.3f s: ratio %.2f (target >= 5); PSDs differ by %.2g at most\n",
+           n, tc, tp, tp / tc, compare(a, b));
+}
+
 int main(int argc, char **argv)
 {
     unsigned long long n = argc > 1 ? strtoull(argv[1], NULL, 10) : 10000000ULL;
+    int whole = !(argc > 2 && strcmp(argv[2], "in-process") == 0);
     char dir[] = "/tmp/bench_spectral_processXXXXXX", cmd[4096];
     if (!mkdtemp(dir))
         return 3;
@@ -118,17 +181,9 @@ int main(int argc, char **argv)
              "--unit m/s^2 -o %s/run -q", SR_BENCH_SPECTRAL, n, dir);
     if (system(cmd) != 0)
         return 3;
-    snprintf(cmd, sizeof cmd, "%s psd --run %s/run --channel Azs -N 2048 --overlap 75 "
-             "--window hann -o %s/c.csv --force -q", SR_BENCH_SPECTRAL, dir, dir);
-    double tc = best_of(cmd);
-    snprintf(cmd, sizeof cmd, "/usr/bin/python3 %s %s/run/500Hz.wav %s/py.csv", SR_BENCH_PEER, dir, dir);
-    double tp = best_of(cmd);
-    char a[4200], b[4200];
-    snprintf(a, sizeof a, "%s/c.csv", dir);
-    snprintf(b, sizeof b, "%s/py.csv", dir);
-    printf("whole process, %llu samples: snowride-spectral psd %.3f s, python soundfile + "
-           "scipy.signal.welch %.3f s: ratio %.2f (target >= 5); PSDs differ by %.2g at most\n",
-           n, tc, tp, tp / tc, compare(a, b));
+    char a[4200];
+    if (whole)
+        whole_process(dir, n);
     snprintf(a, sizeof a, "%s/run", dir);
     in_process(a);
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);

@@ -3,8 +3,16 @@
  * The engine holds the window and one FFTW r2c plan per nperseg, made once
  * with FFTW_ESTIMATE (deterministic, CONVENTIONS.md item 5) and executed on
  * every segment with fftw_execute_dft_r2c on the engine's own aligned
- * buffers. Order per segment, as scipy.signal: detrend, window, FFT. */
-/* fftw3.h before any <complex.h>: fftw_complex stays double[2]. */
+ * buffers. Order per segment, as scipy.signal: detrend, window, FFT.
+ *
+ * Speed (issue 16: within 1.3x of FFTW alone for the same transforms). The
+ * mean PSD runs SR_WELCH_BATCH segments through FFTW, then adds their
+ * |X|^2 to the accumulator in one pass (one read and write of it per batch,
+ * not per segment); the accumulator keeps re^2 and im^2 apart, so that pass
+ * is a plain element-wise loop, and the density scale and one-sided factor
+ * are applied once at the end instead of per bin per segment. The constant
+ * detrend costs no pass of its own: FFT((x - m)w) = FFT(xw) - m FFT(w), the
+ * segment sum m*n taken in the window's pass (welch_kernels.c). */
 #include <fftw3.h>
 #include <math.h>
 #include <stdbool.h>
@@ -13,6 +21,7 @@
 #include "snowride/numerics.h"
 #include "snowride/welch.h"
 #include "snowride/powerlaw.h"
+#include "welch_kernels.h"
 
 struct sr_welch {
     size_t n;            /* nperseg */
@@ -20,10 +29,9 @@ struct sr_welch {
     sr_window_kind kind;
     double *win;
     double sumsq;        /* sum of w^2 */
-    double *in;          /* fftw_malloc'ed, n */
-    fftw_complex *out;   /* nfreq */
-    double *in2;
-    fftw_complex *out2;
+    double *in[SR_WELCH_BATCH];        /* fftw_malloc'ed, n each (same alignment) */
+    fftw_complex *out[SR_WELCH_BATCH]; /* nfreq each */
+    double *sq;          /* 2*nfreq: sums of re^2, im^2 per bin (mean PSD) */
     fftw_complex *wft;   /* FFT of the window: the constant detrend as X - mean*W */
     double *side;        /* one-sided factor of each bin */
     size_t nw;           /* bins 0..nw-1 hold the window's spectrum (beyond: < 1e-12 W0) */
@@ -115,11 +123,14 @@ sr_status sr_welch_new(size_t nperseg, sr_window_kind window, sr_welch **out, sr
     w->nfreq = nperseg / 2 + 1;
     w->kind = window;
     w->win = malloc(nperseg * sizeof *w->win);
-    w->in = fftw_malloc(nperseg * sizeof *w->in);
-    w->out = fftw_malloc(w->nfreq * sizeof *w->out);
-    w->in2 = fftw_malloc(nperseg * sizeof *w->in2);
-    w->out2 = fftw_malloc(w->nfreq * sizeof *w->out2);
-    if (!w->win || !w->in || !w->out || !w->in2 || !w->out2) {
+    w->sq = fftw_malloc(2 * w->nfreq * sizeof *w->sq);
+    bool ok = w->win && w->sq;
+    for (size_t b = 0; b < SR_WELCH_BATCH; b++) {
+        w->in[b] = fftw_malloc(nperseg * sizeof *w->in[b]);
+        w->out[b] = fftw_malloc(w->nfreq * sizeof *w->out[b]);
+        ok = ok && w->in[b] && w->out[b];
+    }
+    if (!ok) {
         sr_welch_free(w);
         return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "Welch buffers for nperseg %zu", nperseg);
     }
@@ -127,15 +138,15 @@ sr_status sr_welch_new(size_t nperseg, sr_window_kind window, sr_welch **out, sr
     w->sumsq = 0.0;
     for (size_t i = 0; i < nperseg; i++)
         w->sumsq += w->win[i] * w->win[i];
-    w->plan = fftw_plan_dft_r2c_1d((int)nperseg, w->in, w->out, FFTW_ESTIMATE);
+    w->plan = fftw_plan_dft_r2c_1d((int)nperseg, w->in[0], w->out[0], FFTW_ESTIMATE);
     w->wft = fftw_malloc(w->nfreq * sizeof *w->wft);
     w->side = malloc(w->nfreq * sizeof *w->side);
     if (!w->plan || !w->wft || !w->side) {
         sr_welch_free(w);
         return sr_error_set(err, SR_E_INTERNAL, NULL, -1, -1, "FFTW plan for %zu points", nperseg);
     }
-    memcpy(w->in, w->win, nperseg * sizeof *w->in);
-    fftw_execute_dft_r2c(w->plan, w->in, w->wft);
+    memcpy(w->in[0], w->win, nperseg * sizeof *w->in[0]);
+    fftw_execute_dft_r2c(w->plan, w->in[0], w->wft);
     for (size_t k = 0; k < w->nfreq; k++) {
         w->side[k] = side_factor(k, nperseg);
         if (hypot(w->wft[k][0], w->wft[k][1]) > 1e-12 * fabs(w->wft[0][0]))
@@ -151,10 +162,11 @@ void sr_welch_free(sr_welch *w)
         return;
     if (w->plan)
         fftw_destroy_plan(w->plan);
-    fftw_free(w->in);
-    fftw_free(w->out);
-    fftw_free(w->in2);
-    fftw_free(w->out2);
+    for (size_t b = 0; b < SR_WELCH_BATCH; b++) {
+        fftw_free(w->in[b]);
+        fftw_free(w->out[b]);
+    }
+    fftw_free(w->sq);
     fftw_free(w->wft);
     free(w->side);
     free(w->win);
@@ -232,24 +244,16 @@ static void prepare(const sr_welch *w, const double *x, sr_detrend d, double *bu
         buf[i] *= w->win[i];
 }
 
-/* buf = x*w; returns the sum of x (for the constant detrend). */
-static double window_sum(const sr_welch *w, const double *restrict x, double *restrict buf)
+/* Segment at x into buf, ready for the FFT; returns the mean that the
+ * constant detrend subtracts in the frequency domain (0 otherwise). */
+static double load_segment(const sr_welch *w, const double *x, sr_detrend d, double *buf)
 {
-    const double *restrict win = w->win;
-    size_t n = w->n, i = 0;
-    for (size_t k = 0; k < n; k++)
-        buf[k] = x[k] * win[k];
-    /* Four partial sums: a reduction the compiler can keep in registers. */
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-    for (; i + 4 <= n; i += 4) {
-        s0 += x[i];
-        s1 += x[i + 1];
-        s2 += x[i + 2];
-        s3 += x[i + 3];
+    if (d == SR_DETREND_LINEAR) {
+        prepare(w, x, d, buf);
+        return 0.0;
     }
-    for (; i < n; i++)
-        s0 += x[i];
-    return (s0 + s1) + (s2 + s3);
+    double sum = sr_welch_window_sum(x, w->win, buf, w->n);
+    return d == SR_DETREND_CONSTANT ? sum / (double)w->n : 0.0;
 }
 
 /* One-sided density factor of bin k: 2 except DC and (even n) Nyquist. */
@@ -344,6 +348,51 @@ static double *freq_grid(size_t nfreq, double fs, size_t n)
     return f;
 }
 
+/* Sums over the segments of re^2 and im^2 of each bin, into w->sq. The
+ * segments go through FFTW SR_WELCH_BATCH at a time and the batch's
+ * squares are added in one pass; the mean's spectrum m*W (constant
+ * detrend) lives in the first nw bins only, corrected one segment at a
+ * time. */
+static void accumulate_squares(sr_welch *w, const double *data, size_t nseg, size_t step,
+                               sr_detrend d)
+{
+    size_t nf = w->nfreq, kw = w->nw < nf ? w->nw : nf;
+    double *sq = w->sq;
+    const fftw_complex *W = w->wft;
+    memset(sq, 0, 2 * nf * sizeof *sq);
+    for (size_t j = 0; j < nseg; j += SR_WELCH_BATCH) {
+        size_t nb = nseg - j < SR_WELCH_BATCH ? nseg - j : SR_WELCH_BATCH;
+        const double *spec[SR_WELCH_BATCH];
+        for (size_t b = 0; b < nb; b++) {
+            double mean = load_segment(w, data + (j + b) * step, d, w->in[b]);
+            fftw_execute_dft_r2c(w->plan, w->in[b], w->out[b]);
+            const fftw_complex *X = w->out[b];
+            for (size_t k = 0; k < kw; k++) {
+                double re = X[k][0] - mean * W[k][0], im = X[k][1] - mean * W[k][1];
+                sq[2 * k] += re * re;
+                sq[2 * k + 1] += im * im;
+            }
+            spec[b] = (const double *)w->out[b];
+        }
+        sr_welch_square_add(sq, spec, nb, 2 * kw, 2 * nf);
+    }
+}
+
+/* Each segment's periodogram, scaled, into all[k*nseg + j] (median). */
+static void collect_median(sr_welch *w, const double *data, size_t nseg, size_t step,
+                           sr_detrend d, double scale, double *all)
+{
+    const fftw_complex *X = w->out[0], *W = w->wft;
+    for (size_t j = 0; j < nseg; j++) {
+        double mean = load_segment(w, data + j * step, d, w->in[0]);
+        fftw_execute_dft_r2c(w->plan, w->in[0], w->out[0]);
+        for (size_t k = 0; k < w->nfreq; k++) {
+            double re = X[k][0] - mean * W[k][0], im = X[k][1] - mean * W[k][1];
+            all[k * nseg + j] = (re * re + im * im) * scale * w->side[k];
+        }
+    }
+}
+
 sr_status sr_welch_run(sr_welch *w, const double *x, size_t n, double fs,
                        const sr_welch_opts *o, const char *name, sr_psd *out, sr_error *err)
 {
@@ -356,50 +405,27 @@ sr_status sr_welch_run(sr_welch *w, const double *x, size_t n, double fs,
     const double *data = filtered ? filtered : x;
     size_t nf = w->nfreq, step = w->n - noverlap;
     bool median = o->average == SR_AVERAGE_MEDIAN;
-    double *acc = calloc(nf, sizeof *acc);
+    double *acc = malloc(nf * sizeof *acc);
     double *all = median ? malloc(nf * nseg * sizeof *all) : NULL; /* [k][seg] */
     double *f = freq_grid(nf, fs, w->n);
     if (!acc || !f || (median && !all)) {
         free(acc); free(all); free(f); free(filtered);
         return sr_error_set(err, SR_E_NOMEM, name ? name : "", -1, -1, "Welch accumulators");
     }
-    double scale = 1.0 / (fs * w->sumsq);
-    bool constant = o->detrend == SR_DETREND_CONSTANT;
-    for (size_t j = 0; j < nseg; j++) {
-        /* Constant detrend: FFT((x - mean) w) = FFT(x w) - mean FFT(w), one
-         * pass over the segment instead of four (issue 16 speed target). */
-        double mean = 0.0;
-        if (constant)
-            mean = window_sum(w, data + j * step, w->in) / (double)w->n;
-        else
-            prepare(w, data + j * step, o->detrend, w->in);
-        fftw_execute_dft_r2c(w->plan, w->in, w->out);
-        const fftw_complex *X = w->out, *W = w->wft;
-        const double *side = w->side;
-        if (median) {
-            for (size_t k = 0; k < nf; k++) {
-                double re = X[k][0] - mean * W[k][0], im = X[k][1] - mean * W[k][1];
-                all[k * nseg + j] = (re * re + im * im) * scale * side[k];
-            }
-        } else {
-            /* The mean's spectrum mean*W lives in the first nw bins only. */
-            size_t kw = w->nw < nf ? w->nw : nf;
-            for (size_t k = 0; k < kw; k++) {
-                double re = X[k][0] - mean * W[k][0], im = X[k][1] - mean * W[k][1];
-                acc[k] += (re * re + im * im) * scale * side[k];
-            }
-            for (size_t k = kw; k < nf; k++)
-                acc[k] += (X[k][0] * X[k][0] + X[k][1] * X[k][1]) * scale * side[k];
-        }
-    }
+    if (median)
+        collect_median(w, data, nseg, step, o->detrend, 1.0 / (fs * w->sumsq), all);
+    else
+        accumulate_squares(w, data, nseg, step, o->detrend);
     if (median) {
         double bias = median_bias(nseg);
         for (size_t k = 0; k < nf; k++)
             acc[k] = median_of(all + k * nseg, nseg) / bias;
     } else {
+        /* Density scale and one-sided factor once, on the segments' sum. */
+        double scale = 1.0 / (fs * w->sumsq), per = 1.0 / (double)nseg;
         bool finite = true;
         for (size_t k = 0; k < nf; k++) {
-            acc[k] /= (double)nseg;
+            acc[k] = (w->sq[2 * k] + w->sq[2 * k + 1]) * (scale * w->side[k]) * per;
             finite = finite && isfinite(acc[k]);
         }
         size_t covered = (nseg - 1) * step + w->n, bad;
@@ -457,13 +483,14 @@ sr_status sr_welch_run_csd(sr_welch *w, const double *x, const double *y, size_t
     }
     double scale = 1.0 / (fs * w->sumsq);
     for (size_t j = 0; j < nseg; j++) {
-        prepare(w, dx + j * step, o->detrend, w->in);
-        prepare(w, dy + j * step, o->detrend, w->in2);
-        fftw_execute_dft_r2c(w->plan, w->in, w->out);
-        fftw_execute_dft_r2c(w->plan, w->in2, w->out2);
+        prepare(w, dx + j * step, o->detrend, w->in[0]);
+        prepare(w, dy + j * step, o->detrend, w->in[1]);
+        fftw_execute_dft_r2c(w->plan, w->in[0], w->out[0]);
+        fftw_execute_dft_r2c(w->plan, w->in[1], w->out[1]);
         for (size_t k = 0; k < nf; k++) {
             double c = scale * side_factor(k, w->n);
-            double xr = w->out[k][0], xi = w->out[k][1], yr = w->out2[k][0], yi = w->out2[k][1];
+            double xr = w->out[0][k][0], xi = w->out[0][k][1];
+            double yr = w->out[1][k][0], yi = w->out[1][k][1];
             double pxx = (xr * xr + xi * xi) * c, pyy = (yr * yr + yi * yi) * c;
             /* conj(X)*Y */
             double re = (xr * yr + xi * yi) * c, im = (xr * yi - xi * yr) * c;

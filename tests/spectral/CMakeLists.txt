@@ -2,6 +2,7 @@
 # (regenerate with /usr/bin/python3 gen_welch_ref.py > welch_ref.txt).
 snowride_unit_test(spectral_welch test_welch.c LIBS snowride-spectral)
 snowride_unit_test(spectral_welch_scipy test_welch_scipy.c LIBS snowride-spectral)
+snowride_unit_test(spectral_welch_batch test_welch_batch.c LIBS snowride-spectral)
 snowride_unit_test(spectral_fit test_fit.c LIBS snowride-spectral)
 snowride_unit_test(spectral_fit_short test_fit_short.c LIBS snowride-spectral)
 snowride_unit_test(spectral_iri test_iri.c LIBS snowride-spectral)
