@@ -7,8 +7,9 @@
  * (the same plan kind, FFTW_ESTIMATE r2c of 2048, executed on every segment
  * after a copy of the segment into the plan's input; target within 1.3x).
  * The in-process pair is timed REPEAT_IN times, alternating which goes
- * first, best of each; both wall and CPU time (the CPU ratio is the one a
- * loaded shared machine does not distort; the target is judged on wall).
+ * first, best of each, in wall and in CPU time, with a verdict on each:
+ * on a quiet machine the two agree; on the shared 2-core machine at load
+ * 10-20 a wall time is mostly other people's work, the CPU time is not.
  * sr_welch_psd's time includes making its engine (plan, window) and the
  * checks of the input; the FFTW loop's plan is made outside the clock.
  * Prints every figure and ratio, the load average, and the largest
@@ -21,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 #include "snowride/runstore.h"
 #include "snowride/welch.h"
 
@@ -141,12 +143,13 @@ static void in_process(const char *run)
     double load[3] = {NAN, NAN, NAN};
     if (getloadavg(load, 3) < 1)
         load[0] = NAN;
-    printf("in process (load average %.2f), best of %d: sr_welch_psd %.4f s wall (%.4f s CPU), "
-           "FFTW alone (%zu r2c of %d + copy) %.4f s wall (%.4f s CPU): ratio %.2f wall, %.2f CPU "
-           "(target <= %.1f: %s) [%g]\n",
-           load[0], REPEAT_IN, tw.wall, tw.cpu, nseg, NPERSEG, tf.wall, tf.cpu, tw.wall / tf.wall,
-           tw.cpu / tf.cpu, TARGET_IN, tw.wall / tf.wall <= TARGET_IN ? "met" : "NOT met",
-           sink * 0.0);
+    double rw = tw.wall / tf.wall, rc = tw.cpu / tf.cpu;
+    printf("in process (load average %.2f on %ld CPUs), best of %d: sr_welch_psd %.4f s wall "
+           "(%.4f s CPU), FFTW alone (%zu r2c of %d + copy) %.4f s wall (%.4f s CPU): ratio %.2f "
+           "wall, %.2f CPU (target <= %.1f: wall %s, CPU %s) [%g]\n",
+           load[0], sysconf(_SC_NPROCESSORS_ONLN), REPEAT_IN, tw.wall, tw.cpu, nseg, NPERSEG,
+           tf.wall, tf.cpu, rw, rc, TARGET_IN, rw <= TARGET_IN ? "met" : "NOT met",
+           rc <= TARGET_IN ? "met" : "NOT met", sink * 0.0);
     fftw_destroy_plan(plan);
     fftw_free(in);
     fftw_free(out);
