@@ -1,58 +1,139 @@
 /* test_null_truth.c — the null test of the validation (issue 13): the
  * truth vehicle on the true ground, driven as the field run was, must
- * reproduce the field run. If it does not, no ratio of the validation can
- * be read as a model difference.
+ * reproduce the field run once the simulation passes through the
+ * recording's own sensor chain. If it does not, no ratio of the validation
+ * can be read as a model difference.
  *
- * For every segment S1-S4 and the first three passes (speed factors 1.0,
- * 0.97, 1.03, as snowride-testday rides them): the truth pass T
- * (sr_testday_truth_run) is replayed by the truth vehicle on the same true
- * ground from the same start, its drive torque taken as the logger records
- * it (Table 2.3 / fixtures/testday_logger.c, written anew here): every 5th
- * sample (100 Hz, not filtered), 1.5 N m rms noise, 12 bits over -300..150
- * N m. Compared over the validation window (from 1 s after the launch to
- * the brake, by distance travelled):
- *   end distance within 1 %; rms of Azl, phi_pc, Azs and the mean of Dcs,
- *   Dll within 5 %.
- * Residuals and why they stay small: the replayed torque differs from the
- * truth's by its 100 Hz sampling (the P controller's torque varies over
- * the bumps at up to a few Hz: linear interpolation at 100 Hz follows it)
- * and by the noise (zero mean: its effect on speed integrates to ~0.1 %);
- * the braking torque of T is the friction torque the brake applied, which
- * the replay applies as friction again (docs/sim/model.md §3). Accelerations
- * are compared raw on both sides: the sensor chain (anti-alias filter,
- * quantisation) is the same for a recording and for a simulation passed
- * through it, so the physics is what this tests. Median and worst printed. */
+ * For every segment S1-S4 and its three passes (speed factors 1.0, 0.97,
+ * 1.03, as snowride-testday rides them):
+ *   field  the truth pass T (sr_testday_truth_run) logged by the test day's
+ *          logger into an SIE file (sr_testday_log_vehicle, the file the
+ *          pipeline ingests) and read back with the SIE reader;
+ *   sim    the truth vehicle on the same true ground from the same start,
+ *          replaying the RECORDED drive torque (the file's TORQUE channel,
+ *          100 Hz, noisy, 12 bits: what the pipeline's Sim_torque replays),
+ *          simulated at 2500 Hz (the analogue side), then passed through
+ *          the sensor chain written HERE from the datasheet facts (seed
+ *          §2.4.1, Table 2.3), independently of fixtures/testday_logger.c
+ *          and fixtures/profiling_chain.c (no code shared with them):
+ *            Azl, Axl, phi_pc  6-pole Butterworth low-pass, 40 Hz cut-off
+ *                              (bilinear, pre-warped, at 2500 Hz, started
+ *                              at rest), sampled at 500 Hz, 12 bits;
+ *            Azs               seat pad, not filtered, 500 Hz, 12 bits;
+ *            Dcs, Dll          strain gauges, not filtered, 100 Hz, 12 bits;
+ *          the 12-bit converter spans each channel's range as the recording
+ *          declares it (SIE core:range_min/max), in the file's units (mm,
+ *          deg/s).
+ * Compared over the validation window (from 1 s after the launch to the
+ * brake, by distance travelled): end distance within 1 %; rms of Azl,
+ * phi_pc, Azs and the mean of Dcs, Dll within 5 %. Every pass must hold;
+ * median and worst printed.
+ *
+ * The residuals and what explains them (printed per pass):
+ *   - end distance: the replayed torque is the truth's sampled at 100 Hz
+ *     with 1.5 N m bridge noise and 0.11 N m steps; its zero-mean noise
+ *     integrates to a few cm over 100-230 m.
+ *   - rms Azl, phi_pc: the sensors' own noise and vibration pick-up, which
+ *     the chain written here does not add (it is not a datasheet figure of
+ *     the chain but of the sensor). Measured on the recording's pre-launch
+ *     rest (sigma, printed), it adds sigma^2 to the field's mean square: the
+ *     "noise predicts" figure printed next to each ratio is
+ *     1 / sqrt(1 + sigma^2 / rms_sim^2) - 1, what the ratio would be from
+ *     the noise alone. The sensors' bias and 0.2 % scale error shift it by less.
+ *   - rms Azs: the seat pad flaps against the seat when the driver leaves
+ *     it and lands again (seed §4.3.1): short spikes in the field record
+ *     that no model of the seat produces. Their share is printed: the
+ *     field's rms with the samples that differ from the chained simulation
+ *     by more than 20 m/s^2 left out.
+ *   - mean Dcs, Dll: 0.2 mm gauge noise, zero mean, and the replay's speed
+ *     error (a few hundredths of a per cent).
+ * The chain's filter is checked first against the Butterworth magnitude
+ * |H(f)|^2 = 1 / (1 + (f/fc)^12). Its share in the rms figures is small:
+ * run without it, the rms of Azl and phi_pc move by 0.2-0.3 % at most (the
+ * simulated frame carries little above 40 Hz); it is what makes the peaks
+ * and the spectra of the two sides comparable. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "snowride/sie.h"
 #include "snowride/sim.h"
 #include "snowride/testday.h"
+#include "snowride/testday_logger.h"
 #include "testlib.h"
 
-#define LOG_RATE_DIV 5       /* 500 Hz -> 100 Hz */
-#define TORQUE_NOISE 1.5     /* N m rms (testday_logger.c) */
-#define TORQUE_LO (-300.0)   /* Table 2.3 range */
-#define TORQUE_HI 150.0
+/* datasheet facts of the chain (seed §2.4.1, Table 2.3) */
+#define AA_ORDER 6         /* Butterworth poles */
+#define AA_FC 40.0         /* Hz, cut-off */
+#define ADC_BITS 12        /* SoMat 2100 converter */
+#define FAST_RATE 500.0    /* Hz: frame sensors and the seat pad */
+#define SLOW_RATE 100.0    /* Hz: strain gauges, torque */
+#define OVERSAMPLE 5       /* the simulation runs at 2500 Hz, the analogue side */
+#define SIM_RATE (FAST_RATE * OVERSAMPLE)
+#define SPIKE_MPS2 20.0    /* a seat-pad sample this far off the simulation is a flap */
+#define DAY_SEED 2004      /* snowride-testday's default seed, per pass + 1000 k + 10 p */
 
-static double gauss(uint64_t *s)
+/* One sampled series: value i at t0 + i / rate. */
+typedef struct series {
+    double *v;
+    size_t n;
+    double t0, rate;
+} series;
+
+/* The 6-pole Butterworth low-pass as three biquads from the bilinear
+ * transform with the cut-off pre-warped, run from rest at the first value
+ * (a logger that was on before the record starts). Section k has the
+ * analogue poles at angle phi_k = pi (2k + 1) / (2 n) off the imaginary
+ * axis: s^2 + 2 sin(phi_k) K s + K^2, K = tan(pi fc / fs). */
+static void butterworth(double *x, size_t n, double fs)
 {
-    double u[2];
-    for (int k = 0; k < 2; k++) {
-        *s ^= *s << 13;
-        *s ^= *s >> 7;
-        *s ^= *s << 17;
-        u[k] = ((double)(*s >> 11) + 0.5) / 9007199254740992.0;
+    double K = tan(M_PI * AA_FC / fs), x0 = x[0];
+    for (size_t i = 0; i < n; i++)
+        x[i] -= x0;
+    for (int k = 0; k < AA_ORDER / 2; k++) {
+        double s = sin(M_PI * (2 * k + 1) / (2.0 * AA_ORDER));
+        double a0 = 1 + 2 * s * K + K * K, a1 = 2 * (K * K - 1) / a0, a2 = (1 - 2 * s * K + K * K) / a0;
+        double b0 = K * K / a0, w1 = 0, w2 = 0; /* direct form II */
+        for (size_t i = 0; i < n; i++) {
+            double w = x[i] - a1 * w1 - a2 * w2;
+            x[i] = b0 * (w + 2 * w1 + w2);
+            w2 = w1;
+            w1 = w;
+        }
     }
-    return sqrt(-2 * log(u[0])) * cos(2 * M_PI * u[1]);
+    for (size_t i = 0; i < n; i++)
+        x[i] += x0;
 }
 
-static double adc12(double v)
+/* 12 bits over [lo, hi]: the nearest of 4096 levels lo + q k, saturating. */
+static double adc(double v, double lo, double hi)
 {
-    double q = (TORQUE_HI - TORQUE_LO) / 4095.0;
-    v = fmin(fmax(v, TORQUE_LO), TORQUE_HI);
-    return TORQUE_LO + q * round((v - TORQUE_LO) / q);
+    double q = (hi - lo) / ldexp(1.0, ADC_BITS), k = round((v - lo) / q);
+    return lo + q * fmin(fmax(k, 0.0), ldexp(1.0, ADC_BITS) - 1);
+}
+
+/* The filter against |H|^2 = 1/(1 + (f/fc)^12): steady-state amplitude of a
+ * unit sine after 2 s at fs = SIM_RATE. The bilinear map compresses the
+ * frequency axis (f' = fs/pi atan(pi f/fs) in the analogue's terms), which
+ * at 80 Hz lowers |H| by 1.5 %: 3 % allowed there, 0.5 % below fc. */
+static void check_filter(void)
+{
+    const double f[3] = {20.0, AA_FC, 2 * AA_FC}, tol[3] = {0.005, 0.005, 0.03};
+    size_t n = (size_t)(3 * SIM_RATE);
+    double *x = malloc(n * sizeof *x);
+    for (int k = 0; k < 3 && x; k++) {
+        for (size_t i = 0; i < n; i++)
+            x[i] = sin(2 * M_PI * f[k] * (double)i / SIM_RATE);
+        butterworth(x, n, SIM_RATE);
+        double amp = 0;
+        for (size_t i = (size_t)(2 * SIM_RATE); i < n; i++)
+            amp = fmax(amp, fabs(x[i]));
+        double want = 1 / sqrt(1 + pow(f[k] / AA_FC, 2 * AA_ORDER));
+        SR_CHECK(fabs(amp / want - 1) <= tol[k], "chain filter at %.0f Hz: |H| %.4f, Butterworth %.4f",
+                 f[k], amp, want);
+    }
+    free(x);
 }
 
 static double event_time(const sr_run *r, const char *name)
@@ -63,54 +144,95 @@ static double event_time(const sr_run *r, const char *name)
     return NAN;
 }
 
-/* rms or mean of channel name over the samples whose distance travelled
- * (Xg - Xg(0)) lies in [d0, d1]. */
-static double window_stat(const sr_run *r, const char *name, double d0, double d1, bool rms)
-{
-    const sr_channel *x = sr_run_find(r, "Xg"), *c = sr_run_find(r, name);
-    if (!x || !c)
-        return NAN;
-    double s = 0;
-    size_t n = 0;
-    for (int64_t i = 0; i < c->n; i++) {
-        double t = sr_channel_time(c, i);
-        int64_t j = (int64_t)llround((t - x->t0) * x->rate);
-        if (j < 0 || j >= x->n)
-            continue;
-        double d = x->data[j] - x->data[0];
-        if (d < d0 || d > d1)
-            continue;
-        s += rms ? c->data[i] * c->data[i] : c->data[i];
-        n++;
-    }
-    return n ? (rms ? sqrt(s / (double)n) : s / (double)n) : NAN;
-}
-
+/* Distance travelled (Xg - Xg(0)) of run r at time t, held at the ends. */
 static double distance_at(const sr_run *r, double t)
 {
     const sr_channel *x = sr_run_find(r, "Xg");
     int64_t j = (int64_t)llround((t - x->t0) * x->rate);
-    if (j < 0)
-        j = 0;
-    if (j >= x->n)
-        j = x->n - 1;
+    j = j < 0 ? 0 : j >= x->n ? x->n - 1 : j;
     return x->data[j] - x->data[0];
 }
 
-static sr_status replay(const sr_profile *ground, const sr_run *T, uint64_t seed, sr_run *out,
-                        sr_error *err)
+/* rms (or mean) of s over the samples whose distance on run `pos` lies in
+ * [d0, d1]; skip, when given, leaves out the samples it marks. */
+static double window_stat(const series *s, const sr_run *pos, double d0, double d1, bool rms,
+                          const bool *skip)
 {
-    const sr_channel *tb = sr_run_find(T, "tau_b");
-    size_t n = (size_t)(tb->n + LOG_RATE_DIV - 1) / LOG_RATE_DIV;
-    double *t = malloc(n * sizeof *t), *q = malloc(n * sizeof *q);
-    uint64_t rng = seed * 0x9E3779B97F4A7C15ULL + 7;
-    for (size_t k = 0; k < n; k++) {
-        size_t i = k * LOG_RATE_DIV;
-        t[k] = sr_channel_time(tb, (int64_t)i);
-        q[k] = adc12(tb->data[i] + TORQUE_NOISE * gauss(&rng));
+    double sum = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < s->n; i++) {
+        double d = distance_at(pos, s->t0 + (double)i / s->rate);
+        if (d < d0 || d > d1 || (skip && skip[i]))
+            continue;
+        sum += rms ? s->v[i] * s->v[i] : s->v[i];
+        n++;
     }
+    return n ? (rms ? sqrt(sum / (double)n) : sum / (double)n) : NAN;
+}
+
+/* Standard deviation of s before time t1 (the pre-launch rest). */
+static double rest_sigma(const series *s, double t1)
+{
+    double a = 0, b = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < s->n && s->t0 + (double)i / s->rate < t1; i++, n++) {
+        a += s->v[i];
+        b += s->v[i] * s->v[i];
+    }
+    return n > 1 ? sqrt(fmax(b / (double)n - (a / (double)n) * (a / (double)n), 0.0)) : NAN;
+}
+
+/* The recorded channel `name` of the field file, and its declared range. */
+static bool field_series(const sr_run *F, const char *name, series *s, double *lo, double *hi)
+{
+    const sr_channel *c = sr_run_find(F, name);
+    const cJSON *r = c && c->qa ? cJSON_GetObjectItemCaseSensitive(c->qa, "range") : NULL;
+    if (!c || cJSON_GetArraySize(r) != 2)
+        return false;
+    *s = (series){c->data, (size_t)c->n, c->t0, c->rate};
+    *lo = cJSON_GetArrayItem(r, 0)->valuedouble;
+    *hi = cJSON_GetArrayItem(r, 1)->valuedouble;
+    return true;
+}
+
+/* The chain for one simulated channel: times scale (to the file's units),
+ * the anti-alias filter when `filtered`, sampled at `rate` (every
+ * SIM_RATE/rate-th sample), 12 bits over [lo, hi]. */
+static series chain(const sr_run *S, const char *name, double scale, bool filtered, double rate,
+                    double lo, double hi)
+{
+    const sr_channel *c = sr_run_find(S, name);
+    series out = {0};
+    double *a = c ? malloc((size_t)c->n * sizeof *a) : NULL;
+    if (!a)
+        return out;
+    for (int64_t i = 0; i < c->n; i++)
+        a[i] = scale * c->data[i];
+    if (filtered)
+        butterworth(a, (size_t)c->n, c->rate);
+    size_t step = (size_t)llround(c->rate / rate);
+    out.n = ((size_t)c->n + step - 1) / step;
+    out.v = malloc(out.n * sizeof *out.v);
+    out.t0 = c->t0;
+    out.rate = rate;
+    for (size_t k = 0; out.v && k < out.n; k++)
+        out.v[k] = adc(a[k * step], lo, hi);
+    free(a);
+    return out;
+}
+
+/* The truth vehicle replaying the field file's TORQUE channel from rest at
+ * the first limit, as the truth pass started, at SIM_RATE. */
+static sr_status replay(const sr_profile *ground, const sr_run *F, sr_run *out, sr_error *err)
+{
+    const sr_channel *tb = sr_run_find(F, "TORQUE");
+    if (!tb)
+        return sr_error_set(err, SR_E_NOTFOUND, F->id, -1, -1, "no TORQUE channel");
+    double *t = malloc((size_t)tb->n * sizeof *t);
+    for (int64_t i = 0; t && i < tb->n; i++)
+        t[i] = sr_channel_time(tb, i);
     sr_vehicle *v = NULL;
-    sr_status st = sr_vehicle_load_default(&v, err);
+    sr_status st = t ? sr_vehicle_load_default(&v, err) : SR_E_NOMEM;
     for (size_t i = 0; i < SR_TESTDAY_TRUTH_N && st == SR_OK; i++)
         st = sr_vehicle_set(v, SR_TESTDAY_TRUTH[i].path, SR_TESTDAY_TRUTH[i].value, err);
     sr_sim *s = NULL;
@@ -120,12 +242,12 @@ static sr_status replay(const sr_profile *ground, const sr_run *T, uint64_t seed
         c.ground.profile = ground;
         c.drive.mode = SR_DRIVE_TORQUE_TABLE;
         c.drive.table_t = t;
-        c.drive.table_tau = q;
-        c.drive.table_n = n;
+        c.drive.table_tau = tb->data;
+        c.drive.table_n = (size_t)tb->n;
         c.v0 = 0;
         c.x_start = 0; /* as the truth pass: the ski pivot on the first limit */
-        c.duration = sr_channel_time(tb, tb->n - 1);
-        c.rate = 500;
+        c.duration = t[tb->n - 1];
+        c.rate = SIM_RATE;
         st = sr_sim_new(v, &c, &s, err);
         if (st == SR_OK)
             st = sr_sim_run(s, NULL, out, NULL, err);
@@ -133,8 +255,84 @@ static sr_status replay(const sr_profile *ground, const sr_run *T, uint64_t seed
     sr_sim_free(s);
     sr_vehicle_free(v);
     free(t);
-    free(q);
     return st;
+}
+
+/* The pass's field file, written by the test day's logger and read back. */
+static sr_status record(const sr_run *T, const char *id, uint64_t seed, sr_run **F, sr_error *err)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/%s.sie", sr_test_tmpdir(), id);
+    double i0, i1;
+    sr_status st = sr_testday_log_vehicle(T, path, "2004-02-10T10:00:00-05:00",
+                                          event_time(T, "launch"), event_time(T, "brake_on"), seed,
+                                          false, &i0, &i1, err);
+    if (st == SR_OK)
+        st = sr_sie_read_to_run(path, -1, NULL, F, err);
+    remove(path);
+    return st;
+}
+
+enum { NM = 6, MAXC = 12 };
+/* The compared quantities: field file channel, simulated channel and its
+ * factor to the file's units, rate, filtered, rms (else mean). */
+static const struct quantity {
+    const char *file, *sim;
+    double scale, rate;
+    bool filtered, rms;
+} Q[NM - 1] = {
+    {"AZL", "Azl", 1.0, FAST_RATE, true, true},
+    {"PITCH", "phi_pc", 180.0 / M_PI, FAST_RATE, true, true},
+    {"SEAT", "Azs", 1.0, FAST_RATE, false, true},
+    {"DCS1", "Dcs", 1000.0, SLOW_RATE, false, false},
+    {"DLL", "Dll", 1000.0, SLOW_RATE, false, false},
+};
+
+/* One pass compared: dev[m] = sim/field - 1 of the six quantities, with
+ * the residuals' explanation printed. */
+static bool compare_pass(const char *id, const sr_run *T, const sr_run *F, const sr_run *S,
+                         double dev[NM])
+{
+    double t_launch = event_time(T, "launch");
+    double d0 = distance_at(T, t_launch + 1.0), d1 = distance_at(T, event_time(T, "brake_on"));
+    const sr_channel *xt = sr_run_find(T, "Xg"), *xs = sr_run_find(S, "Xg");
+    double endT = xt->data[xt->n - 1] - xt->data[0], endS = xs->data[xs->n - 1] - xs->data[0];
+    dev[0] = endS / endT - 1;
+    printf("  %s window %.1f-%.1f m: end %.2f / %.2f m (%+.2f %%)\n", id, d0, d1, endS, endT,
+           100 * dev[0]);
+    bool ok = true;
+    for (size_t k = 0; k < NM - 1; k++) {
+        const struct quantity *q = &Q[k];
+        series f, c;
+        double lo, hi;
+        if (!field_series(F, q->file, &f, &lo, &hi)) {
+            SR_CHECK(false, "%s: %s with its declared range in the field file", id, q->file);
+            ok = false;
+            continue;
+        }
+        c = chain(S, q->sim, q->scale, q->filtered, q->rate, lo, hi);
+        double a = window_stat(&c, S, d0, d1, q->rms, NULL), b = window_stat(&f, T, d0, d1, q->rms, NULL);
+        dev[k + 1] = a / b - 1;
+        printf("      %s %-6s sim %.4g field %.4g %s: %+.2f %%", q->rms ? "rms " : "mean", q->sim, a,
+               b, strcmp(q->file, q->sim) ? q->file : "", 100 * dev[k + 1]);
+        if (q->filtered) { /* the sensors' noise, from the rest */
+            double sg = rest_sigma(&f, t_launch - 0.1);
+            printf("; rest sigma %.3g, noise predicts %+.2f %%", sg,
+                   100 * (1 / sqrt(1 + sg * sg / (a * a)) - 1));
+        } else if (q->rms) { /* the pad's flaps: samples far off the simulation */
+            bool *skip = calloc(f.n, sizeof *skip);
+            size_t flaps = 0;
+            for (size_t i = 0; skip && i < f.n && i < c.n; i++)
+                flaps += skip[i] = fabs(f.v[i] - c.v[i]) > SPIKE_MPS2;
+            double bf = skip ? window_stat(&f, T, d0, d1, true, skip) : NAN;
+            printf("; %zu flap samples (> %.0f m/s^2 off), without them %+.2f %%", flaps,
+                   SPIKE_MPS2, 100 * (a / bf - 1));
+            free(skip);
+        }
+        printf("\n");
+        free(c.v);
+    }
+    return ok;
 }
 
 static int cmp_d(const void *a, const void *b)
@@ -146,9 +344,8 @@ static int cmp_d(const void *a, const void *b)
 int main(void)
 {
     sr_test_begin("null_truth");
+    check_filter();
     static const double factor[3] = {1.0, 0.97, 1.03};
-    static const char *const names[] = {"Azl", "phi_pc", "Azs", "Dcs", "Dll"};
-    enum { NM = 6, MAXC = 12 };
     double dev[NM][MAXC];
     size_t nc = 0;
     for (size_t g = 0; g < SR_TESTDAY_NSEGMENTS; g++) {
@@ -163,31 +360,21 @@ int main(void)
         for (int p = 0; p < 3 && nc < MAXC; p++) {
             char id[32];
             snprintf(id, sizeof id, "C%zuP%d", g + 1, p + 1);
-            sr_run *T = NULL, *S = sr_run_new("replay");
+            sr_run *T = NULL, *F = NULL, *S = sr_run_new("replay");
             sr_status st = sr_testday_truth_run(seg, &ground, factor[p], id, &T, &e);
             if (st == SR_OK)
-                st = replay(&ground, T, (uint64_t)(g * 10 + (size_t)p + 1), S, &e);
-            SR_CHECK(st == SR_OK, "%s: truth pass and its replay (%s)", id, e.what);
-            if (st == SR_OK) {
-                double d0 = distance_at(T, event_time(T, "launch") + 1.0);
-                double d1 = distance_at(T, event_time(T, "brake_on"));
-                const sr_channel *xt = sr_run_find(T, "Xg"), *xs = sr_run_find(S, "Xg");
-                double endT = xt->data[xt->n - 1] - xt->data[0];
-                double endS = xs->data[xs->n - 1] - xs->data[0];
-                dev[0][nc] = endS / endT - 1;
-                printf("  %s window %.1f-%.1f m: end %.2f / %.2f m (%+.2f %%)", id, d0, d1, endS,
-                       endT, 100 * dev[0][nc]);
-                for (size_t k = 0; k < 5; k++) {
-                    bool rms = k < 3;
-                    double a = window_stat(S, names[k], d0, d1, rms);
-                    double b = window_stat(T, names[k], d0, d1, rms);
-                    dev[k + 1][nc] = a / b - 1;
-                    printf(", %s %s %+.2f %%", rms ? "rms" : "mean", names[k], 100 * dev[k + 1][nc]);
-                }
-                printf("\n");
+                st = record(T, id, DAY_SEED + 1000 * g + 10 * (size_t)p, &F, &e);
+            if (st == SR_OK)
+                st = replay(&ground, F, S, &e);
+            SR_CHECK(st == SR_OK, "%s: truth pass, its recording and the replay (%s)", id, e.what);
+            double d[NM];
+            if (st == SR_OK && compare_pass(id, T, F, S, d)) {
+                for (size_t m = 0; m < NM; m++)
+                    dev[m][nc] = d[m];
                 nc++;
             }
             sr_run_free(T);
+            sr_run_free(F);
             sr_run_free(S);
         }
         sr_profile_free(&ground);
