@@ -102,14 +102,62 @@ static sr_status check_series(const sr_run *const *runs, size_t s, const sr_trac
         warn(k, "%s: median speed %.2f m/s against the field's %.2f m/s (ratio %.3f, over %.0f %%): "
                 "not the same speed",
              k->label[s], vs, v0, k->speed_ratio[s], 100 * k->tol);
-    double lo = fmax(k->x_lo[s], k->field_lo), hi = fmin(k->x_hi[s], k->field_hi);
-    k->coverage[s] = hi > lo ? (hi - lo) / (k->field_hi - k->field_lo) : 0.0;
+    double lo = fmax(k->x_lo[s], k->use_lo), hi = fmin(k->x_hi[s], k->use_hi);
+    k->coverage[s] = hi > lo ? (hi - lo) / (k->use_hi - k->use_lo) : 0.0;
     if (k->coverage[s] < 1.0 - k->tol)
         warn(k, "%s covers %.1f-%.1f m, %.0f %% of the field run's %.1f-%.1f m%s: not the same "
                 "stretch",
-             k->label[s], k->x_lo[s], k->x_hi[s], 100 * k->coverage[s], k->field_lo, k->field_hi,
-             k->field_flags ? " (flag to flag)" : "");
+             k->label[s], k->x_lo[s], k->x_hi[s], 100 * k->coverage[s], k->use_lo, k->use_hi,
+             k->profile_share < 1 ? " (the part of its flag-to-flag range the profile carries)"
+             : k->field_flags     ? " (flag to flag)"
+                                  : "");
     return SR_OK;
+}
+
+/* Where a simulation says the profile stopped carrying the whole vehicle
+ * (sim/model/cmd_run.c, extra.sim): under track it joins the field run
+ * where the vehicle first stands whole on the profile (join_x > 0: the
+ * field run started with its rail on ground behind the profile's start, the
+ * ski pivot on the first limit, §2.4.2), and with --on-profile it stops
+ * where the skis reach the profile's end (cut "profile end"). Elsewhere
+ * the limits stay open (-inf, +inf). */
+static void profile_limits(const sr_run *sim, double x_lo, double x_hi, double *lo, double *hi)
+{
+    *lo = -INFINITY;
+    *hi = INFINITY;
+    const cJSON *m = sim->extra ? cJSON_GetObjectItemCaseSensitive(sim->extra, "sim") : NULL;
+    if (!m)
+        return;
+    if (sr_json_number_or(m, "join_x", 0.0) > 0.0)
+        *lo = x_lo;
+    if (strcmp(sr_json_string_or(m, "cut", ""), "profile end") == 0)
+        *hi = x_hi;
+}
+
+/* The stretch compared: the field run's range cut to what the segment's
+ * profile can carry the vehicle over (the comparison window is cut to the
+ * same, compare.c clip_window), i.e. the tightest limits any simulation
+ * records. A 3.8 m vehicle (rail 2.4 m behind the ski pivot, skis 1.4 m
+ * ahead) on a profile measured from the first limit to just past the
+ * second loses up to its own length of it: 2-4 % of S1, S2, S4, 17 % of the
+ * 22 m S3 (docs/validate.md). */
+static void usable_range(const sr_run *const *runs, size_t n, sr_comparable *k)
+{
+    k->use_lo = k->field_lo;
+    k->use_hi = k->field_hi;
+    for (size_t s = 1; s < n && s < SR_CMP_MAX_SERIES; s++) {
+        double lo, hi;
+        if (!isfinite(k->x_lo[s]) || !isfinite(k->x_hi[s]))
+            continue;
+        profile_limits(runs[s], k->x_lo[s], k->x_hi[s], &lo, &hi);
+        k->use_lo = fmax(k->use_lo, lo);
+        k->use_hi = fmin(k->use_hi, hi);
+    }
+    if (!(k->use_hi > k->use_lo)) { /* no stretch left: judge against the whole range */
+        k->use_lo = k->field_lo;
+        k->use_hi = k->field_hi;
+    }
+    k->profile_share = (k->use_hi - k->use_lo) / (k->field_hi - k->field_lo);
 }
 
 sr_status sr_comparable_check(const sr_run *const *runs, size_t n, const sr_cmp *c, double tol,
@@ -138,6 +186,7 @@ sr_status sr_comparable_check(const sr_run *const *runs, size_t n, const sr_cmp 
             k->field_lo = k->x_lo[0];
             k->field_hi = k->x_hi[0];
         }
+        usable_range(runs, n, k);
         for (size_t s = 1; s < n && st == SR_OK; s++)
             st = check_series(runs, s, &tr[0], &tr[s], k, what, err);
     }
@@ -154,6 +203,11 @@ cJSON *sr_comparable_json(const sr_comparable *k)
     cJSON_AddItemToArray(fr, cJSON_CreateNumber(k->field_lo));
     cJSON_AddItemToArray(fr, cJSON_CreateNumber(k->field_hi));
     cJSON_AddStringToObject(o, "field_range_from", k->field_flags ? "flags" : "whole run");
+    /* the part of it the profile carries the vehicle over: coverage is of this */
+    cJSON *ur = cJSON_AddArrayToObject(o, "compared_range_m");
+    cJSON_AddItemToArray(ur, cJSON_CreateNumber(k->use_lo));
+    cJSON_AddItemToArray(ur, cJSON_CreateNumber(k->use_hi));
+    sr_json_add_number(o, "profile_share", k->profile_share);
     cJSON *ser = cJSON_AddArrayToObject(o, "series");
     for (size_t s = 0; s < k->nseries; s++) {
         cJSON *e = cJSON_CreateObject();

@@ -8,6 +8,7 @@
 
 #include "snowride/channels.h"
 #include "snowride/comparable.h"
+#include "snowride/iso18571.h"
 #include "snowride/json.h"
 #include "snowride/powerlaw.h"
 #include "snowride/vreport.h"
@@ -296,6 +297,9 @@ static int series_of(const sr_cmp *c, const char *label)
     return -1;
 }
 
+/* ISO/TS 18571 Table 2: a rating above this is "fair" or better (green). */
+#define ISO_FAIR 0.58
+
 static void summary_row(sr_html *h, const sr_cmp *c, const sr_comparable *k, const char *run,
                         const char *href, double lo, double hi)
 {
@@ -308,8 +312,10 @@ static void summary_row(sr_html *h, const sr_cmp *c, const sr_comparable *k, con
     sr_html_raw(h, "</td>");
     check_cell(h, k->speed_ratio[1], k->tol);
     if (isfinite(k->coverage[1]))
-        sr_html_raw(h, "<td class=\"%s\">%.0f %%</td>", k->coverage[1] >= 1 - k->tol ? "in" : "out",
-                    100 * k->coverage[1]);
+        sr_html_raw(h, "<td class=\"%s\" title=\"of %.1f-%.1f m: %.0f %% of the field run's "
+                       "%.1f-%.1f m, the part the profile carries the vehicle over\">%.0f %%</td>",
+                    k->coverage[1] >= 1 - k->tol ? "in" : "out", k->use_lo, k->use_hi,
+                    100 * k->profile_share, k->field_lo, k->field_hi, 100 * k->coverage[1]);
     else
         sr_html_raw(h, "<td class=\"na\">&ndash;</td>");
     char note[SR_CMP_NOTE];
@@ -333,11 +339,8 @@ static void summary_row(sr_html *h, const sr_cmp *c, const sr_comparable *k, con
                note, lo, hi);
     const sr_cmp_channel *az = sr_cmp_find(c, "Azl");
     double iso = az && c->nseries > 1 ? az->cell[SR_CM_ISO_OVERALL][1].v : NAN;
-    /* ISO/TS 18571 grades: excellent > 0.94, good > 0.8, fair > 0.58, else poor */
-    const char *grade = !isfinite(iso) ? "&ndash;" : iso > 0.94 ? "excellent" : iso > 0.8 ? "good"
-                                                   : iso > 0.58 ? "fair" : "poor";
-    sr_html_raw(h, "<td class=\"%s\">%s%s", isfinite(iso) && iso > 0.58 ? "in" : "out",
-                isfinite(iso) ? "" : "", grade);
+    sr_html_raw(h, "<td class=\"%s\">%s", isfinite(iso) && iso > ISO_FAIR ? "in" : "out",
+                isfinite(iso) ? sr_iso18571_grade(iso) : "&ndash;");
     if (isfinite(iso))
         sr_html_raw(h, " (%.2f)", iso);
     sr_html_raw(h, "</td><td class=\"l%s\">%zu</td></tr>\n", k->nwarn ? " flag" : "", k->nwarn);
@@ -416,6 +419,126 @@ static void segment_table(sr_html *h, const sr_cmp *const *cmps, const sr_compar
     sr_html_raw(h, "</table></div>\n");
 }
 
+/* The five ISO/TS 18571 scores in the order of a cell: overall, corridor,
+ * phase, magnitude, slope. */
+static const sr_cmp_metric ISO_PARTS[5] = {SR_CM_ISO_OVERALL, SR_CM_ISO_CORRIDOR, SR_CM_ISO_PHASE,
+                                           SR_CM_ISO_MAGNITUDE, SR_CM_ISO_SLOPE};
+
+/* One ISO/TS 18571 cell: the rating's grade and overall score, and under it
+ * the corridor (Z), phase (P), magnitude (M) and slope (S) scores. */
+static void iso_cell(sr_html *h, const double v[5], const char *note)
+{
+    if (!isfinite(v[0])) {
+        sr_html_raw(h, "<td class=\"na\" title=\"");
+        sr_html_text(h, note && note[0] ? note : "not rated");
+        sr_html_raw(h, "\">&ndash;</td>");
+        return;
+    }
+    sr_html_raw(h, "<td class=\"%s\">%s %.2f<br><small>Z %.2f P %.2f M %.2f S %.2f</small></td>",
+                v[0] > ISO_FAIR ? "in" : "out", sr_iso18571_grade(v[0]), v[0], v[1], v[2], v[3],
+                v[4]);
+}
+
+enum { ISO_MAXCH = 24 };
+/* The channels compared on any run, in the first run's order. */
+static size_t iso_channels(const sr_cmp *const *cmps, size_t n, const char **names)
+{
+    size_t k = 0;
+    for (size_t r = 0; r < n; r++)
+        for (size_t i = 0; i < cmps[r]->nchannels && k < ISO_MAXCH; i++) {
+            bool seen = false;
+            for (size_t j = 0; j < k && !seen; j++)
+                seen = strcmp(names[j], cmps[r]->ch[i].name) == 0;
+            if (!seen)
+                names[k++] = cmps[r]->ch[i].name;
+        }
+    return k;
+}
+
+static void iso_header(sr_html *h, const char *first, const char *second, const char **names,
+                       size_t nch)
+{
+    sr_html_raw(h, "<div class=\"sr-table\"><table><tr><th class=\"l\">%s</th><th class=\"l\">%s</th>",
+                first, second);
+    for (size_t i = 0; i < nch; i++) {
+        sr_html_raw(h, "<th>");
+        sr_html_text(h, names[i]);
+        sr_html_raw(h, "</th>");
+    }
+    sr_html_raw(h, "</tr>\n");
+}
+
+/* ISO/TS 18571 of the first simulation against the field, per run and
+ * channel, then per segment (the median of each score over its runs; the
+ * grade is the median rating's). */
+static void iso_tables(sr_html *h, const sr_cmp *const *cmps, const char *const *runs,
+                       const char *const *segs, size_t n, const char *href)
+{
+    const char *names[ISO_MAXCH];
+    size_t nch = iso_channels(cmps, n, names);
+    sr_html_raw(h, "<h3>ISO/TS 18571 per run and channel</h3>\n");
+    iso_header(h, "Run", "series", names, nch);
+    for (size_t r = 0; r < n; r++) {
+        const sr_cmp *c = cmps[r];
+        sr_html_raw(h, "<tr><td class=\"l\"><a href=\"%s", href);
+        sr_html_text(h, runs[r]);
+        sr_html_raw(h, ".html\">");
+        sr_html_text(h, runs[r]);
+        sr_html_raw(h, "</a></td><td class=\"l\">");
+        sr_html_text(h, c->nseries > 1 ? c->label[1] : "");
+        sr_html_raw(h, "</td>");
+        for (size_t i = 0; i < nch; i++) {
+            const sr_cmp_channel *ch = sr_cmp_find(c, names[i]);
+            double v[5];
+            for (int m = 0; m < 5; m++)
+                v[m] = ch && c->nseries > 1 ? ch->cell[ISO_PARTS[m]][1].v : NAN;
+            iso_cell(h, v, ch && c->nseries > 1 ? ch->cell[SR_CM_ISO_OVERALL][1].note
+                                                : "channel not compared");
+        }
+        sr_html_raw(h, "</tr>\n");
+    }
+    sr_html_raw(h, "</table></div>\n");
+    if (!segs)
+        return;
+    sr_html_raw(h, "<h3>ISO/TS 18571 per segment (median over its runs)</h3>\n");
+    iso_header(h, "segment", "runs", names, nch);
+    double *col = calloc(n ? n : 1, sizeof *col);
+    for (size_t a = 0; a < n && col; a++) {
+        bool seen = false;
+        for (size_t b = 0; b < a && !seen; b++)
+            seen = strcmp(segs[a], segs[b]) == 0;
+        if (seen)
+            continue;
+        size_t nr = 0;
+        for (size_t r = a; r < n; r++)
+            nr += strcmp(segs[r], segs[a]) == 0;
+        sr_html_raw(h, "<tr><td class=\"l\">");
+        sr_html_text(h, segs[a]);
+        sr_html_raw(h, "</td><td class=\"l\">%zu</td>", nr);
+        for (size_t i = 0; i < nch; i++) {
+            double v[5];
+            for (int m = 0; m < 5; m++) {
+                size_t k = 0;
+                for (size_t r = a; r < n; r++) {
+                    const sr_cmp_channel *ch = sr_cmp_find(cmps[r], names[i]);
+                    if (strcmp(segs[r], segs[a]) == 0)
+                        col[k++] = ch && cmps[r]->nseries > 1 ? ch->cell[ISO_PARTS[m]][1].v : NAN;
+                }
+                v[m] = median_of(col, k);
+            }
+            iso_cell(h, v, "no run of the segment rated");
+        }
+        sr_html_raw(h, "</tr>\n");
+    }
+    free(col);
+    sr_html_raw(h, "</table></div>\n<p class=\"note\">ISO/TS 18571:2014 objective rating of the "
+                   "first simulation against the field run on the common distance grid of the "
+                   "window: grade and overall rating R = 0.4 Z + 0.2 P + 0.2 M + 0.2 S (excellent "
+                   "&gt; 0.94, good &gt; 0.8, fair &gt; 0.58, else poor; green from fair), with "
+                   "the corridor (Z), phase (P), magnitude (M) and slope (S) scores under it "
+                   "(docs/validate.md). Hover a dash for the reason it is empty.</p>\n");
+}
+
 void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const sr_comparable *comps,
                         const char *const *runs, const char *const *segs, size_t n, double lo,
                         double hi, const char *href)
@@ -431,8 +554,11 @@ void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const sr_comparab
     sr_html_raw(h, "</table></div>\n<p class=\"note\">Ratios simulated / measured of the first "
                    "simulation (Sim_track when present: it rides the field run's stretch at its "
                    "speed); green inside the acceptance band %.2g&ndash;%.2g, red outside; the "
-                   "speed ratio (median Vxl over the window) and the share of the field run's "
-                   "flag-to-flag range the simulation covers are green within %.0f %%. The Vxl "
+                   "speed ratio (median Vxl over the window) and the share the simulation covers of "
+                   "the field run's flag-to-flag range, cut to the part the segment's profile "
+                   "carries the whole vehicle over (hover for it: a 3.8 m vehicle loses up to its "
+                   "length of a profile measured from limit to limit; the window is cut alike), "
+                   "are green within %.0f %%. The Vxl "
                    "initial slope comes from Sim_torque (the replayed drive torque, §4.3.1). "
                    "ISO/TS 18571 grades of the overall rating: excellent &gt; 0.94, good &gt; "
                    "0.8, fair &gt; 0.58, poor. Sim_LP (marked runs) rides the profile low-pass "
@@ -444,6 +570,8 @@ void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const sr_comparab
                 lo, hi, 100 * (n ? comps[0].tol : SR_COMPARABLE_TOL));
     if (segs && n)
         segment_table(h, cmps, comps, segs, n, lo, hi);
+    if (n)
+        iso_tables(h, cmps, runs, segs, n, href);
     bool any = false;
     for (size_t r = 0; r < n; r++)
         for (size_t w = 0; w < comps[r].nwarn; w++) {

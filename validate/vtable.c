@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "snowride/iso18571.h"
 #include "snowride/json.h"
 
 /* Table 4.3: "Basic statistics of the frame and seat signals". The seed's
@@ -24,6 +25,41 @@ void sr_vtable_format(double v, char *buf, size_t size)
         snprintf(buf, size, "-");
     else
         snprintf(buf, size, "%.4g", v);
+}
+
+static cJSON *num_or_null(double v)
+{
+    return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull();
+}
+
+/* The ISO/TS 18571 scores of each simulation against the field, gathered
+ * (they are also the iso_* metrics above) with the rating's grade: one
+ * entry per simulation {label, corridor, phase, magnitude, slope, overall,
+ * rating} and, when it could not be rated, the reason in "note". */
+static cJSON *iso_json(const sr_cmp *c, const sr_cmp_channel *ch)
+{
+    static const struct {
+        const char *key;
+        sr_cmp_metric m;
+    } parts[] = {{"corridor", SR_CM_ISO_CORRIDOR},   {"phase", SR_CM_ISO_PHASE},
+                 {"magnitude", SR_CM_ISO_MAGNITUDE}, {"slope", SR_CM_ISO_SLOPE},
+                 {"overall", SR_CM_ISO_OVERALL}};
+    cJSON *a = cJSON_CreateArray();
+    for (size_t s = 1; s < c->nseries; s++) {
+        cJSON *e = cJSON_CreateObject();
+        cJSON_AddStringToObject(e, "label", c->label[s]);
+        for (size_t k = 0; k < sizeof parts / sizeof *parts; k++)
+            cJSON_AddItemToObject(e, parts[k].key, num_or_null(ch->cell[parts[k].m][s].v));
+        double r = ch->cell[SR_CM_ISO_OVERALL][s].v;
+        if (isfinite(r))
+            cJSON_AddStringToObject(e, "rating", sr_iso18571_grade(r));
+        else
+            cJSON_AddItemToObject(e, "rating", cJSON_CreateNull());
+        if (ch->cell[SR_CM_ISO_OVERALL][s].note[0])
+            cJSON_AddStringToObject(e, "note", ch->cell[SR_CM_ISO_OVERALL][s].note);
+        cJSON_AddItemToArray(a, e);
+    }
+    return a;
 }
 
 cJSON *sr_vtable_json(const sr_cmp *c, const char *run)
@@ -67,7 +103,7 @@ cJSON *sr_vtable_json(const sr_cmp *c, const char *run)
             cJSON *cmps = cJSON_AddArrayToObject(jm, "comparison");
             for (size_t s = 0; s < c->nseries; s++) {
                 double v = ch->cell[m][s].v;
-                cJSON_AddItemToArray(vals, isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull());
+                cJSON_AddItemToArray(vals, num_or_null(v));
                 cJSON_AddItemToArray(notes, ch->cell[m][s].note[0]
                                                 ? cJSON_CreateString(ch->cell[m][s].note)
                                                 : cJSON_CreateNull());
@@ -75,7 +111,7 @@ cJSON *sr_vtable_json(const sr_cmp *c, const char *run)
                     continue;
                 char note[SR_CMP_NOTE];
                 double r = sr_cmp_ratio(ch, (sr_cmp_metric)m, s, note, sizeof note);
-                cJSON_AddItemToArray(cmps, isfinite(r) ? cJSON_CreateNumber(r) : cJSON_CreateNull());
+                cJSON_AddItemToArray(cmps, num_or_null(r));
             }
             char note[SR_CMP_NOTE];
             sr_json_add_number(jm, "mean_ratio",
@@ -86,6 +122,7 @@ cJSON *sr_vtable_json(const sr_cmp *c, const char *run)
                                                               : "score against field";
             cJSON_AddStringToObject(jm, "comparison_kind", kind);
         }
+        cJSON_AddItemToObject(jc, "iso18571", iso_json(c, ch));
     }
     return o;
 }

@@ -14,7 +14,8 @@
  *     --emit-jobs DIR lists them into DIR only;
  *   - the data-loss case of issue 13: `snowride pipeline DIR` on a folder of
  *     recordings is refused (exit 1), the folder unchanged;
- *   - comparability: Sim_track within 10 % of the field's speed and range.
+ *   - comparability: Sim_track within 10 % of the field's speed and of the
+ *     range the profile carries the vehicle over, on every run (S3 too).
  * Registered as a cli test: it runs programs, not under the sanitizers. */
 #include <math.h>
 #include <stdio.h>
@@ -59,6 +60,24 @@ static void comparability(const cJSON *run, const char *label, double *speed, do
         }
 }
 
+/* The vehicle's length, rail end to ski tips (README: a 3.8 m vehicle). */
+#define VEHICLE_LENGTH 3.8
+
+/* The length between the limits of run id's segment, from the day's
+ * manifest (runs[].segment, segments[].length_m); NaN when not found. */
+static double segment_length(const cJSON *manifest, const char *id)
+{
+    const cJSON *e;
+    const char *seg = NULL;
+    cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(manifest, "runs"))
+        if (strcmp(sr_json_string_or(e, "id", ""), id) == 0)
+            seg = sr_json_string_or(e, "segment", NULL);
+    cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(manifest, "segments"))
+        if (seg && strcmp(sr_json_string_or(e, "id", ""), seg) == 0)
+            return sr_json_number_or(e, "length_m", NAN);
+    return NAN;
+}
+
 static off_t file_size(const char *path)
 {
     struct stat sb;
@@ -99,6 +118,9 @@ int main(void)
     cJSON *m = NULL;
     SR_CHECK(sr_json_read_file(path, &m, NULL) == SR_OK, "metrics.json of the day");
     const cJSON *runs = cJSON_GetObjectItemCaseSensitive(m, "runs"), *r;
+    snprintf(path, sizeof path, "%s/day/manifest.json", out);
+    cJSON *day = NULL;
+    SR_CHECK(sr_json_read_file(path, &day, NULL) == SR_OK, "the day's manifest");
     SR_CHECK(cJSON_GetArraySize(runs) == 12, "12 vehicle runs compared (%d)",
              cJSON_GetArraySize(runs));
     int checked = 0;
@@ -106,16 +128,30 @@ int main(void)
     {
         const char *id = sr_json_string_or(r, "run", "");
         /* comparability (issue 13): the track-driven simulation rides the
-         * field run's speed and covers its flag-to-flag range within 10 %;
-         * S3 (22 m) is the exception: the vehicle is 3.8 m long (rail 2.4 m
-         * behind the ski pivot, skis 1.4 m ahead), so a simulation that keeps
-         * the whole vehicle on the 22 m profile covers at most 83 % of it */
+         * field run's speed and covers, within 10 %, its flag-to-flag range
+         * cut to the part the segment's profile carries the whole vehicle
+         * over (validate/comparable.c; the comparison window is cut alike).
+         * That part is what the profile can support: the profiles run from
+         * the first limit to the second (S3: its 22 m string line) and the
+         * 3.8 m vehicle needs profile under its rail behind the ski pivot
+         * and under its skis ahead, so the part is the segment less at most
+         * the vehicle's length: asserted, so that a profile shorter than its
+         * segment still shows (the loss is 2-4 % of S1, S2, S4, 18 % of S3) */
         double sp, cov;
         comparability(r, "Sim_track", &sp, &cov);
         SR_CHECK(fabs(sp - 1) <= 0.10, "%s: Sim_track median speed / field %.3f within 10 %%", id, sp);
-        if (id[1] != '3')
-            SR_CHECK(cov >= 0.90, "%s: Sim_track covers %.1f %% of the field range (>= 90 %%)", id,
-                     100 * cov);
+        SR_CHECK(cov >= 0.90, "%s: Sim_track covers %.1f %% of the compared range (>= 90 %%)", id,
+                 100 * cov);
+        const cJSON *cj = cJSON_GetObjectItemCaseSensitive(r, "comparability");
+        const cJSON *ur = cJSON_GetObjectItemCaseSensitive(cj, "compared_range_m");
+        double used = cJSON_GetArraySize(ur) == 2 ? cJSON_GetArrayItem(ur, 1)->valuedouble -
+                                                        cJSON_GetArrayItem(ur, 0)->valuedouble
+                                                  : NAN;
+        double seg_len = segment_length(day, id);
+        SR_CHECK(used >= seg_len - VEHICLE_LENGTH,
+                 "%s: the profile carries the vehicle over %.2f m of the %.1f m segment (at most "
+                 "the vehicle's %.1f m less; %.1f %% of the field's flag range)", id, used,
+                 seg_len, VEHICLE_LENGTH, 100 * sr_json_number_or(cj, "profile_share", NAN));
         if (id[1] == '3')
             continue; /* S3, the 22 m jump: launch and landing dominate it */
         /* the truth differences, in the expected direction (testday.h): ride
@@ -163,6 +199,28 @@ int main(void)
                  sr_json_string_or(d, "metric", ""), sr_json_string_or(d, "expected", ""), ok, worst);
     }
     double figures = sr_json_number_or(m, "figures", 0);
+    cJSON_Delete(day);
+    /* ISO/TS 18571 for every compared channel of every run (issue 13):
+     * corridor, phase, magnitude, slope, overall and the rating, per
+     * simulation, in metrics.json; the tables on the main page below */
+    size_t iso_rated = 0, iso_channels = 0;
+    cJSON_ArrayForEach(r, runs)
+    {
+        const cJSON *ch;
+        cJSON_ArrayForEach(ch, cJSON_GetObjectItemCaseSensitive(r, "channels"))
+        {
+            const cJSON *e = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(ch, "iso18571"), 0);
+            iso_channels++;
+            iso_rated += e && cJSON_IsString(cJSON_GetObjectItemCaseSensitive(e, "rating")) &&
+                         isfinite(sr_json_number_or(e, "corridor", NAN)) &&
+                         isfinite(sr_json_number_or(e, "phase", NAN)) &&
+                         isfinite(sr_json_number_or(e, "magnitude", NAN)) &&
+                         isfinite(sr_json_number_or(e, "slope", NAN));
+        }
+    }
+    SR_CHECK(iso_channels >= 12 * 10 && iso_rated == iso_channels,
+             "ISO/TS 18571 scores and rating for every compared channel of every run (%zu of %zu)",
+             iso_rated, iso_channels);
 
     /* the rests of every recording (issue 13's fixture bug): while the
      * vehicle stands still, before the launch (the first time flag) and over
@@ -208,6 +266,13 @@ int main(void)
     printf("main page %s: %.2f MB\n", path, (double)main_size / 1e6);
     SR_CHECK(main_size > 0 && main_size <= 2000000, "main page <= 2 MB (%.2f MB)",
              (double)main_size / 1e6);
+    char *page = NULL;
+    size_t page_len = 0;
+    SR_CHECK(sr_read_file(path, &page, &page_len, NULL) == SR_OK && page &&
+                 strstr(page, "ISO/TS 18571 per run and channel") &&
+                 strstr(page, "ISO/TS 18571 per segment"),
+             "the main page shows the ISO/TS 18571 grades per run and per segment");
+    free(page);
     char why[512];
     size_t figs = 0;
     int cr = chromium_check_report(path, &figs, why, sizeof why);
@@ -232,8 +297,7 @@ int main(void)
 
     /* comparability (issue 13): a "simulation" that is a field run of
      * another segment is refused; --strict turns the day's warnings (Sim_torque
-     * rides 11-31 % faster than the field; on S3 no simulation can keep the
-     * vehicle on the profile over more than 83 % of it) into exit 1, and
+     * rides 11-31 % faster than the field on S1 and S2) into exit 1, and
      * neither writes anything */
     snprintf(cmd, sizeof cmd,
              "%s/snowride-validate %s/runs/C2P1 %s/runs/C1P1 -o %s/v_other 2>&1; echo rc=$?; "

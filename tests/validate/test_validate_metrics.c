@@ -3,14 +3,18 @@
  * give rms and peak@99 % ratios of 2 (both scale linearly with amplitude);
  * a copy that starts 0.7 s late is realigned by distance; statistics of a
  * sine against their closed forms (rms = A/sqrt 2, peak@99 % = A sin(0.99
- * pi/2) for the arcsine distribution of a sampled sine). */
+ * pi/2) for the arcsine distribution of a sampled sine); metrics.json's
+ * ISO/TS 18571 entries per channel. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "snowride/compare.h"
+#include "snowride/iso18571.h"
+#include "snowride/json.h"
 #include "snowride/runstore.h"
 #include "snowride/vstats.h"
+#include "snowride/vtable.h"
 #include "testlib.h"
 
 #include "synth_run.h"
@@ -101,6 +105,51 @@ static void test_identical(void)
     sr_run_free(b);
 }
 
+/* metrics.json carries the ISO/TS 18571 scores and rating of every compared
+ * channel (issue 13): one entry per simulation, the cells' values, the
+ * grade of ISO/TS 18571 Table 2 for the overall. A doubled copy is not
+ * shifted (EP = 1) and its slopes are doubled: eps_S = sum|2T' - T'| /
+ * sum|T'| = 1, ES = (2 - 1)/2 = 0.5 (REFERENCE.md, eps_S* = 2). */
+static void test_iso_json(const sr_cmp *c)
+{
+    cJSON *j = sr_vtable_json(c, "F");
+    const cJSON *chs = cJSON_GetObjectItemCaseSensitive(j, "channels");
+    static const char *const parts[5] = {"overall", "corridor", "phase", "magnitude", "slope"};
+    const sr_cmp_metric ms[5] = {SR_CM_ISO_OVERALL, SR_CM_ISO_CORRIDOR, SR_CM_ISO_PHASE,
+                                 SR_CM_ISO_MAGNITUDE, SR_CM_ISO_SLOPE};
+    size_t rated = 0;
+    for (size_t i = 0; i < c->nchannels; i++) {
+        const sr_cmp_channel *ch = &c->ch[i];
+        const cJSON *iso = cJSON_GetObjectItemCaseSensitive(
+            cJSON_GetObjectItemCaseSensitive(chs, ch->name), "iso18571");
+        const cJSON *e = cJSON_GetArrayItem(iso, 0);
+        SR_CHECK(cJSON_GetArraySize(iso) == 1 && e, "%s: one ISO/TS 18571 entry in metrics.json",
+                 ch->name);
+        if (!e)
+            continue;
+        bool same = true;
+        for (int k = 0; k < 5; k++) {
+            double v = sr_json_number_or(e, parts[k], NAN), want = ch->cell[ms[k]][1].v;
+            same &= (isnan(v) && isnan(want)) || v == want;
+        }
+        double r = ch->cell[SR_CM_ISO_OVERALL][1].v;
+        const char *rating = sr_json_string_or(e, "rating", "");
+        SR_CHECK(same && (!isfinite(r) || strcmp(rating, sr_iso18571_grade(r)) == 0),
+                 "%s: corridor, phase, magnitude, slope, overall as computed, rating '%s' (%.3f)",
+                 ch->name, rating, r);
+        rated += isfinite(r);
+    }
+    SR_CHECK(rated == c->nchannels, "every compared channel rated (%zu of %zu)", rated,
+             c->nchannels);
+    const cJSON *az = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(chs, "Azl"), "iso18571"), 0);
+    sr_check_close("Azl x2: ISO phase", sr_json_number_or(az, "phase", NAN), 1.0, 1e-12,
+                   "no shift");
+    sr_check_close("Azl x2: ISO slope", sr_json_number_or(az, "slope", NAN), 0.5, 1e-9,
+                   "eps_S = 1 against eps_S* = 2");
+    cJSON_Delete(j);
+}
+
 static void test_double_amplitude(void)
 {
     sr_run *a = synth_run("F", 0.0, 1.0, false), *b = synth_run("S", 0.0, 2.0, false);
@@ -123,6 +172,7 @@ static void test_double_amplitude(void)
     }
     const sr_cmp_channel *dp = sr_cmp_find(c, "Dp");
     SR_CHECK(dp == NULL && c->nskipped == 2, "Dp absent from both: skipped, not invented");
+    test_iso_json(c);
     sr_cmp_free(c);
     sr_run_free(a);
     sr_run_free(b);

@@ -6,7 +6,10 @@
  *   - the trail distance range each series covers, and how much of the
  *     field run's range on its segment the simulation covers (the segment:
  *     between the field run's first and last time-flag events, the limits of
- *     §2.4.2; the whole run without two flags);
+ *     §2.4.2; the whole run without two flags), that range cut to the part
+ *     the segment's profile can carry the whole vehicle over (as the
+ *     simulations record it: extra.sim join_x, cut "profile end"), which is
+ *     also the stretch the comparison window is cut to;
  *   - whether a "simulation" is in fact a field recording (ingested, no
  *     extra.sim); one of another segment (its flag-to-flag length differs
  *     from the field's by more than the tolerance) is refused.
@@ -29,9 +32,11 @@ typedef struct sr_comparable {
     double v_median[SR_CMP_MAX_SERIES];  /* m/s, median Vxl in the window (NaN: no Vxl) */
     double x_lo[SR_CMP_MAX_SERIES], x_hi[SR_CMP_MAX_SERIES];  /* m, trail range covered */
     double field_lo, field_hi;           /* m, the field run's range on its segment */
+    double use_lo, use_hi;               /* m, the part of it the profile carries the vehicle over */
+    double profile_share;                /* (use_hi - use_lo) / (field_hi - field_lo) */
     bool field_flags;                    /* that range is flag to flag */
     double speed_ratio[SR_CMP_MAX_SERIES];  /* sim / field median speed (series >= 1) */
-    double coverage[SR_CMP_MAX_SERIES];     /* share of the field range the sim covers */
+    double coverage[SR_CMP_MAX_SERIES];     /* share of [use_lo, use_hi] the sim covers */
     bool recording[SR_CMP_MAX_SERIES];      /* the series is a field recording */
     double tol;
     size_t nwarn;
