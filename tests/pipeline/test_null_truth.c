@@ -30,9 +30,11 @@
  * median and worst printed.
  *
  * The residuals and what explains them (printed per pass):
- *   - end distance: the replayed torque is the truth's sampled at 100 Hz
- *     with 1.5 N m bridge noise and 0.11 N m steps; its zero-mean noise
- *     integrates to a few cm over 100-230 m.
+ *   - end distance: the replay runs 0.01-0.31 % further (median 0.15 %).
+ *     Replaying the truth's own torque (500 Hz, exact) instead gives
+ *     0.01-0.06 % (measured 2026-12-17), so most of it is the logged
+ *     torque's 100 Hz sampling (linear in between), 1.5 N m bridge noise and
+ *     0.11 N m steps.
  *   - rms Azl, phi_pc: the sensors' own noise and vibration pick-up, which
  *     the chain written here does not add (it is not a datasheet figure of
  *     the chain but of the sensor). Measured on the recording's pre-launch
