@@ -4,9 +4,12 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <limits.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "snowride/fsutil.h"
 
@@ -22,7 +25,7 @@ struct sr_jobplan {
     size_t n, cap;
 };
 
-static const sr_job_kind fallback_kind = {"", 1, 1024, 60};
+static const sr_job_kind fallback_kind = {"", 1, 1024, 60, 0};
 
 void sr_jobplan_opts_default(sr_jobplan_opts *o)
 {
@@ -127,47 +130,63 @@ static sr_status write_text(const char *dir, const char *name, const char *text,
     return SR_OK;
 }
 
-/* The task runner every array script calls: one unit, its log and state. */
+/* The task runner every array script calls: a slice of units, each with its
+ * own log and state. */
 static const char RUN_TASK[] =
     "#!/bin/sh\n"
-    "# run-task.sh PART: runs the unit on line $SLURM_ARRAY_TASK_ID of PART.tasks\n"
-    "# (written by snowride, docs/cluster.md). Log: logs/ID.log; state/ID.ok on\n"
-    "# success, state/ID.failed (the exit code) on failure; an ok unit is not rerun.\n"
+    "# run-task.sh PART [TASK [K]]: runs the units on lines (TASK-1)*K+1 .. TASK*K\n"
+    "# of PART.tasks (TASK: $SLURM_ARRAY_TASK_ID; K: units per task, default 1;\n"
+    "# written by snowride, docs/cluster.md). Each unit: log in logs/ID.log,\n"
+    "# state/ID.ok on success, state/ID.failed (the exit code) on failure; an ok\n"
+    "# unit is not rerun. Exits with the first failure's code, after running the\n"
+    "# slice's other units (they do not depend on each other).\n"
     "set -u\n"
     "dir=$(cd \"$(dirname \"$0\")\" && pwd)\n"
-    "part=\"$1\"; i=\"${2:-${SLURM_ARRAY_TASK_ID:?not in a job array}}\"\n"
-    "id=$(sed -n \"${i}p\" \"$dir/$part.ids\")\n"
-    "cmd=$(sed -n \"${i}p\" \"$dir/$part.tasks\")\n"
-    "[ -n \"$id\" ] || { echo \"run-task: no task $i in $part\" >&2; exit 2; }\n"
-    "[ -f \"$dir/state/$id.ok\" ] && exit 0\n"
+    "part=\"$1\"; task=\"${2:-${SLURM_ARRAY_TASK_ID:?not in a job array}}\"; k=\"${3:-1}\"\n"
     "# SNOWRIDE_PREFIX says where the programs are; they find their data from\n"
     "# their own location, so it is not passed on to them.\n"
     "[ -n \"${SNOWRIDE_PREFIX:-}\" ] && PATH=\"$SNOWRIDE_PREFIX/bin:$PATH\" && export PATH\n"
     "unset SNOWRIDE_PREFIX\n"
-    "rm -f \"$dir/state/$id.failed\"\n"
-    "sh -c \"$cmd\" >\"$dir/logs/$id.log\" 2>&1\n"
-    "rc=$?\n"
-    "if [ $rc -eq 0 ]; then : >\"$dir/state/$id.ok\"; else echo $rc >\"$dir/state/$id.failed\"; fi\n"
-    "exit $rc\n";
+    "first=$(( (task - 1) * k + 1 )); last=$(( task * k ))\n"
+    "n=$(wc -l < \"$dir/$part.ids\")\n"
+    "[ \"$first\" -ge 1 ] && [ \"$first\" -le \"$n\" ] || { echo \"run-task: no task $task in $part\" >&2; exit 2; }\n"
+    "[ \"$last\" -le \"$n\" ] || last=$n\n"
+    "status=0; i=$first\n"
+    "while [ $i -le $last ]; do\n"
+    "  id=$(sed -n \"${i}{p;q}\" \"$dir/$part.ids\")\n"
+    "  if [ ! -f \"$dir/state/$id.ok\" ]; then\n"
+    "    cmd=$(sed -n \"${i}{p;q}\" \"$dir/$part.tasks\")\n"
+    "    rm -f \"$dir/state/$id.failed\"\n"
+    "    sh -c \"$cmd\" >\"$dir/logs/$id.log\" 2>&1 </dev/null\n"
+    "    rc=$?\n"
+    "    if [ $rc -eq 0 ]; then : >\"$dir/state/$id.ok\"\n"
+    "    else echo $rc >\"$dir/state/$id.failed\"; [ $status -ne 0 ] || status=$rc; fi\n"
+    "  fi\n"
+    "  i=$((i + 1))\n"
+    "done\n"
+    "exit $status\n";
 
-/* submit.sh: the levels in order, each part an array of the units not yet ok. */
+/* submit.sh: the levels in order, each part an array of the tasks that still
+ * have a unit not ok (the state folder is listed once, not tested per unit). */
 static const char SUBMIT_HEAD[] =
     "#!/bin/sh\n"
     "# submit.sh: submits every level's job arrays in order (written by snowride,\n"
     "# docs/cluster.md). Each level waits for the one before (afterok); a unit\n"
     "# whose dependency failed is cancelled (--kill-on-invalid-dep=yes). Only\n"
-    "# units without state/ID.ok are submitted, so running it again re-submits\n"
-    "# what is missing or failed. Prints one line per job: LEVEL PART JOBID.\n"
+    "# tasks with a unit without state/ID.ok are submitted, so running it again\n"
+    "# re-submits what is missing or failed (a task skips its units already ok).\n"
+    "# Prints one line per job: PART JOBID.\n"
     "# Set SNOWRIDE_PREFIX to the install prefix if the programs are not on PATH.\n"
     "set -eu\n"
     "cd \"$(dirname \"$0\")\"\n"
     "site=$(scontrol show config 2>/dev/null | awk '$1 == \"MaxArraySize\" {print $3}')\n"
     "site=${site:-1001}\n"
     "prev=\"\"\n"
-    "submit_part() { # PART: sbatch the units of PART not yet ok; appends to ids\n"
-    "  todo=$(awk '{ if (system(\"test -f state/\" $0 \".ok\") != 0) printf \"%s%d\", (n++ ? \",\" : \"\"), NR }' \"$1.ids\")\n"
+    "submit_part() { # PART K: sbatch the tasks (K units each) of PART not yet ok; appends to ids\n"
+    "  todo=$(awk -v k=\"$2\" 'BEGIN { while ((\"ls state\" | getline f) > 0) if (sub(/\\.ok$/, \"\", f)) ok[f] = 1 }\n"
+    "    !($0 in ok) { t = int((NR - 1) / k) + 1; if (!(t in seen)) { seen[t] = 1; printf \"%s%d\", (n++ ? \",\" : \"\"), t } }' \"$1.ids\")\n"
     "  [ -n \"$todo\" ] || return 0\n"
-    "  n=$(wc -l < \"$1.ids\")\n"
+    "  n=$(( ($(wc -l < \"$1.ids\") + $2 - 1) / $2 ))\n"
     "  if [ \"$n\" -ge \"$site\" ]; then\n"
     "    echo \"submit.sh: $1 has $n tasks, the site's MaxArraySize is $site: emit again with a smaller part size\" >&2\n"
     "    exit 1\n"
@@ -179,15 +198,28 @@ static const char SUBMIT_HEAD[] =
     "  ids=\"${ids:+$ids:}$j\"\n"
     "}\n";
 
+size_t sr_jobplan_units_per_task(const sr_jobplan_opts *o, double unit_seconds, size_t n)
+{
+    if (o->units_per_task > 0)
+        return (size_t)o->units_per_task;
+    if (!(unit_seconds > 0) || n <= SR_JOB_MIN_TASKS)
+        return 1;
+    double by_cost = ceil(SR_JOB_TASK_SECONDS / unit_seconds);
+    size_t by_spread = (n + SR_JOB_MIN_TASKS - 1) / SR_JOB_MIN_TASKS;
+    return by_cost < (double)by_spread ? (size_t)by_cost : by_spread;
+}
+
+/* One part: n units (idx) of a level, per_task to a task. */
 static sr_status write_part(const sr_jobplan *p, const sr_jobplan_opts *o, const char *dir, int level,
-                            size_t *idx, size_t n, const char *part, FILE *submit, sr_error *err)
+                            size_t *idx, size_t n, size_t per_task, const char *part, FILE *submit,
+                            sr_error *err)
 {
     char path[PART_PATH];
     snprintf(path, sizeof path, "%s/%s.tasks", dir, part);
     FILE *tasks = fopen(path, "w");
     snprintf(path, sizeof path, "%s/%s.ids", dir, part);
     FILE *ids = fopen(path, "w");
-    sr_job_kind need = {"", 1, 256, 1};
+    sr_job_kind need = {"", 1, 256, 1, 0};
     for (size_t i = 0; tasks && ids && i < n; i++) {
         const unit *u = &p->u[idx[i]];
         fprintf(tasks, "%s\n", u->command);
@@ -213,15 +245,16 @@ static sr_status write_part(const sr_jobplan *p, const sr_jobplan_opts *o, const
              "#SBATCH --time=%d\n"
              "#SBATCH --output=logs/slurm-%%A_%%a.out\n"
              "%s%s%s"
-             "# %zu units of level %d (%s.ids); submit with submit.sh, which sets --array\n"
-             "exec sh \"$SLURM_SUBMIT_DIR/run-task.sh\" %s\n",
-             o->name, level, need.cpus, need.mem_mb, need.minutes, o->partition ? "#SBATCH --partition=" : "",
-             o->partition ? o->partition : "", o->partition ? "\n" : "", n, level, part, part);
+             "# %zu units of level %d (%s.ids), %zu per task; submit with submit.sh, which sets --array\n"
+             "exec sh \"$SLURM_SUBMIT_DIR/run-task.sh\" %s \"$SLURM_ARRAY_TASK_ID\" %zu\n",
+             o->name, level, need.cpus, need.mem_mb, need.minutes * (int)per_task,
+             o->partition ? "#SBATCH --partition=" : "", o->partition ? o->partition : "",
+             o->partition ? "\n" : "", n, level, part, per_task, part, per_task);
     char name[256];
     snprintf(name, sizeof name, "%s.sbatch", part);
     sr_status s = write_text(dir, name, sb, 0755, err);
     if (!s)
-        fprintf(submit, "submit_part %s\n", part);
+        fprintf(submit, "submit_part %s %zu\n", part, per_task);
     return s;
 }
 
@@ -245,24 +278,30 @@ sr_status sr_jobplan_write_slurm_into(const sr_jobplan *p, const char *dir, cons
         s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "job plan");
     if (!s)
         fputs(SUBMIT_HEAD, submit);
-    size_t per_part = (size_t)(o->max_array > 1 ? o->max_array - 1 : 1);
+    size_t tasks_per_part = (size_t)(o->max_array > 1 ? o->max_array - 1 : 1);
     for (int l = 0; !s && l <= max_level(p); l++) {
         size_t n = 0;
+        double unit_seconds = 0;
         for (size_t i = 0; i < p->n; i++)
-            if (p->u[i].level == l)
+            if (p->u[i].level == l) {
                 idx[n++] = i;
+                double t = kind_of(o, p->u[i].kind)->seconds;
+                unit_seconds = t > unit_seconds ? t : unit_seconds;
+            }
         if (!n)
             continue;
+        size_t k = sr_jobplan_units_per_task(o, unit_seconds, n);
+        size_t per_part = tasks_per_part * k;
         fprintf(submit, "ids=\"\"\n");
         size_t nparts = (n + per_part - 1) / per_part;
-        for (size_t k = 0; !s && k < nparts; k++) {
+        for (size_t q = 0; !s && q < nparts; q++) {
             char part[64];
             if (nparts == 1)
                 snprintf(part, sizeof part, "level-%d", l);
             else
-                snprintf(part, sizeof part, "level-%d-part%zu", l, k + 1);
-            size_t m = n - k * per_part < per_part ? n - k * per_part : per_part;
-            s = write_part(p, o, dir, l, idx + k * per_part, m, part, submit, err);
+                snprintf(part, sizeof part, "level-%d-part%zu", l, q + 1);
+            size_t m = n - q * per_part < per_part ? n - q * per_part : per_part;
+            s = write_part(p, o, dir, l, idx + q * per_part, m, k, part, submit, err);
         }
         fprintf(submit, "[ -n \"$ids\" ] && prev=\"$ids\"\n");
     }
@@ -411,4 +450,43 @@ sr_status sr_jobplan_collect(const char *dir, FILE *report, sr_jobplan_tally *t,
     }
     free(names);
     return s;
+}
+
+sr_status sr_jobplan_collect_report(const char *dir, FILE *report, sr_error *err)
+{
+    sr_jobplan_tally t;
+    sr_status s = sr_jobplan_collect(dir, report, &t, err);
+    if (s)
+        return s;
+    if (report)
+        fprintf(report, "units: %zu done, %zu failed, %zu not run (job folder %s)\n", t.ok,
+                t.failed, t.missing, dir);
+    if (t.failed || t.missing)
+        return sr_error_set(err, SR_E_INVALID, dir, -1, -1,
+                            "%zu unit(s) not done: fix what their logs say, then run %s/submit.sh again "
+                            "(only those units and the ones after them are submitted)",
+                            t.failed + t.missing, dir);
+    return SR_OK;
+}
+
+char *sr_job_abspath(const char *path, char *buf, size_t size)
+{
+    /* resolved, so "../x" from a folder that is gone later still names x:
+     * the path itself if it exists, else its parent folder and the name */
+    char real[PATH_MAX], parent[PATH_MAX];
+    int n = -1;
+    const char *slash = strrchr(path, '/');
+    if (realpath(path, real)) {
+        n = snprintf(buf, size, "%s", real);
+    } else if (slash && slash != path && (size_t)(slash - path) < sizeof parent) {
+        snprintf(parent, sizeof parent, "%.*s", (int)(slash - path), path);
+        if (realpath(parent, real))
+            n = snprintf(buf, size, "%s/%s", real, slash + 1);
+    } else if (!slash && getcwd(real, sizeof real)) {
+        n = snprintf(buf, size, "%s/%s", real, path);
+    }
+    if (n < 0) /* the parent is not there either: as given, joined to the working folder */
+        n = (path[0] == '/' || !getcwd(real, sizeof real)) ? snprintf(buf, size, "%s", path)
+                                                           : snprintf(buf, size, "%s/%s", real, path);
+    return n < 0 || (size_t)n >= size ? NULL : buf;
 }

@@ -1,7 +1,8 @@
 /* cluster.c — the pipeline's units as job arrays, and what they left
  * (pipeline.h: sr_pipeline_cluster, sr_pipeline_collect; issue 19).
- * One unit of the pipeline is one array task; the dependency levels of the
- * plan are the arrays' afterok chain, level 0 being the setup of OUT. */
+ * One unit of the pipeline is one array task (or K of them with
+ * --units-per-task); the dependency levels of the plan are the arrays'
+ * afterok chain, level 0 being the setup of OUT. */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,11 +12,14 @@
 #include "snowride/jobarray.h"
 #include "snowride/pipeline.h"
 
-/* Resources per stage (one core each: a unit is one process). */
+/* Resources per stage (one core each: a unit is one process), and the
+ * seconds one unit takes on this project's 2-core VM (the embedded day's
+ * stage times, scripts/main.sh): a test day's levels have far fewer than
+ * SR_JOB_MIN_TASKS units, so by default each unit is a task of its own. */
 static const sr_job_kind KINDS[] = {
-    {"setup", 1, 512, 10},    {"ingest", 1, 2048, 30},   {"reconstruct", 1, 1024, 30},
-    {"spectral", 1, 1024, 30}, {"sim", 1, 1024, 30},      {"validate", 1, 2048, 60},
-    {"calibrate", 2, 2048, 120},
+    {"setup", 1, 512, 10, 1},     {"ingest", 1, 2048, 30, 1},  {"reconstruct", 1, 1024, 30, 1},
+    {"spectral", 1, 1024, 30, 1}, {"sim", 1, 1024, 30, 1},     {"validate", 1, 2048, 60, 5},
+    {"calibrate", 2, 2048, 120, 300},
 };
 
 /* "sim C2P3" -> "sim_C2P3": a unit's name as a task id. */
@@ -28,7 +32,8 @@ static void unit_id(const char *name, char *id, size_t size)
 }
 
 sr_status sr_pipeline_cluster(const sr_pipeline *p, const char *kind, const char *dir,
-                              const char *setup, const char *embedded_day, sr_error *err)
+                              const char *setup, const char *embedded_day, int units_per_task,
+                              sr_error *err)
 {
     bool slurm = !strcmp(kind, "slurm");
     if (!slurm && strcmp(kind, "parallel") != 0)
@@ -68,6 +73,7 @@ sr_status sr_pipeline_cluster(const sr_pipeline *p, const char *kind, const char
         o.name = "snowride-pipeline";
         o.kinds = KINDS;
         o.nkinds = sizeof KINDS / sizeof KINDS[0];
+        o.units_per_task = units_per_task;
         s = sr_jobplan_write_slurm_into(jp, dir, &o, err);
     } else if (!s) {
         s = sr_jobplan_write_parallel_into(jp, dir, err);
@@ -111,18 +117,10 @@ sr_status sr_pipeline_collect(const char *dir_or_out, FILE *report, sr_error *er
 {
     char dir[4096] = "", out[4096] = "";
     sr_status s = job_folder(dir_or_out, dir, sizeof dir, out, sizeof out, err);
-    sr_jobplan_tally t;
     if (!s)
-        s = sr_jobplan_collect(dir, report, &t, err);
+        s = sr_jobplan_collect_report(dir, report, err);
     if (s)
         return s;
-    fprintf(report, "units: %zu done, %zu failed, %zu not run (job folder %s)\n", t.ok, t.failed,
-            t.missing, dir);
-    if (t.failed || t.missing)
-        return sr_error_set(err, SR_E_INVALID, dir, -1, -1,
-                            "%zu unit(s) not done: fix what their logs say, then run %s/submit.sh again "
-                            "(only those units and the ones after them are submitted)",
-                            t.failed + t.missing, dir);
     if (!out[0])
         return SR_OK;
     char path[4200], *text = NULL;

@@ -61,6 +61,8 @@ static const sr_program PROG = {
     "                    named bare (PATH, or SNOWRIDE_PREFIX at submit time); nothing is\n"
     "                    written outside DIR. `collect DIR` (or OUT) then reports the\n"
     "                    units missing or failed with their logs, or the summary\n"
+    "  --units-per-task K  --cluster slurm: K units per array task (default: one, as a\n"
+    "                    day's levels are small; docs/cluster.md)\n"
     "  --vehicle FILE    the vehicle file of every simulation (default: the built-in\n"
     "                    mxz800-2004.json), e.g. snowride-calibrate's vehicle.json\n"
     "  --default         use the embedded test day (snowride-testday OUT/day)\n"
@@ -74,7 +76,7 @@ static const sr_program PROG = {
     "  snowride pipeline out                # embedded day, report in out/report/index.html\n"
     "  snowride pipeline /data/day1 out1    # a real day\n"};
 
-enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE, OPT_CLUSTER, OPT_VEHICLE };
+enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE, OPT_CLUSTER, OPT_VEHICLE, OPT_UPT };
 
 /* Marker of a folder the pipeline created (or adopted empty). */
 #define OUT_MARKER ".snowride-pipeline"
@@ -124,6 +126,7 @@ typedef struct pipe_opts {
     long jobs;
     const char *emit;          /* --emit-jobs DIR, or the --cluster DIR */
     const char *cluster;       /* --cluster KIND DIR: slurm or parallel */
+    long units_per_task;       /* --units-per-task K (0: sized by core/jobarray) */
     const char *collect;       /* collect DIR|OUT */
     const char *vehicle;       /* --vehicle FILE (absolute) */
     char vehicle_abs[PATH_MAX];
@@ -145,6 +148,7 @@ static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
                                          {"drive", required_argument, 0, OPT_DRIVE},
                                          {"cluster", required_argument, 0, OPT_CLUSTER},
                                          {"vehicle", required_argument, 0, OPT_VEHICLE},
+                                         {"units-per-task", required_argument, 0, OPT_UPT},
                                          {0, 0, 0, 0}};
     int c, stop;
     while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts,
@@ -175,6 +179,12 @@ static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
                                           optarg, optarg);
             o->cluster = optarg;
             o->emit = argv[optind++];
+            break;
+        case OPT_UPT:
+            if (!sr_cli_parse_long(&o->cli, "--units-per-task", optarg, &o->units_per_task))
+                return SR_EXIT_USAGE;
+            if (o->units_per_task < 1 || o->units_per_task > 100000)
+                return sr_cli_usage_error(&o->cli, "--units-per-task must be 1..100000");
             break;
         case OPT_DEFAULT: o->use_default = true; break;
         case OPT_DRIVE:
@@ -341,7 +351,8 @@ static int cluster_jobs(const pipe_opts *o, const sr_pipeline *p, const char *da
     snprintf(text, sizeof text, "%s\n", p->out);
     sr_status st = sr_write_file_atomic(path, text, strlen(text), true, &err);
     if (!st)
-        st = sr_pipeline_cluster(p, o->cluster, o->emit, setup, o->use_default ? day : NULL, &err);
+        st = sr_pipeline_cluster(p, o->cluster, o->emit, setup, o->use_default ? day : NULL,
+                                 (int)o->units_per_task, &err);
     if (st) {
         sr_error_print(&err);
         return sr_status_exit_code(st);

@@ -66,9 +66,11 @@ static const sr_program prog = {
     "  --program PATH             the snowride-sim of the job lines (default: this one,\n"
     "                             by absolute path)\n"
     "  --cluster slurm|parallel   as --emit-jobs, plus job arrays in DIR (docs/cluster.md):\n"
-    "                             level 0 one task per point, level 1 `doe collect DIR`;\n"
+    "                             level 0 the points, level 1 `doe collect DIR`;\n"
     "                             slurm: DIR/submit.sh; parallel: DIR/level-K.txt.\n"
     "                             Programs named bare (PATH or SNOWRIDE_PREFIX)\n"
+    "  --units-per-task K         --cluster slurm: K points per array task (default: about\n"
+    "                             a minute of work per task, at least 32 tasks)\n"
     "  --sequences N              descent: steepest-descent sequences (default 1)\n"
     "  --max-steps N              descent: steps per sequence at most (default 25)\n"
     "common: -h/--help, --version, -v, -q, -o DIR, --force (replace DIR), --progress\n"
@@ -78,7 +80,7 @@ enum {
     O_FACTOR = SR_OPT_FIRST_FREE, O_DESIGN, O_FRACTION, O_GENERATORS, O_ALPHA, O_CENTRE, O_RUNS,
     O_LEVELS, O_SEED, O_MODEL, O_MAXRUNS, O_CONTOUR, O_RESPONSE, O_SMOOTH, O_SPIKE, O_VEHICLE,
     O_SET, O_PROFILE, O_TRAIL, O_TRAILSEED, O_TRAILLEN, O_SPEED, O_DISTANCE, O_RATE, O_KP,
-    O_EMIT, O_SEQ, O_STEPS, O_PROGRAM, O_CLUSTER
+    O_EMIT, O_SEQ, O_STEPS, O_PROGRAM, O_CLUSTER, O_UPT
 };
 
 static int fail(const sr_error *e)
@@ -181,6 +183,7 @@ static bool doe_option(doe_cmd *d, int c, int *rc)
         o->program = "snowride-sim";
         d->emit = true;
         break;
+    case O_UPT: ok = parse_count(cli, "--units-per-task", optarg, 1, &lv); o->units_per_task = (int)lv; break;
     case O_SEQ: ok = parse_count(cli, "--sequences", optarg, 1, &lv); o->sequences = (int)lv; break;
     case O_STEPS: ok = parse_count(cli, "--max-steps", optarg, 1, &lv); o->max_steps = (int)lv; break;
     default: *rc = sr_cli_usage_error(cli, NULL); break;
@@ -226,7 +229,8 @@ static int doe_parse(doe_cmd *d, int argc, char **argv)
         {"speed", 1, 0, O_SPEED}, {"distance", 1, 0, O_DISTANCE}, {"rate", 1, 0, O_RATE},
         {"kp", 1, 0, O_KP}, {"jobs", 1, 0, 'j'}, {"emit-jobs", 0, 0, O_EMIT},
         {"sequences", 1, 0, O_SEQ}, {"max-steps", 1, 0, O_STEPS},
-        {"program", 1, 0, O_PROGRAM}, {"cluster", 1, 0, O_CLUSTER}, {0, 0, 0, 0}};
+        {"program", 1, 0, O_PROGRAM}, {"cluster", 1, 0, O_CLUSTER},
+        {"units-per-task", 1, 0, O_UPT}, {0, 0, 0, 0}};
     int c, rc = -1;
     optind = 1;
     while (rc < 0 && (c = sr_cli_next_option(&d->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts, &rc)) !=

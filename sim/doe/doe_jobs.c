@@ -25,13 +25,11 @@ static void shell_arg(FILE *f, const char *s)
     sr_shell_quote(f, s);
 }
 
+/* Too long: an empty path fails loudly where it is used. */
 static void absolute(const char *path, char *buf, size_t size)
 {
-    char cwd[PATH_MAX];
-    int n = (path[0] == '/' || !getcwd(cwd, sizeof cwd)) ? snprintf(buf, size, "%s", path)
-                                                         : snprintf(buf, size, "%s/%s", cwd, path);
-    if (n < 0 || (size_t)n >= size)
-        buf[0] = '\0'; /* too long: an empty path fails loudly where it is used */
+    if (!sr_job_abspath(path, buf, size))
+        buf[0] = '\0';
 }
 
 static sr_status write_jobs(const char *path, const char *final_dir, const sr_doe_study_opts *o,
@@ -86,9 +84,10 @@ static sr_status write_jobs(const char *path, const char *final_dir, const sr_do
 }
 
 
-/* --cluster: the job lines as one array (level 0, one task per point) and
+/* --cluster: the job lines as one array (level 0: the points, several to a task) and
  * `doe collect` as level 1, written into the study folder (issue 19). */
-static sr_status write_cluster(const char *tmp, const char *final_dir, const char *kind, sr_error *err)
+static sr_status write_cluster(const char *tmp, const char *final_dir, const char *kind,
+                               int units_per_task, sr_error *err)
 {
     char path[PATH_MAX], line[64 * 1024], id[32];
     sr_path_join(path, sizeof path, tmp, "jobs.txt");
@@ -108,12 +107,16 @@ static sr_status write_cluster(const char *tmp, const char *final_dir, const cha
         s = sr_jobplan_add(jp, 1, "collect", "analysis", line, err);
     }
     if (!s && !strcmp(kind, "slurm")) {
-        static const sr_job_kind kinds[] = {{"sim", 1, 512, 10}, {"analysis", 1, 2048, 30}};
+        /* A point is one `snowride-sim run` process: ~30 ms for the §5.2
+         * protocol on this project's VM (bench_process_start), so the points
+         * go many to a task (jobarray.h, units per task). */
+        static const sr_job_kind kinds[] = {{"sim", 1, 512, 10, 0.05}, {"analysis", 1, 2048, 30, 5}};
         sr_jobplan_opts jo;
         sr_jobplan_opts_default(&jo);
         jo.name = "snowride-doe";
         jo.kinds = kinds;
         jo.nkinds = 2;
+        jo.units_per_task = units_per_task;
         s = sr_jobplan_write_slurm_into(jp, tmp, &jo, err);
     } else if (!s) {
         s = sr_jobplan_write_parallel_into(jp, tmp, err);
@@ -164,7 +167,7 @@ sr_status sr_doe_emit_jobs(const sr_doe_study_opts *o, sr_error *err)
     if (!s)
         s = sr_mkdirs(sr_path_join(path, sizeof path, tmp, "runs"), err);
     if (!s && o->cluster)
-        s = write_cluster(tmp, final_dir, o->cluster, err);
+        s = write_cluster(tmp, final_dir, o->cluster, o->units_per_task, err);
     if (!s)
         s = sr_adir_commit(dir, err);
     else

@@ -1,5 +1,5 @@
 /* jobplan_tool — drives core/jobarray.c from the cluster tests:
- *   jobplan_tool slurm DIR MAXARRAY < SPEC     write a Slurm folder
+ *   jobplan_tool slurm DIR MAXARRAY [K] < SPEC write a Slurm folder (K units per task)
  *   jobplan_tool parallel DIR < SPEC           write GNU parallel level files
  *   jobplan_tool collect DIR                   report; exit 1 unless all ok
  * SPEC: one unit per line, "LEVEL<TAB>ID<TAB>KIND<TAB>COMMAND". */
@@ -46,12 +46,13 @@ int main(int argc, char **argv)
     if (!p || read_spec(p))
         return 1;
     sr_status s;
-    if (!strcmp(argv[1], "slurm") && argc == 4) {
+    if (!strcmp(argv[1], "slurm") && (argc == 4 || argc == 5)) {
         sr_jobplan_opts o;
         sr_jobplan_opts_default(&o);
         o.name = "snowride-test";
         o.max_array = atoi(argv[3]);
-        static const sr_job_kind kinds[] = {{"light", 1, 100, 2}, {"heavy", 2, 500, 5}};
+        o.units_per_task = argc == 5 ? atoi(argv[4]) : 0;
+        static const sr_job_kind kinds[] = {{"light", 1, 100, 2, 0}, {"heavy", 2, 500, 5, 0}};
         o.kinds = kinds;
         o.nkinds = 2;
         s = sr_jobplan_write_slurm(p, argv[2], &o, false, &err);

@@ -5,6 +5,10 @@
 # once, the unit after the failure is cancelled (not left pending), collect
 # names the failure and its log, a second submit.sh runs only the failed unit
 # and the one it held back, and then collect reports every unit ok.
+# Then the same with two units per array task: a task runs its slice, the unit
+# beside a failure still runs (once: in the same process as the failure),
+# the level after is cancelled, and re-submission re-runs that task only,
+# skipping its unit already ok.
 # Skips (77) only when the daemons cannot start (slurm_local.sh says why).
 set -u
 . "$(cd "$(dirname "$0")" && pwd)/cluster_test.sh"
@@ -45,6 +49,31 @@ wait_idle
 "$tool" collect "$tmp/jobs" > "$tmp/collect2.txt"; rc=$?
 check "collect: all ok (exit $rc)" "[ $rc -eq 0 ] && grep -q 'ok 6 failed 0 missing 0' '$tmp/collect2.txt'"
 check "re-submit ran b1 and c1 only" "[ \$(grep -c b1 '$runs') -eq 2 ] && [ \$(grep -c c1 '$runs') -eq 1 ] && [ \$(grep -c a1 '$runs') -eq 1 ]"
+
+# Two units per task (K = 2) and MaxArraySize 3: parts of 2 tasks = 4 units.
+# Each unit records its array task, so "same task" is what Slurm ran.
+runs2="$tmp/runs2.txt"
+u() { printf '%s\t%s\tlight\techo %s $SLURM_ARRAY_JOB_ID.$SLURM_ARRAY_TASK_ID >> %s%s\n' "$1" "$2" "$2" "$runs2" "${3:-}"; }
+{ u 0 p1; u 1 q1 "; test -f $tmp/fixed2"; u 1 q2; u 1 q3; u 1 q4; u 1 q5; u 2 r1; } > "$tmp/spec2.tsv"
+"$tool" slurm "$tmp/jobs2" 3 2 < "$tmp/spec2.tsv"; rc=$?
+check "plan with 2 units per task written (exit $rc)" "[ $rc -eq 0 ]"
+check "level 1 in parts of 2 tasks x 2 units: 4 + 1 units" "[ \$(wc -l < '$tmp/jobs2/level-1-part1.ids') -eq 4 ] && [ \$(wc -l < '$tmp/jobs2/level-1-part2.ids') -eq 1 ]"
+check "the task time asks for both units" "grep -q -- '--time=4\$' '$tmp/jobs2/level-1-part1.sbatch'"
+sh "$tmp/jobs2/submit.sh" > "$tmp/submit3.txt"; rc=$?
+check "submit.sh (K=2) exits 0 (got $rc)" "[ $rc -eq 0 ] && [ \$(wc -l < '$tmp/submit3.txt') -eq 4 ]"
+wait_idle
+"$tool" collect "$tmp/jobs2" > "$tmp/collect3.txt"; rc=$?
+check "K=2: collect names the failed unit, the level after cancelled" "[ $rc -eq 1 ] && grep -q 'failed (exit 1): q1' '$tmp/collect3.txt' && grep -q 'missing: r1' '$tmp/collect3.txt' && grep -q 'ok 5 failed 1 missing 1' '$tmp/collect3.txt'"
+task_of() { awk -v u="$1" '$1 == u { print $2; exit }' "$runs2"; }
+check "K=2: q1 and q2 ran in one array task, q3 and q4 in another" "[ -n \"\$(task_of q1)\" ] && [ \"\$(task_of q1)\" = \"\$(task_of q2)\" ] && [ \"\$(task_of q3)\" = \"\$(task_of q4)\" ] && [ \"\$(task_of q1)\" != \"\$(task_of q3)\" ]"
+check "K=2: every unit of levels 0-1 ran once" "[ \$(wc -l < '$runs2') -eq 6 ] && [ \$(cut -d' ' -f1 '$runs2' | sort -u | wc -l) -eq 6 ]"
+touch "$tmp/fixed2"
+sh "$tmp/jobs2/submit.sh" > "$tmp/submit4.txt"; rc=$?
+check "K=2: second submit sends the failed task's part and level 2: 2 jobs" "[ $rc -eq 0 ] && [ \$(wc -l < '$tmp/submit4.txt') -eq 2 ]"
+wait_idle
+"$tool" collect "$tmp/jobs2" > "$tmp/collect4.txt"; rc=$?
+check "K=2: collect all ok" "[ $rc -eq 0 ] && grep -q 'ok 7 failed 0 missing 0' '$tmp/collect4.txt'"
+check "K=2: re-submit re-ran q1 (not its ok partner q2) and r1" "[ \$(grep -c '^q1 ' '$runs2') -eq 2 ] && [ \$(grep -c '^q2 ' '$runs2') -eq 1 ] && [ \$(grep -c '^r1 ' '$runs2') -eq 1 ] && [ \$(grep -c '^q3 ' '$runs2') -eq 1 ]"
 
 "$tool" parallel "$tmp/par" < "$tmp/spec.tsv"; rc=$?
 check "GNU parallel files: one per level" "[ $rc -eq 0 ] && [ \$(ls '$tmp/par' | wc -l) -eq 3 ] && [ \$(wc -l < '$tmp/par/level-1.txt') -eq 3 ]"

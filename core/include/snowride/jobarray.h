@@ -9,9 +9,12 @@
  *            DIR/level-K[-partJ].sbatch a job-array script (#SBATCH --array,
  *                                       resources from the units' kinds)
  *            DIR/run-task.sh            runs task $SLURM_ARRAY_TASK_ID of a part:
- *                                       log in DIR/logs/ID.log, DIR/state/ID.ok
- *                                       on success, DIR/state/ID.failed (exit
- *                                       code) on failure; skips a unit already ok
+ *                                       its slice of K lines (units per task),
+ *                                       each unit with its log in DIR/logs/ID.log,
+ *                                       DIR/state/ID.ok on success,
+ *                                       DIR/state/ID.failed (exit code) on
+ *                                       failure; skips a unit already ok; the
+ *                                       task fails when one of its units did
  *            DIR/submit.sh              submits the levels in order, each with
  *                                       --dependency=afterok on the level before
  *                                       and --kill-on-invalid-dep=yes (units held
@@ -25,7 +28,14 @@
  * Commands name the programs bare (snowride-sim ...): run-task.sh puts
  * $SNOWRIDE_PREFIX/bin first on PATH when SNOWRIDE_PREFIX is set at submit
  * time, so no path of the emitting machine is baked in. Levels larger than
- * the site's MaxArraySize (Slurm's default 1001) are split into parts. */
+ * the site's MaxArraySize (Slurm's default 1001) tasks are split into parts.
+ *
+ * Units per task: an array task costs the scheduler about a second (on a
+ * small VM 0.5-1 s of sbatch/slurmstepd per task was measured), so a level
+ * of 20 ms units (DOE points) gives each task a slice of K consecutive lines.
+ * K is the option's, or by default sized from the kinds' expected seconds:
+ * a task of about SR_JOB_TASK_SECONDS of work, yet at least SR_JOB_MIN_TASKS
+ * tasks per level so the nodes all get some. */
 #ifndef SNOWRIDE_JOBARRAY_H
 #define SNOWRIDE_JOBARRAY_H
 
@@ -42,8 +52,12 @@ typedef struct sr_job_kind {
     const char *name;  /* "sim", "ingest", ... */
     int cpus;          /* --cpus-per-task */
     int mem_mb;        /* --mem */
-    int minutes;       /* --time */
+    int minutes;       /* --time, per unit (a task of K units asks K times) */
+    double seconds;    /* expected run time of one unit; 0: unknown (one unit per task) */
 } sr_job_kind;
+
+#define SR_JOB_TASK_SECONDS 60.0
+#define SR_JOB_MIN_TASKS 32
 
 typedef struct sr_jobplan_opts {
     const char *name;            /* job name prefix, e.g. "snowride-pipeline" */
@@ -51,7 +65,12 @@ typedef struct sr_jobplan_opts {
     const char *partition;       /* --partition, NULL: the site's default */
     const sr_job_kind *kinds;    /* resources per kind; unknown kinds get 1 cpu, 1 GB, 60 min */
     size_t nkinds;
+    int units_per_task;          /* K lines per array task; 0: sized from the kinds (above) */
 } sr_jobplan_opts;
+
+/* The units per task of a level of n units, unit_seconds the largest expected
+ * run time of its kinds: o->units_per_task when > 0, else sized as above. */
+size_t sr_jobplan_units_per_task(const sr_jobplan_opts *o, double unit_seconds, size_t n);
 
 void sr_jobplan_opts_default(sr_jobplan_opts *o);
 
@@ -84,5 +103,15 @@ typedef struct sr_jobplan_tally {
     size_t ok, failed, missing;
 } sr_jobplan_tally;
 sr_status sr_jobplan_collect(const char *dir, FILE *report, sr_jobplan_tally *t, sr_error *err);
+/* The same, then "units: N done, F failed, M not run (job folder DIR)" on
+ * report (NULL: nothing printed); SR_E_INVALID (naming DIR and saying to run submit.sh again) unless
+ * every unit is done. */
+sr_status sr_jobplan_collect_report(const char *dir, FILE *report, sr_error *err);
+
+/* path as a job line must carry it (the unit runs from another folder):
+ * resolved (realpath) when it exists, else its parent resolved and the last
+ * name appended (an output not made yet), else joined to the working folder.
+ * NULL when it does not fit in size. */
+char *sr_job_abspath(const char *path, char *buf, size_t size);
 
 #endif

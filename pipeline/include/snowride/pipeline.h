@@ -105,9 +105,11 @@ char *sr_pipeline_unit_command(const sr_unit *u, bool bare);
  * job arrays (core/jobarray.h) in DIR, which holds the plan's own files too
  * (DIR/plan: pipeline.json, geometry/); level 0 is setup, the shell line that
  * creates OUT from DIR/plan (and then generates the embedded day when
- * embedded_day), then every unit by its dependency level. */
+ * embedded_day), then every unit by its dependency level; units_per_task
+ * units to an array task (0: sized by core/jobarray.h from the stages' costs). */
 sr_status sr_pipeline_cluster(const sr_pipeline *p, const char *kind, const char *dir,
-                              const char *setup, const char *embedded_day, sr_error *err);
+                              const char *setup, const char *embedded_day, int units_per_task,
+                              sr_error *err);
 
 /* `collect`: what the tasks of DIR (or of OUT's job folder, recorded in
  * OUT/.snowride-jobs by setup) left: units missing or failed with their

@@ -58,6 +58,8 @@ typedef struct sr_doe_study_opts {
     const char *program;               /* "snowride-sim" for the job lines */
     const char *cluster;               /* with emit: "slurm" or "parallel" job arrays in
                                           the study folder (core/jobarray.h), programs bare */
+    int units_per_task;                /* --cluster: points per array task; 0: sized from a
+                                          point's expected cost (jobarray.h) */
 } sr_doe_study_opts;
 void sr_doe_study_opts_default(sr_doe_study_opts *o);
 
