@@ -11,6 +11,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cal_cluster.h"
 #include "cal_internal.h"
 #include "snowride/proc.h"
 
@@ -71,14 +72,24 @@ static void task(pool *P, size_t q, size_t k)
     double *row = P->R + q * c->nres;
     sr_error err;
     sr_error_clear(&err);
+    bool ok;
+    if (c->memo && cal_memo_find(c->memo, k, P->X + q * c->np, row + run->r0, run->nr, &ok)) {
+        pthread_mutex_lock(&P->lock); /* remembered (cal_cluster.h): counted as made */
+        c->nsims++;
+        c->nsim_failed += ok ? 0 : 1;
+        pthread_mutex_unlock(&P->lock);
+        return;
+    }
     double t0 = sr_monotonic_s();
     sr_vehicle *v = sr_vehicle_copy(c->base);
     sr_run *sim = sr_run_new(run->id);
     sr_status st = v && sim ? cal_apply(c, v, P->X + q * c->np, &err)
                             : sr_error_set(&err, SR_E_NOMEM, NULL, -1, -1, "simulation");
-    bool ok = st == SR_OK && sr_cal_simulate(c, k, v, sim, &err) == SR_OK;
+    ok = st == SR_OK && sr_cal_simulate(c, k, v, sim, &err) == SR_OK;
     for (size_t i = run->r0; i < run->r0 + run->nr; i++)
         row[i] = ok ? cal_weighted(&c->res[i], sr_cal_feature(&c->res[i], sim)) : SR_CAL_PENALTY;
+    if (c->memo && st != SR_E_NOMEM)
+        cal_memo_put(c->memo, k, P->X + q * c->np, row + run->r0, run->nr, ok);
     sr_run_free(sim);
     sr_vehicle_free(v);
     double dt = sr_monotonic_s() - t0;

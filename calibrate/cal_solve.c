@@ -236,6 +236,8 @@ sr_status sr_cal_solve(sr_cal_problem *c, sr_error *err)
     start_result best = {.chi2 = INFINITY};
     int starts = c->opts.starts > 0 ? c->opts.starts : 1;
     for (int s = 0; s < starts && st == SR_OK; s++) {
+        if (c->opts.only_start > 0 && s != c->opts.only_start - 1)
+            continue; /* a cluster unit runs its start alone (cal_cluster.h) */
         start_result r = {0};
         st = one_start(&F, s, &r, err);
         if (st == SR_OK && r.chi2 < best.chi2) {

@@ -9,12 +9,15 @@
 #include "snowride/cli.h"
 #include "snowride/fsutil.h"
 #include "snowride/log.h"
+#include "cal_cluster.h"
 
 static const sr_program PROG = {
     "snowride-calibrate",
     "identify the vehicle's parameters from a test day's field runs (pipeline output)",
     "Usage:\n"
     "  snowride-calibrate OUT -o CAL [--vehicle FILE] [--param PATH[=LOW:HIGH]]... [options]\n"
+    "  snowride-calibrate OUT -o CAL [options] --cluster slurm|parallel DIR\n"
+    "  snowride-calibrate collect DIR\n"
     "\n"
     "OUT is a pipeline output (OUT/pipeline.json, runs/, profiles/). Every chosen field run\n"
     "is simulated again in-process, driven like its field run (by default following its\n"
@@ -48,6 +51,7 @@ static const sr_program PROG = {
     "                       LM, which converged better on simulated residuals)\n"
     "  --fd-step H          finite-difference step in the transformed variable (0.02)\n"
     "  --rtol R             integrator tolerance of the calibration runs (default 1e-4)\n"
+    SR_CAL_CLUSTER_HELP
     "\n"
     "Example:\n"
     "  snowride-calibrate out -o out/calibrate --runs C2P1,C2P2 -j 2\n"};
@@ -60,6 +64,7 @@ typedef struct cal_cli_opts {
     const char *runs[SR_CAL_MAX_RUNS];
     sr_cal_opts cal;
     bool force, quiet;
+    sr_cal_cluster cluster;   /* --cluster KIND DIR, --cluster-unit (cal_cluster.h) */
 } cal_cli_opts;
 
 enum { O_VEH = SR_OPT_FIRST_FREE, O_PARAM, O_RUNS, O_NORES, O_WIN, O_SDT, O_STARTS, O_ITER,
@@ -139,13 +144,16 @@ static int cal_parse(int argc, char **argv, cal_cli_opts *o, sr_cli *cli, int *s
                             {"window", 1, 0, O_WIN}, {"speed-dt", 1, 0, O_SDT},
                             {"starts", 1, 0, O_STARTS}, {"max-iter", 1, 0, O_ITER},
                             {"fd-step", 1, 0, O_FD}, {"rtol", 1, 0, O_RTOL},
-                            {"drive", 1, 0, O_DRIVE}, {"accel", 0, 0, O_ACCEL}, {0, 0, 0, 0}};
+                            {"drive", 1, 0, O_DRIVE}, {"accel", 0, 0, O_ACCEL},
+                            SR_CAL_CLUSTER_LONGOPTS, {0, 0, 0, 0}};
     int c, rc;
     while ((c = sr_cli_next_option(cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts, stop)) !=
            SR_CLI_END) {
         if (c == SR_CLI_STOP)
             return 1;
-        if ((rc = parse_option(cli, c, o)) != 0) {
+        if ((rc = sr_cal_cluster_option(cli, c, argc, argv, &o->cluster)) < 0)
+            rc = parse_option(cli, c, o);
+        if (rc != 0) {
             *stop = SR_EXIT_USAGE;
             return 1;
         }
@@ -172,7 +180,7 @@ static sr_status cal_check(const cal_cli_opts *o, sr_vehicle **v, sr_cal_param *
     if (!sr_path_exists(idx))
         return sr_error_set(err, SR_E_INVALID, o->out_dir, -1, -1,
                             "not a pipeline output (no pipeline.json)");
-    if (sr_path_exists(o->cal_dir) && !o->force)
+    if (sr_path_exists(o->cal_dir) && !o->force && o->cluster.start <= 0) /* a start: not CAL */
         return sr_error_set(err, SR_E_EXISTS, o->cal_dir, -1, -1, "output exists");
     if (!(o->cal.speed_dt > 0) || o->cal.max_window < 0 || !(o->cal.fd_step > 0) ||
         !(o->cal.rtol > 0))
@@ -246,16 +254,25 @@ static int cal_run(const cal_cli_opts *o)
     sr_status st = cal_check(o, &v, p, &np, &err);
     if (st == SR_OK)
         st = sr_cal_load(o->out_dir, v, o->vehicle, p, np, &o->cal, &c, &err);
-    if (st == SR_OK) {
+    sr_cal_cluster k = o->cluster; /* --cluster: emit, or be one of its units */
+    bool emit = k.kind && !k.unit;
+    if (st == SR_OK && emit)
+        st = sr_cal_cluster_emit(&k, c, o->out_dir, o->cal_dir, o->vehicle, o->force, o->quiet, &err);
+    else if (st == SR_OK && k.unit)
+        st = sr_cal_cluster_unit_begin(&k, c, &err);
+    if (st == SR_OK && !emit) {
         if (!o->quiet)
             fprintf(stderr, "snowride-calibrate: %zu parameters, %zu runs, %zu residuals%s%s\n",
                     c->np, c->nruns, c->nres, c->skipped[0] ? "; left out: " : "", c->skipped);
         st = sr_cal_solve(c, &err);
     }
-    if (st == SR_OK)
+    if (k.unit)
+        st = sr_cal_cluster_unit_end(&k, c, st, o->quiet, &err);
+    bool writes = !emit && sr_cal_cluster_writes_cal(&k);
+    if (st == SR_OK && writes)
         st = write_outputs(c, o, &err);
     clock_gettime(CLOCK_MONOTONIC, &t1);
-    if (st == SR_OK && !o->quiet)
+    if (st == SR_OK && !o->quiet && writes)
         summary(c, (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
     if (st != SR_OK)
         sr_error_print(&err);
@@ -269,6 +286,8 @@ int main(int argc, char **argv)
     cal_cli_opts o;
     sr_cli cli;
     int stop = 0;
+    if (argc > 1 && !strcmp(argv[1], "collect")) /* what the cluster units left */
+        return sr_cal_cluster_collect_main(argc - 1, argv + 1);
     if (cal_parse(argc, argv, &o, &cli, &stop))
         return stop;
     return cal_run(&o);

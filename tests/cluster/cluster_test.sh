@@ -18,3 +18,18 @@ wait_idle() {
   i=0
   while [ $i -lt 1500 ] && [ -n "$(squeue -h 2>/dev/null)" ]; do sleep 0.2; i=$((i+1)); done
 }
+# emit_only_into DIR CMD...: run an emitting command from an empty working
+# folder with an empty HOME and TMPDIR (issue 19: emitting writes nothing
+# outside DIR). Sets emit_rc (CMD's exit code) and emit_extra (what was
+# written outside DIR: new entries of $tmp other than DIR, and anything in
+# the working folder, HOME or TMPDIR; empty when nothing). DIR must be
+# directly in $tmp.
+emit_only_into() {
+  d="$1"; shift
+  e="$tmp/emit-env"; mkdir -p "$e/cwd" "$e/home" "$e/tmp"
+  before=$(ls -A "$tmp")
+  (cd "$e/cwd" && HOME="$e/home" TMPDIR="$e/tmp" "$@"); emit_rc=$?
+  emit_extra=$( { ls -A "$tmp" | grep -vxF "$(basename "$d")" | grep -vxF -e "$before";
+                  find "$e" -mindepth 2; } | paste -sd' ' -)
+  rm -rf "$e"
+}

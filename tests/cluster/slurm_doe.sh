@@ -4,15 +4,19 @@
 # the study folder with one array task per point and `doe collect` as the
 # next level; submit.sh runs them; the collected results equal the in-process
 # study's byte for byte (the wall-time column aside), and so does the fitted
-# model. Skips (77) only when the daemons cannot start.
+# model. The points go two to an array task (the default sizing), and the
+# emit writes nothing outside the study folder (run from an empty folder
+# with an empty HOME and TMPDIR). Skips (77) only when the daemons cannot start.
 set -u
 . "$(cd "$(dirname "$0")" && pwd)/cluster_test.sh"
 
 "$bin/snowride-sim" doe run -j 2 -q -o "$tmp/inproc"; rc=$?
 check "in-process screening exits 0 (got $rc)" "[ $rc -eq 0 ]"
-"$bin/snowride-sim" doe run --cluster slurm -q -o "$tmp/study"; rc=$?
-check "--cluster slurm exits 0 (got $rc)" "[ $rc -eq 0 ]"
-check "64 point tasks and a collect task" "[ \$(wc -l < '$tmp/study/level-0.ids') -eq 64 ] && grep -qx collect '$tmp/study/level-1.ids'"
+emit_only_into "$tmp/study" "$bin/snowride-sim" doe run --cluster slurm -q -o "$tmp/study"
+check "--cluster slurm exits 0 (got $emit_rc)" "[ $emit_rc -eq 0 ]"
+check "nothing written outside the study folder (extra: '$emit_extra')" "[ -z '$emit_extra' ]"
+check "64 points and a collect unit" "[ \$(wc -l < '$tmp/study/level-0.ids') -eq 64 ] && grep -qx collect '$tmp/study/level-1.ids'"
+check "two points per array task by default (32 tasks: jobarray.h sizing)" "grep -q '64 units of level 0 .*, 2 per task' '$tmp/study/level-0.sbatch'"
 check "no path of the emitting build in the tasks" "! grep -q '$bin' '$tmp/study'/level-*.tasks"
 SNOWRIDE_PREFIX="$bin/.." sh "$tmp/study/submit.sh" > "$tmp/submit.txt"; rc=$?
 check "submit.sh exits 0 (got $rc)" "[ $rc -eq 0 ]"

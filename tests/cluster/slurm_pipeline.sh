@@ -1,6 +1,7 @@
 #!/bin/sh
 # The embedded day's pipeline through a real one-node Slurm (issue 19):
-# `snowride pipeline OUT --cluster slurm DIR` writes nothing outside DIR;
+# `snowride pipeline OUT --cluster slurm DIR` writes nothing outside DIR (run
+# from an empty folder with an empty HOME and TMPDIR);
 # submit.sh runs every unit as an array task; `collect OUT` reports them done;
 # the outputs are byte-identical to the in-process run's (logs, stamps and
 # the run-time markers aside). Then a failure as it happens on clusters (a
@@ -19,9 +20,9 @@ O="$tmp/out"
 check "in-process pipeline exits 0 (got $rc)" "[ $rc -eq 0 ]"
 mv "$O" "$tmp/ref"
 
-"$bin/snowride" pipeline --default "$O" --cluster slurm "$tmp/jobs" -q; rc=$?
-check "--cluster slurm exits 0 (got $rc)" "[ $rc -eq 0 ]"
-check "nothing written outside the job folder" "[ ! -e '$O' ] && [ \"\$(ls '$tmp' | sort | paste -sd, -)\" = 'cluster,jobs,ref' ]"
+emit_only_into "$tmp/jobs" "$bin/snowride" pipeline --default "$O" --cluster slurm "$tmp/jobs" -q
+check "--cluster slurm exits 0 (got $emit_rc)" "[ $emit_rc -eq 0 ]"
+check "nothing written outside the job folder (extra: '$emit_extra')" "[ ! -e '$O' ] && [ -z '$emit_extra' ] && [ \"\$(ls '$tmp' | sort | paste -sd, -)\" = 'cluster,jobs,ref' ]"
 check "no path of the emitting build in the tasks" "! grep -q '$bin' '$tmp/jobs'/*.tasks"
 
 # A prefix that lacks snowride-spectral, as a node image might.

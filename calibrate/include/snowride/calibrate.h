@@ -154,6 +154,8 @@ typedef struct sr_cal_opts {
     double rtol;               /* integrator rtol of the calibration runs (1e-4) */
     bool no_groups[SR_CAL_G_COUNT]; /* residual groups switched off */
     unsigned seed;             /* multi-start points */
+    int only_start;            /* 1-based: run that start alone (a cluster unit,
+                                  cal_cluster.h); 0: every start */
 } sr_cal_opts;
 void sr_cal_opts_default(sr_cal_opts *o);
 
@@ -188,6 +190,8 @@ typedef struct sr_cal_problem {
     /* counters (guarded by the evaluator) */
     uint64_t nsims, nsim_failed;
     double sim_seconds;        /* summed over threads */
+    struct cal_memo *memo;     /* simulations remembered (cal_cluster.h; the caller
+                                  owns it), NULL: every simulation is made */
 } sr_cal_problem;
 
 /* Load a pipeline output (OUT/pipeline.json, runs/, profiles/) for the
