@@ -131,7 +131,10 @@ static sr_status write_text(const char *dir, const char *name, const char *text,
 }
 
 /* The task runner every array script calls: a slice of units, each with its
- * own log and state. */
+ * own log and state. The slice is cut once (sed) and read by the shell's
+ * own read, and a unit runs in a subshell: no process per unit but the
+ * unit's own program (under load each spawn costs milliseconds, and a DOE
+ * point is ~30 ms). */
 static const char RUN_TASK[] =
     "#!/bin/sh\n"
     "# run-task.sh PART [TASK [K]]: runs the units on lines (TASK-1)*K+1 .. TASK*K\n"
@@ -148,22 +151,23 @@ static const char RUN_TASK[] =
     "[ -n \"${SNOWRIDE_PREFIX:-}\" ] && PATH=\"$SNOWRIDE_PREFIX/bin:$PATH\" && export PATH\n"
     "unset SNOWRIDE_PREFIX\n"
     "first=$(( (task - 1) * k + 1 )); last=$(( task * k ))\n"
-    "n=$(wc -l < \"$dir/$part.ids\")\n"
-    "[ \"$first\" -ge 1 ] && [ \"$first\" -le \"$n\" ] || { echo \"run-task: no task $task in $part\" >&2; exit 2; }\n"
-    "[ \"$last\" -le \"$n\" ] || last=$n\n"
-    "status=0; i=$first\n"
-    "while [ $i -le $last ]; do\n"
-    "  id=$(sed -n \"${i}{p;q}\" \"$dir/$part.ids\")\n"
-    "  if [ ! -f \"$dir/state/$id.ok\" ]; then\n"
-    "    cmd=$(sed -n \"${i}{p;q}\" \"$dir/$part.tasks\")\n"
-    "    rm -f \"$dir/state/$id.failed\"\n"
-    "    sh -c \"$cmd\" >\"$dir/logs/$id.log\" 2>&1 </dev/null\n"
-    "    rc=$?\n"
-    "    if [ $rc -eq 0 ]; then : >\"$dir/state/$id.ok\"\n"
-    "    else echo $rc >\"$dir/state/$id.failed\"; [ $status -ne 0 ] || status=$rc; fi\n"
-    "  fi\n"
-    "  i=$((i + 1))\n"
-    "done\n"
+    "[ \"$first\" -ge 1 ] || { echo \"run-task: no task $task in $part\" >&2; exit 2; }\n"
+    "ids=$(sed -n \"${first},${last}p;${last}q\" \"$dir/$part.ids\")\n"
+    "cmds=$(sed -n \"${first},${last}p;${last}q\" \"$dir/$part.tasks\")\n"
+    "[ -n \"$ids\" ] || { echo \"run-task: no task $task in $part\" >&2; exit 2; }\n"
+    "status=0\n"
+    "while IFS= read -r id <&3 && IFS= read -r cmd <&4; do\n"
+    "  [ -f \"$dir/state/$id.ok\" ] && continue\n"
+    "  [ -f \"$dir/state/$id.failed\" ] && rm -f \"$dir/state/$id.failed\"\n"
+    "  ( set +u; eval \"$cmd\" ) >\"$dir/logs/$id.log\" 2>&1 </dev/null 3<&- 4<&-\n"
+    "  rc=$?\n"
+    "  if [ $rc -eq 0 ]; then : >\"$dir/state/$id.ok\"\n"
+    "  else echo $rc >\"$dir/state/$id.failed\"; [ $status -ne 0 ] || status=$rc; fi\n"
+    "done 3<<EOF_IDS 4<<EOF_CMDS\n"
+    "$ids\n"
+    "EOF_IDS\n"
+    "$cmds\n"
+    "EOF_CMDS\n"
     "exit $status\n";
 
 /* submit.sh: the levels in order, each part an array of the tasks that still

@@ -9,7 +9,7 @@
 # the starts' memos (so the starts' work really ran on the cluster). Then a
 # re-submission after CAL is removed and pick's state cleared runs only pick.
 # A small calibration keeps it short: 2 parameters, 1 run, 2 s window, 3
-# starts of 2 iterations. The day: the calibrate tests' fixture when there
+# starts of 2 iterations, one CPU each (two starts run at once on 2 CPUs). The day: the calibrate tests' fixture when there
 # (CAL_DAY_OUT), else the embedded day with one pass run here.
 # Skips (77) only when the daemons cannot start (slurm_local.sh says why).
 set -u
@@ -24,7 +24,7 @@ if [ ! -f "$OUT/pipeline.json" ] || [ ! -f "$OUT/runs/C2P1/run.json" ]; then
     "$bin/snowride" pipeline "$tmp/day" "$OUT" -q -j 2 > /dev/null 2>&1
   [ -f "$OUT/runs/C2P1/run.json" ] || { echo "FAIL: no pipeline output to calibrate"; exit 1; }
 fi
-ARGS="--runs C2P1 --window 2 --max-iter 2 --starts 3 --param centre.spring.scale --param drag.rail.mu -j 2"
+ARGS="--runs C2P1 --window 2 --max-iter 2 --starts 3 --param centre.spring.scale --param drag.rail.mu -j 1"
 
 "$bin/snowride-calibrate" "$OUT" -o "$tmp/ref" $ARGS -q; rc=$?
 check "in-process calibration exits 0 (got $rc)" "[ $rc -eq 0 ]"

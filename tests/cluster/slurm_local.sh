@@ -14,6 +14,16 @@ cmd="${1:-}"; dir="${2:-}"
 [ -n "$cmd" ] && [ -n "$dir" ] || { echo "usage: $0 start|stop DIR" >&2; exit 2; }
 
 stop() {
+  # Jobs first: a job's slurmstepd outlives a killed slurmd and keeps its
+  # processes running, so cancel every job of this cluster and wait (at most
+  # 15 s) until its queue is empty.
+  if [ -f "$dir/slurmctld.pid" ] && [ -f "$dir/slurm.conf" ]; then
+    SLURM_CONF="$dir/slurm.conf" scancel --user="$(id -un)" 2>/dev/null
+    i=0
+    while [ $i -lt 150 ] && [ -n "$(SLURM_CONF="$dir/slurm.conf" squeue -h 2>/dev/null)" ]; do
+      sleep 0.1; i=$((i+1))
+    done
+  fi
   for p in slurmd slurmctld munged; do
     f="$dir/$p.pid"
     if [ -f "$f" ]; then
