@@ -322,26 +322,22 @@ static sr_status report_cal(const char *dir, FILE *rep, bool quiet, sr_error *er
 int sr_cal_cluster_collect_main(int argc, char **argv)
 {
     sr_cli cli;
-    sr_cli_init(&cli, &COLLECT, argc, argv);
-    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS, {0, 0, 0, 0}};
-    int c, stop;
-    optind = 1;
-    while ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &stop)) !=
-           SR_CLI_END) {
-        if (c == SR_CLI_STOP)
-            return stop;
-        return sr_cli_usage_error(&cli, NULL);
-    }
-    sr_cli_finish(&cli);
-    if (optind + 1 != argc)
-        return sr_cli_usage_error(&cli, "expected the job folder DIR");
-    const char *dir = argv[optind];
     sr_error err;
     sr_error_clear(&err);
+    sr_cli_init(&cli, &COLLECT, argc, argv);
+    static const struct option opts[] = {SR_CLI_COMMON_LONGOPTS, {0, 0, 0, 0}};
+    int c, stop = SR_EXIT_USAGE;
+    optind = 1;
+    /* only the common options (-q, -h, ...) */
+    if ((c = sr_cli_next_option(&cli, argc, argv, SR_CLI_COMMON_SHORTOPTS, opts, &stop)) != SR_CLI_END)
+        return c == SR_CLI_STOP ? stop : sr_cli_usage_error(&cli, NULL);
+    sr_cli_finish(&cli);
+    if (argc - optind != 1)
+        return sr_cli_usage_error(&cli, "expected the job folder DIR");
     FILE *rep = cli.quiet ? NULL : stdout; /* -q: only the error says what is not done */
-    sr_status st = sr_jobplan_collect_report(dir, rep, &err);
+    sr_status st = sr_jobplan_collect_report(argv[optind], rep, &err);
     if (st == SR_OK)
-        st = report_cal(dir, rep, cli.quiet, &err);
+        st = report_cal(argv[optind], rep, cli.quiet, &err);
     if (st != SR_OK)
         sr_error_print(&err);
     return sr_status_exit_code(st);

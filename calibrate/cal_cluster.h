@@ -77,11 +77,6 @@ typedef struct sr_cal_cluster {
     cal_memo *memo;        /* a unit's memo */
 } sr_cal_cluster;
 
-enum { SR_CAL_O_CLUSTER = SR_OPT_FIRST_FREE + 0x80, SR_CAL_O_UNIT, SR_CAL_O_UPT };
-#define SR_CAL_CLUSTER_LONGOPTS                                      \
-    {"cluster", required_argument, 0, SR_CAL_O_CLUSTER},             \
-    {"cluster-unit", required_argument, 0, SR_CAL_O_UNIT},           \
-    {"units-per-task", required_argument, 0, SR_CAL_O_UPT}
 #define SR_CAL_CLUSTER_HELP                                                                  \
     "  --cluster K DIR      write job arrays into DIR instead of running (docs/cluster.md):\n" \
     "                       K = slurm (DIR/submit.sh) or parallel (DIR/level-K.txt); one\n"  \
@@ -90,6 +85,12 @@ enum { SR_CAL_O_CLUSTER = SR_OPT_FIRST_FREE + 0x80, SR_CAL_O_UNIT, SR_CAL_O_UPT 
     "  --units-per-task K   --cluster slurm: K starts per array task (default 1)\n"          \
     "  collect DIR          (as the first argument) what the units left, then CAL's files\n"
 
+/* The options' ids and getopt_long rows (after the program's own). */
+enum { SR_CAL_O_CLUSTER = SR_OPT_FIRST_FREE + 0x80, SR_CAL_O_UNIT, SR_CAL_O_UPT };
+#define SR_CAL_CLUSTER_LONGOPTS                                      \
+    {"cluster", required_argument, 0, SR_CAL_O_CLUSTER},             \
+    {"cluster-unit", required_argument, 0, SR_CAL_O_UNIT},           \
+    {"units-per-task", required_argument, 0, SR_CAL_O_UPT}
 /* One of the options above (optarg as getopt left it; --cluster takes DIR
  * from argv[optind]): 0 handled, SR_EXIT_USAGE after a usage message, -1
  * not one of them. */

@@ -214,11 +214,11 @@ static uint64_t get64(const unsigned char *p) { uint64_t v; memcpy(&v, p, 8); re
 sr_status cal_memo_write(const cal_memo *m, const cal_memo_shape *s, const char *path,
                          sr_error *err)
 {
-    sr_afile *f = NULL;
-    sr_status st = sr_afile_open(path, true, &f, err);
-    if (st != SR_OK)
-        return st;
-    FILE *o = sr_afile_stream(f);
+    char *data = NULL;
+    size_t size = 0;
+    FILE *o = open_memstream(&data, &size);
+    if (!o)
+        return sr_error_set(err, SR_E_NOMEM, path, -1, -1, "memo");
     unsigned char h[HEADER_BYTES];
     memcpy(h, MAGIC, 8);
     put32(h + 8, 0x01020304u);
@@ -236,11 +236,11 @@ sr_status cal_memo_write(const cal_memo *m, const cal_memo_shape *s, const char 
         ok = fwrite(eh, 1, 8, o) == 8 &&
              fwrite(m->pool + e->off, sizeof(double), m->np + e->nr, o) == m->np + e->nr;
     }
-    if (!ok) {
-        sr_afile_abort(f);
-        return sr_error_set(err, SR_E_IO, path, -1, -1, "write failed");
-    }
-    return sr_afile_commit(f, err);
+    ok = fclose(o) == 0 && ok;
+    sr_status st = ok ? sr_write_file_atomic(path, data, size, true, err)
+                      : sr_error_set(err, SR_E_NOMEM, path, -1, -1, "memo");
+    free(data);
+    return st;
 }
 
 static sr_status bad(sr_error *err, const char *name, size_t off, const char *what)

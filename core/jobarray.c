@@ -113,14 +113,25 @@ static const sr_job_kind *kind_of(const sr_jobplan_opts *o, const char *name)
     return &fallback_kind;
 }
 
+/* dir/name opened (mode "r" or "w") into *f; path gets its name. */
+static sr_status open_in(const char *dir, const char *name, const char *mode, FILE **f,
+                         char *path, sr_error *err)
+{
+    snprintf(path, PART_PATH, "%s/%s", dir, name);
+    if ((*f = fopen(path, mode)))
+        return SR_OK;
+    return sr_error_set(err, SR_E_IO, path, -1, -1, "cannot %s: %s", *mode == 'r' ? "read" : "write",
+                        strerror(errno));
+}
+
 static sr_status write_text(const char *dir, const char *name, const char *text, mode_t mode,
                             sr_error *err)
 {
     char path[PART_PATH];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return sr_error_set(err, SR_E_IO, path, -1, -1, "cannot write: %s", strerror(errno));
+    FILE *f;
+    sr_status s = open_in(dir, name, "w", &f, path, err);
+    if (s)
+        return s;
     bool ok = fputs(text, f) >= 0;
     ok = fclose(f) == 0 && ok;
     if (!ok)
@@ -339,11 +350,11 @@ sr_status sr_jobplan_write_parallel_into(const sr_jobplan *p, const char *dir, s
 {
     sr_status s = SR_OK;
     for (int l = 0; !s && l <= max_level(p); l++) {
-        char path[PART_PATH];
-        snprintf(path, sizeof path, "%s/level-%d.txt", dir, l);
-        FILE *f = fopen(path, "w");
-        if (!f)
-            return sr_error_set(err, SR_E_IO, path, -1, -1, "cannot write: %s", strerror(errno));
+        char path[PART_PATH], name[32];
+        snprintf(name, sizeof name, "level-%d.txt", l);
+        FILE *f;
+        if ((s = open_in(dir, name, "w", &f, path, err)))
+            return s;
         for (size_t i = 0; i < p->n; i++)
             if (p->u[i].level == l)
                 fprintf(f, "%s\n", p->u[i].command);
@@ -372,10 +383,10 @@ static sr_status collect_part(const char *dir, const char *ids_name, FILE *repor
                               sr_error *err)
 {
     char path[PART_PATH];
-    snprintf(path, sizeof path, "%s/%s", dir, ids_name);
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return sr_error_set(err, SR_E_IO, path, -1, -1, "cannot read: %s", strerror(errno));
+    FILE *f;
+    sr_status s = open_in(dir, ids_name, "r", &f, path, err);
+    if (s)
+        return s;
     char id[256];
     while (fgets(id, sizeof id, f)) {
         id[strcspn(id, "\n")] = '\0';

@@ -49,6 +49,12 @@ for f in vehicle.json calibrate.json calibrate.csv index.html; do
   check "$f byte-identical to the in-process calibration's" "cmp -s '$tmp/ref/$f' '$tmp/cal/$f'"
 done
 
+# A memo is refused for another problem (here another integrator tolerance):
+# exit 1, the memo named, nothing written.
+"$bin/snowride-calibrate" "$OUT" -o "$tmp/cal2" $ARGS --rtol 3e-4 --cluster slurm "$tmp/jobs" \
+    --cluster-unit pick > "$tmp/other.txt" 2>&1; rc=$?
+check "a memo of another calibration is refused (exit $rc)" "[ $rc -eq 1 ] && grep -q 'starts/1.memo.*another calibration' '$tmp/other.txt' && [ ! -e '$tmp/cal2' ]"
+
 # Re-submission runs only what is not ok: pick again, from the memos.
 rm -rf "$tmp/cal" "$tmp/jobs/state/pick.ok"
 SNOWRIDE_PREFIX="$bin/.." sh "$tmp/jobs/submit.sh" > "$tmp/submit2.txt"; rc=$?
