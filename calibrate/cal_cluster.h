@@ -83,6 +83,8 @@ typedef struct sr_cal_cluster {
     "                       unit per start (--starts), then one that picks the best and\n"  \
     "                       writes CAL as this command would; nothing written outside DIR\n" \
     "  --units-per-task K   --cluster slurm: K starts per array task (default 1)\n"          \
+    "  --cluster-unit U     run as unit U (start-N or pick) of --cluster's DIR: what the\n"  \
+    "                       job lines of DIR add; not for use by hand\n"                    \
     "  collect DIR          (as the first argument) what the units left, then CAL's files\n"
 
 /* The options' ids and getopt_long rows (after the program's own). */
