@@ -35,6 +35,7 @@ while [ -n "$(squeue -h 2>/dev/null)" ]; do sleep 0.5; done
 t3=$(now)
 "$bin/snowride" pipeline collect "$tmp/study" > "$tmp/collect.txt" 2>&1
 done_line=$(grep '^units:' "$tmp/collect.txt")
+grep -m 5 '^failed' "$tmp/collect.txt" # the first failures, with their logs, when there are any
 python3 - "$n" "$jobs" "$t0" "$t1" "$t2" "$t3" "$done_line" "$(wc -l < "$tmp/submit.txt")" "$k" "$ntasks" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
 import sys
 n, jobs = int(sys.argv[1]), int(sys.argv[2])

@@ -306,6 +306,7 @@ sr_status sr_jobplan_write_slurm_into(const sr_jobplan *p, const char *dir, cons
         if (!n)
             continue;
         size_t k = sr_jobplan_units_per_task(o, unit_seconds, n);
+        k = k < n ? k : n; /* a level of fewer units: one task, asking for them only */
         size_t per_part = tasks_per_part * k;
         fprintf(submit, "ids=\"\"\n");
         size_t nparts = (n + per_part - 1) / per_part;
