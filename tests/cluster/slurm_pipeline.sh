@@ -26,7 +26,7 @@ check "nothing written outside the job folder (extra: '$emit_extra')" "[ ! -e '$
 check "no path of the emitting build in the tasks" "! grep -q '$bin' '$tmp/jobs'/*.tasks"
 check "one unit per array task by default (a day's levels are small)" "grep -q ', 1 per task' '$tmp/jobs/level-1.sbatch'"
 "$bin/snowride" pipeline --default "$tmp/out3" --cluster slurm "$tmp/jobs3" --units-per-task 3 -q
-check "--units-per-task 3: three units per task, --time three units'" "grep -q ', 3 per task' '$tmp/jobs3/level-1.sbatch' && grep -q 'run-task.sh level-1 \"\$SLURM_ARRAY_TASK_ID\" 3' '$tmp/jobs3/level-1.sbatch'"
+check "--units-per-task 3: three units per task" "grep -q ', 3 per task' '$tmp/jobs3/level-1.sbatch' && grep -q 'level-1 \"\$SLURM_ARRAY_TASK_ID\" 3$' '$tmp/jobs3/level-1.sbatch'"
 rm -rf "$tmp/jobs3"
 
 # A prefix that lacks snowride-spectral, as a node image might.
