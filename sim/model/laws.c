@@ -133,9 +133,11 @@ static double gas_energy(const sr_shock_p *sp, double x)
  * stop of free length L grows as k pen / (1 - pen/L) (tangent k at contact,
  * unbounded at pen = L), so the unit cannot pass its full stroke (issue 17:
  * the centre unit travelled 128 mm on its 90 mm with a linear stop). Past
- * 97 % of L it continues along its tangent there (1100 k) so that a trial
- * step of the integrator beyond solid stays finite. */
-#define SR_BUMP_U 0.97
+ * 99.9 % of L (force 1000 k L) it continues along its tangent there (1e6 k)
+ * so that a trial step of the integrator beyond solid stays finite; with
+ * 97 % (1100 k) a landing pushed the centre unit 2 mm past solid. */
+#define SR_BUMP_U 0.999
+#define SR_BUMP_DAMP_RAMP 0.005 /* m */
 double sr_bump_force(double k, double L, double pen)
 {
     if (pen <= 0)
@@ -175,7 +177,16 @@ double sr_shock_force(const sr_shock_p *sp, double x, double xd, bool damping)
     double F;
     if (x >= 0) {
         F = sp->preload + g0 + sp->scale * (sp->rate * x + gas_force(sp, x) - g0);
-        F += sr_bump_force(sp->bump_k, sp->bump_length, x - (sp->travel - sp->bump_length));
+        double pen = x - (sp->travel - sp->bump_length);
+        double Fb = sr_bump_force(sp->bump_k, sp->bump_length, pen);
+        /* ADAMS IMPACT (REFERENCE.md): damping STEP-ramped over the first
+         * SR_BUMP_DAMP_RAMP of penetration; the stop never pulls */
+        if (damping && pen > 0 && sp->bump_c > 0) {
+            Fb += sr_adams_step(pen, 0.0, 0.0, SR_BUMP_DAMP_RAMP, sp->bump_c, NULL) * xd;
+            if (Fb < 0)
+                Fb = 0;
+        }
+        F += Fb;
     } else {
         F = sp->preload + g0 + sp->topout_k * x;
     }

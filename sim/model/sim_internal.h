@@ -30,6 +30,8 @@ typedef struct sr_shock_p {
     double bump_k, topout_k;  /* N/m */
     double bump_length;       /* m, rubber bump stop length: engages at travel - bump_length,
                                  solid at travel (the unit's full stroke) */
+    double bump_c;            /* N s/m, bump stop damping, set in over SR_BUMP_DAMP_RAMP of
+                                 penetration (ADAMS IMPACT's cmax and d) */
 } sr_shock_p;
 
 typedef struct sr_vparams {

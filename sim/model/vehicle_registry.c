@@ -27,7 +27,8 @@
     S(pre ".travel", f.travel, "m", 1e-3, 1, what " stroke to the bump stop"),                  \
     S(pre ".bump.k", f.bump_k, "N/m", 0, INF, what " bump stop stiffness"),                     \
     S(pre ".topout.k", f.topout_k, "N/m", 0, INF, what " top-out (rebound) stop stiffness"), \
-    S(pre ".bump.length", f.bump_length, "m", 0, 0.1, what " rubber bump stop length (solid at travel)")
+    S(pre ".bump.length", f.bump_length, "m", 0, 0.1, what " rubber bump stop length (solid at travel)"), \
+    S(pre ".bump.c", f.bump_c, "N s/m", 0, INF, what " bump stop damping (IMPACT cmax)")
 
 static const sr_preg reg[] = {
     S("env.gravity", gravity, "m/s^2", 0, 100, "gravitational acceleration"),

@@ -13,3 +13,4 @@ snowride_unit_test(sim_seat_driver test_sim_seat_driver.c LIBS snowride-sim-mode
 snowride_unit_test(sim_driver_mass test_sim_driver_mass.c LIBS snowride-sim-model)
 snowride_unit_test(sim_driveline test_sim_driveline.c LIBS snowride-sim-model)
 snowride_unit_test(sim_clearance test_sim_clearance.c LIBS snowride-sim-model)
+snowride_unit_test(sim_s2_seat test_sim_s2_seat.c LIBS snowride-fixtures snowride-sim-model)

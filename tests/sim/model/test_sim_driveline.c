@@ -6,8 +6,9 @@
  *     1411 rad/s in the air) the axle never passes w_max;
  *   - the model's own need, about 240 rad/s at 22 m/s (22 / r_b): a P
  *     controller on level snow still reaches 22 m/s;
- *   (the centre unit's travel over the mogul is printed: its stop is
- *   still the linear one from 90 mm, docs/sim/model.md section 8a);
+ *   - Table 4.1's 90 mm full travel of the centre unit: over the mogul its
+ *     stroke stays inside it (the bumper goes solid there; the linear stop
+ *     from 90 mm it replaced let it reach 142 mm);
  *   - a 2 m wall: the run ends with a "flipped" or "stalled" error within
  *     1 simulated second of the sled stopping (the message carries the time
  *     and the state), not after 66.7 s at X = -1012 m. */
@@ -79,7 +80,8 @@ int main(void)
         printf("mogul: axle up to %.1f rad/s, speed up to %.2f m/s (start 11), centre unit up to %.1f mm\n", pbmax,
                vmax, 1e3 * dcmax);
         SR_CHECK(pbmax <= wmax * (1 + 1e-3), "axle %.1f rad/s <= limit %.1f rad/s", pbmax, wmax);
-        (void)travel;
+        SR_CHECK(dcmax <= travel, "mogul: centre stroke %.2f mm <= its %.0f mm travel", 1e3 * dcmax,
+                 1e3 * travel);
         sr_run_free(r);
     }
 
