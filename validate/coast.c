@@ -15,7 +15,7 @@ void sr_coast_opts_default(sr_coast_opts *o)
     o->brake_smooth_s = 0.2;
     o->brake_torque = 10.0;
     o->brake_decel = 2.0;
-    o->min_duration = 1.0;
+    o->min_duration = 0.75;
 }
 
 static double *smoothed(const sr_channel *ch, double seconds)

@@ -12,7 +12,11 @@
  *   end:    the first time after the start where tau_b smoothed by brake_smooth_s
  *           falls below -brake_torque (braking is negative drive torque, MODEL.md),
  *           or, without tau_b, where a(t) < -brake_decel; else the record's end.
- * The window must last at least min_duration. */
+ * The window must last at least min_duration: one period of the lowest body
+ * mode the ride ratios speak of (bounce, Table 4.7: 1.431 Hz -> 0.70 s) and a
+ * little more, so that an rms over the window holds a whole cycle of it. A
+ * short segment such as the test day's S3 (a 22 m mogul) coasts for about
+ * 1 s between launch and braking. */
 #ifndef SNOWRIDE_COAST_H
 #define SNOWRIDE_COAST_H
 
@@ -26,7 +30,7 @@ typedef struct sr_coast_opts {
     double brake_smooth_s;  /* 0.2 s */
     double brake_torque;    /* 10 N m of negative drive torque is braking */
     double brake_decel;     /* 2.0 m/s^2 (about 0.2 g) without tau_b */
-    double min_duration;    /* 1.0 s */
+    double min_duration;    /* 0.75 s: a bounce period (Table 4.7) and a margin */
 } sr_coast_opts;
 
 void sr_coast_opts_default(sr_coast_opts *o);
