@@ -10,6 +10,7 @@
 #include <sys/mman.h>
 #include <sndfile.h>
 #include "lazy_sndfile.h" /* libsndfile loaded on first use */
+#include "runstore_internal.h"
 
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
@@ -169,14 +170,14 @@ void sr_run_rate_file(double rate, char *buf, size_t size)
 }
 
 /* The integer rate a WAV header can hold for a (possibly fractional) rate. */
-static int wav_rate(double rate)
+int sr_runstore_wav_rate(double rate)
 {
     long r = lround(rate);
     return r < 1 ? 1 : (int)r;
 }
 
 /* Distinct rates, highest first (deterministic file order). */
-static size_t distinct_rates(const sr_run *run, double *rates)
+size_t sr_runstore_rates(const sr_run *run, double *rates)
 {
     size_t k = 0;
     for (size_t i = 0; i < run->nchannels; i++) {
@@ -222,14 +223,14 @@ static sr_status write_rate_file(const sr_run *run, double rate, const char *dir
             cols[k++] = &run->channels[i];
 
     SF_INFO info = {0};
-    info.samplerate = wav_rate(rate);
+    info.samplerate = sr_runstore_wav_rate(rate);
     info.channels = (int)ncol;
     /* Plain WAV while the data fits its 32-bit sizes, RF64 beyond. Not RF64
      * with SFC_RF64_AUTO_DOWNGRADE: libsndfile 1.2.0 (Debian 12) then keeps
      * the PEAK chunk whatever SFC_SET_ADD_PEAK_CHUNK says, and its time stamp
      * made two writes of the same run differ (found by tests/cluster). */
     const double data_bytes = (double)frames * (double)ncol * (double)sizeof(double);
-    const bool rf64 = data_bytes > 4.0e9;
+    const bool rf64 = data_bytes > SR_RUNSTORE_WAV_MAX_BYTES;
     info.format = (rf64 ? SF_FORMAT_RF64 : SF_FORMAT_WAV) | SF_FORMAT_DOUBLE;
     SNDFILE *sf = sf_open(path, SFM_WRITE, &info);
     sr_status s = SR_OK;
@@ -269,7 +270,7 @@ done:
     return s;
 }
 
-static cJSON *run_to_json(const sr_run *run, const double *rates, size_t nrates)
+cJSON *sr_runstore_to_json(const sr_run *run, const double *rates, size_t nrates)
 {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "format", RUN_FORMAT);
@@ -331,8 +332,8 @@ sr_status sr_run_write(const sr_run *run, const char *dir, bool force, sr_error 
         sr_adir_abort(d);
         return sr_error_set(err, SR_E_NOMEM, dir, -1, -1, "out of memory");
     }
-    size_t nrates = distinct_rates(run, rates);
-    cJSON *root = run_to_json(run, rates, nrates);
+    size_t nrates = sr_runstore_rates(run, rates);
+    cJSON *root = sr_runstore_to_json(run, rates, nrates);
     cJSON *files = cJSON_AddArrayToObject(root, "files");
     for (size_t r = 0; r < nrates && s == SR_OK; r++)
         s = write_rate_file(run, rates[r], sr_adir_path(d), files, err);
@@ -494,7 +495,7 @@ static sr_status open_rate_file(const char *dir, const sr_run *run, const char *
     if (info->channels != ncol)
         s = sr_error_set(err, SR_E_MISMATCH, path, -1, -1, "sample file has %d channels, run.json declares %d",
                          info->channels, ncol);
-    else if (info->samplerate != wav_rate(rate))
+    else if (info->samplerate != sr_runstore_wav_rate(rate))
         s = sr_error_set(err, SR_E_MISMATCH, path, -1, -1, "sample file rate %d Hz, run.json declares %g Hz",
                          info->samplerate, rate);
     else if (info->frames < need)

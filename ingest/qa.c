@@ -16,9 +16,8 @@
 
 #include "snowride/json.h"
 #include "snowride/numerics.h"
+#include "qa_internal.h"
 
-#define QA_MAX_RANGES 50     /* ranges kept per flag; "count" has them all */
-#define MAD_TO_SIGMA 1.4826  /* MAD of a normal distribution times this = sigma */
 
 sr_qa_thresholds sr_qa_defaults(void)
 {
@@ -51,15 +50,9 @@ void sr_qa_thresholds_from_json(sr_qa_thresholds *t, const cJSON *o)
     t->duration_tol_s = sr_json_number_or(o, "duration_tol_s", t->duration_tol_s);
 }
 
-/* A flag under construction: ranges of flagged sample indices. */
-typedef struct flag {
-    cJSON *obj, *ranges;
-    int64_t count, nranges;
-    int64_t open_from, last;
-    const sr_channel *ch;
-} flag;
+/* ---- flags under construction (qa_internal.h) ---- */
 
-static void flag_begin(flag *f, const sr_channel *ch, const char *check, const char *severity)
+void qa_flag_begin(qa_flag *f, const sr_channel *ch, const char *check, const char *severity)
 {
     f->obj = cJSON_CreateObject();
     cJSON_AddStringToObject(f->obj, "check", check);
@@ -70,7 +63,7 @@ static void flag_begin(flag *f, const sr_channel *ch, const char *check, const c
     f->ch = ch;
 }
 
-static void flag_close_range(flag *f)
+static void flag_close_range(qa_flag *f)
 {
     if (f->open_from < 0)
         return;
@@ -83,7 +76,7 @@ static void flag_close_range(flag *f)
 }
 
 /* Mark samples [a, b] (inclusive). */
-static void flag_mark(flag *f, int64_t a, int64_t b)
+void qa_flag_mark(qa_flag *f, int64_t a, int64_t b)
 {
     if (f->open_from >= 0 && a <= f->last + 1) {
         if (b > f->last) {
@@ -98,343 +91,25 @@ static void flag_mark(flag *f, int64_t a, int64_t b)
     f->count += b - a + 1;
 }
 
-/* Attach to flags when anything was marked; otherwise discard. */
-static void flag_end(flag *f, cJSON *flags, cJSON *threshold)
+void qa_flag_end(qa_flag *f, cJSON *flags, cJSON *threshold)
 {
     flag_close_range(f);
     if (f->count == 0) {
         cJSON_Delete(f->obj);
         cJSON_Delete(threshold);
-        return;
+    } else {
+        cJSON_AddNumberToObject(f->obj, "count", (double)f->count);
+        cJSON_AddNumberToObject(f->obj, "nranges", (double)f->nranges);
+        cJSON_AddItemToObject(f->obj, "threshold", threshold);
+        cJSON_AddItemToArray(flags, f->obj);
     }
-    cJSON_AddNumberToObject(f->obj, "count", (double)f->count);
-    cJSON_AddNumberToObject(f->obj, "nranges", (double)f->nranges);
-    cJSON_AddItemToObject(f->obj, "threshold", threshold);
-    cJSON_AddItemToArray(flags, f->obj);
+    f->obj = NULL;
 }
 
-/* p1 and p99 of the finite values: one copy, then two selections in place
- * (O(n), core/stats.c; the second works on the first's reordering). */
-static void finite_p1_p99(const double *x, size_t n, double *work, double *p1, double *p99)
+void qa_flag_drop(qa_flag *f)
 {
-    size_t m = 0;
-    for (size_t i = 0; i < n; i++)
-        if (isfinite(x[i]))
-            work[m++] = x[i];
-    *p1 = m ? sr_percentile(work, m, 1, work) : NAN;
-    *p99 = m ? sr_percentile(work, m, 99, work) : NAN;
-}
-
-static bool is_switch(const sr_channel *c)
-{
-    return !strcmp(c->quantity, "switch");
-}
-
-static bool in_gap(const cJSON *gaps, double t)
-{
-    const cJSON *g;
-    cJSON_ArrayForEach(g, gaps) {
-        double a = sr_json_number_or(g, "t_start", NAN), b = sr_json_number_or(g, "t_end", NAN);
-        if (t >= a - 1e-12 && t < b - 1e-12)
-            return true;
-    }
-    return false;
-}
-
-static double median5_sort(const double *x)
-{
-    double a[5];
-    memcpy(a, x, sizeof a);
-    for (int i = 1; i < 5; i++)
-        for (int j = i; j > 0 && a[j - 1] > a[j]; j--) {
-            double t = a[j];
-            a[j] = a[j - 1];
-            a[j - 1] = t;
-        }
-    return a[2];
-}
-
-static double min2(double a, double b) { return b < a ? b : a; }
-static double max2(double a, double b) { return b > a ? b : a; }
-
-/* Median of 5: of x0..x3, the smallest and the largest lie on opposite
- * sides of the median of all five, so dropping them leaves it: the median
- * of x4 and the middle two of x0..x3 (the larger of the pair minima and the
- * smaller of the pair maxima). Six comparisons, no stores: the insertion
- * sort it replaces was ~40 % of a convert's QA. Samples with a NaN keep the
- * sort (its NaN behaviour is the one the tests know). */
-static double median5(const double *x)
-{
-    if (!isfinite(x[0] + x[1] + x[2] + x[3] + x[4]))
-        return median5_sort(x);
-    double f = max2(min2(x[0], x[1]), min2(x[2], x[3]));
-    double g = min2(max2(x[0], x[1]), max2(x[2], x[3]));
-    double lo = min2(f, g), hi = max2(f, g);
-    return x[4] < lo ? lo : x[4] > hi ? hi : x[4];
-}
-
-/* nonfinite (samples that a listed gap filled are reported as the gap) and
- * the reader's gaps */
-static void check_nonfinite_gaps(const sr_channel *c, const cJSON *gaps, cJSON *flags)
-{
-    size_t n = (size_t)c->n;
-    const double *x = c->data;
-    flag f;
-    flag_begin(&f, c, "nonfinite", "fail");
-    for (size_t i = 0; i < n; i++)
-        if (!isfinite(x[i]) && !in_gap(gaps, sr_channel_time(c, (int64_t)i)))
-            flag_mark(&f, (int64_t)i, (int64_t)i);
-    flag_end(&f, flags, cJSON_CreateObject());
-
-    flag_begin(&f, c, "gap", "fail");
-    const cJSON *g;
-    cJSON_ArrayForEach(g, gaps) {
-        double a = sr_json_number_or(g, "t_start", NAN), b = sr_json_number_or(g, "t_end", NAN);
-        if (f.nranges < QA_MAX_RANGES) {
-            double r[2] = {a, b};
-            cJSON_AddItemToArray(f.ranges, cJSON_CreateDoubleArray(r, 2));
-        }
-        f.nranges++;
-        f.count += (int64_t)sr_json_number_or(g, "samples", 0);
-    }
-    f.open_from = -2;
-    flag_end(&f, flags, cJSON_CreateObject());
-}
-
-/* saturation at the declared range. Not for switches (they live at their
- * range ends), and not at the lower end of a one-sided range (min >= 0:
- * speed, rpm, spring compression, Table 2.3) whose bottom is the rest
- * state, not a sensor limit: a parked sled is not saturated. */
-static void check_saturation(const sr_channel *c, const sr_qa_thresholds *t, cJSON *flags)
-{
-    const cJSON *range = c->qa ? cJSON_GetObjectItem(c->qa, "range") : NULL;
-    if (is_switch(c) || cJSON_GetArraySize(range) != 2)
-        return;
-    size_t n = (size_t)c->n;
-    const double *x = c->data;
-    double rmin = cJSON_GetArrayItem(range, 0)->valuedouble;
-    double rmax = cJSON_GetArrayItem(range, 1)->valuedouble;
-    double tol = t->sat_frac * (rmax - rmin);
-    bool low_end = rmin < 0;
-    flag f;
-    flag_begin(&f, c, "saturation", "fail");
-    for (size_t i = 0; i < n; i++)
-        if (isfinite(x[i]) && (x[i] >= rmax - tol || (low_end && x[i] <= rmin + tol)))
-            flag_mark(&f, (int64_t)i, (int64_t)i);
-    cJSON *th = cJSON_CreateObject();
-    sr_json_add_number(th, "range_min", rmin);
-    sr_json_add_number(th, "range_max", rmax);
-    sr_json_add_number(th, "tolerance", tol);
-    flag_end(&f, flags, th);
-}
-
-/* clipping: a run of identical values at the channel's extreme */
-static void check_clipping(const sr_channel *c, const sr_qa_thresholds *t, double lo, double hi,
-                           double *work, cJSON *flags)
-{
-    size_t n = (size_t)c->n;
-    const double *x = c->data;
-    double mr = ceil(t->clip_min_s * c->rate); /* clamped in double: no overflow */
-    int64_t min_run = mr < (double)n + 1 ? (int64_t)mr : (int64_t)n + 1;
-    if (min_run < t->clip_min_samples)
-        min_run = t->clip_min_samples;
-    /* a sample-and-hold channel (GPS: one fix per second sampled at 10 Hz,
-     * section 2.4.1) repeats every value: only runs well beyond its usual
-     * hold count as clipping */
-    size_t nr = 0;
-    for (size_t i = 0; i < n;) {
-        size_t j = i + 1;
-        while (j < n && x[j] == x[i])
-            j++;
-        work[nr++] = (double)(j - i);
-        i = j;
-    }
-    double hold = nr ? sr_percentile(work, nr, 50, work) : 1;
-    if (2 * (int64_t)hold + 1 > min_run && hold > 1)
-        min_run = 2 * (int64_t)hold + 1;
-    if (is_switch(c) || !(hi > lo))
-        return;
-    flag f;
-    flag_begin(&f, c, "clipping", "fail");
-    for (size_t i = 0; i < n;) {
-        size_t j = i + 1;
-        while (j < n && x[j] == x[i])
-            j++;
-        /* exact zeros at the bottom of a never-negative channel are its rest
-         * state (speed, rpm at standstill), not a clipped sensor; a dead
-         * sensor's zeros are still caught as a flatline */
-        bool rest_zero = x[i] == 0.0 && lo == 0.0;
-        if ((x[i] == hi || (x[i] == lo && !rest_zero)) && (int64_t)(j - i) >= min_run)
-            flag_mark(&f, (int64_t)i, (int64_t)j - 1);
-        i = j;
-    }
-    cJSON *th = cJSON_CreateObject();
-    cJSON_AddNumberToObject(th, "min_samples", (double)min_run);
-    flag_end(&f, flags, th);
-}
-
-/* Monotone queue of sample indices (ring of cap entries) for the sliding
- * maximum or minimum of a window (the window is never longer than cap). */
-typedef struct mono {
-    size_t *q, cap, head, len;
-} mono;
-
-static size_t mono_front(const mono *m) { return m->q[m->head]; }
-static size_t mono_back(const mono *m) { return m->q[(m->head + m->len - 1) % m->cap]; }
-static void mono_push(mono *m, const double *x, size_t i, int sign)
-{
-    /* sign +1 keeps the maximum at the front, -1 the minimum */
-    while (m->len && sign * (x[mono_back(m)] - x[i]) <= 0)
-        m->len--;
-    m->q[(m->head + m->len++) % m->cap] = i;
-}
-static void mono_pop_to(mono *m, size_t i)
-{
-    while (m->len && mono_front(m) < i) {
-        m->head = (m->head + 1) % m->cap;
-        m->len--;
-    }
-}
-
-/* flatline: a stretch of flat_min_s whose values vary by less than flat_rel
- * of the spread (a disconnected sensor, a broken wire). Each start i has a
- * longest window [i, j(i)) with max - min <= tol, and j(i) never decreases,
- * so one left-to-right pass with sliding max/min queues (capped at the
- * minimum length: only whether it is reached matters; past it the start is
- * fixed and plain running extremes suffice) finds them in O(n). It used to
- * restart at i + 1, O(n x run length). Flags the same samples. */
-static sr_status check_flatline(const sr_channel *c, const sr_qa_thresholds *t, double spread,
-                                double lo, double hi, cJSON *flags, sr_error *err)
-{
-    size_t n = (size_t)c->n;
-    const double *x = c->data;
-    double wd = ceil(t->flat_min_s * c->rate);
-    int64_t win = wd < (double)n + 1 ? (int64_t)wd : (int64_t)n + 1;
-    if (is_switch(c) || win < 2 || (int64_t)n < win)
-        return SR_OK;
-    double tol = t->flat_rel * (spread > 0 ? spread : fabs(hi - lo));
-    mono mx = {malloc((size_t)win * sizeof(size_t)), (size_t)win, 0, 0};
-    mono mn = {malloc((size_t)win * sizeof(size_t)), (size_t)win, 0, 0};
-    if (!mx.q || !mn.q) {
-        free(mx.q);
-        free(mn.q);
-        return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "QA of %s", c->name);
-    }
-    flag f;
-    flag_begin(&f, c, "flatline", "fail");
-    size_t i = 0, j = 0;
-    while (i < n) {
-        if (!isfinite(x[i])) {
-            j = ++i;
-            mx.len = mn.len = 0;
-            continue;
-        }
-        if (j < i) {
-            j = i;
-            mx.len = mn.len = 0;
-        }
-        mono_pop_to(&mx, i);
-        mono_pop_to(&mn, i);
-        while (j < n && isfinite(x[j]) && (int64_t)(j - i) < win) {
-            double a = mx.len && x[mono_front(&mx)] > x[j] ? x[mono_front(&mx)] : x[j];
-            double b = mn.len && x[mono_front(&mn)] < x[j] ? x[mono_front(&mn)] : x[j];
-            if (a - b > tol)
-                break;
-            mono_push(&mx, x, j, 1);
-            mono_push(&mn, x, j, -1);
-            j++;
-        }
-        if ((int64_t)(j - i) >= win) {
-            double hi_w = x[mono_front(&mx)], lo_w = x[mono_front(&mn)];
-            while (j < n && isfinite(x[j])) {
-                double a = x[j] > hi_w ? x[j] : hi_w, b = x[j] < lo_w ? x[j] : lo_w;
-                if (a - b > tol)
-                    break;
-                hi_w = a;
-                lo_w = b;
-                j++;
-            }
-            flag_mark(&f, (int64_t)i, (int64_t)j - 1);
-            i = j;
-        } else if (j >= n || !isfinite(x[j])) {
-            i = j; /* every later start in [i, j) ends there too, shorter */
-        } else {
-            i++;
-        }
-    }
-    free(mx.q);
-    free(mn.q);
-    cJSON *th = cJSON_CreateObject();
-    cJSON_AddNumberToObject(th, "min_s", t->flat_min_s);
-    sr_json_add_number(th, "max_variation", tol);
-    flag_end(&f, flags, th);
-    return SR_OK;
-}
-
-/* spikes: an isolated sample far from the 5-point running median of its
- * neighbourhood, measured against the robust scale of the first
- * differences (1.4826 * MAD): corners of a triangle or a coarsely sampled
- * sine move the median by about one step and stay far below spike_z steps;
- * a single bad sample does not. */
-static void check_spike(const sr_channel *c, const sr_qa_thresholds *t, double spread,
-                        double *work, cJSON *flags)
-{
-    size_t n = (size_t)c->n;
-    const double *x = c->data;
-    if (is_switch(c) || n < 5)
-        return;
-    size_t m = 0;
-    for (size_t i = 1; i < n; i++)
-        if (isfinite(x[i]) && isfinite(x[i - 1]))
-            work[m++] = fabs(x[i] - x[i - 1]);
-    /* median |step|, not centred: a triangle's steps are +-a, half each */
-    double sigma = m ? MAD_TO_SIGMA * sr_percentile(work, m, 50, work) : NAN;
-    /* a noise-free, piecewise-constant signal has sigma 0: floor at its spread */
-    double floor_sigma = 1e-3 * (spread > 0 ? spread : 1.0);
-    if (!(sigma > floor_sigma))
-        sigma = floor_sigma;
-    flag f;
-    flag_begin(&f, c, "spike", "warn");
-    /* residuals against the running median, tested as they are computed
-     * (no second channel-sized array) */
-    for (size_t i = 0; i < n; i++) {
-        size_t a0 = i < 2 ? 0 : i + 2 >= n ? n - 5 : i - 2;
-        double r = x[i] - median5(x + a0);
-        if (isfinite(r) && fabs(r) > t->spike_z * sigma)
-            flag_mark(&f, (int64_t)i, (int64_t)i);
-    }
-    cJSON *th = cJSON_CreateObject();
-    cJSON_AddNumberToObject(th, "z", t->spike_z);
-    sr_json_add_number(th, "sigma", sigma);
-    flag_end(&f, flags, th);
-}
-
-/* All checks of one channel; work: scratch of n doubles for the selections
- * (p1/p99, median hold, median |step|: O(n) each), shared by the channels
- * of a run so its pages are faulted in once. */
-static sr_status check_channel(sr_channel *c, const sr_qa_thresholds *t, const cJSON *gaps,
-                               double *work, cJSON *flags, sr_error *err)
-{
-    size_t n = (size_t)c->n;
-    const double *x = c->data;
-    if (n == 0 || !x)
-        return SR_OK;
-    check_nonfinite_gaps(c, gaps, flags);
-    double p1, p99;
-    finite_p1_p99(x, n, work, &p1, &p99);
-    double spread = p99 - p1;
-    double lo = INFINITY, hi = -INFINITY;
-    for (size_t i = 0; i < n; i++)
-        if (isfinite(x[i])) {
-            lo = x[i] < lo ? x[i] : lo;
-            hi = x[i] > hi ? x[i] : hi;
-        }
-    check_saturation(c, t, flags);
-    check_clipping(c, t, lo, hi, work, flags);
-    sr_status s = check_flatline(c, t, spread, lo, hi, flags, err);
-    if (s == SR_OK)
-        check_spike(c, t, spread, work, flags);
-    return s;
+    cJSON_Delete(f->obj);
+    f->obj = NULL;
 }
 
 static bool name_is(const char *a, const char *const *names)
@@ -447,33 +122,49 @@ static bool name_is(const char *a, const char *const *names)
 
 /* GPS position steps against the speed (section 2.4.1: GPS refreshed once
  * per second, sampled at 10 Hz, so positions step once per fix). */
-static void check_gps(sr_run *run, const sr_qa_thresholds *t, cJSON *chans)
+static void find_gps(const sr_run *run, sr_channel **v, sr_channel **px, sr_channel **lat,
+                     sr_channel **lon)
 {
     static const char *const speed_names[] = {"V_gps", "gps_speed", "ground_speed", "speed", NULL};
     static const char *const x_names[] = {"X_gps", NULL};
     static const char *const lat_names[] = {"lat", "latitude", "gps_lat", NULL};
     static const char *const lon_names[] = {"lon", "longitude", "gps_lon", NULL};
-    sr_channel *v = NULL, *px = NULL, *lat = NULL, *lon = NULL;
+    *v = *px = *lat = *lon = NULL;
     for (size_t i = 0; i < run->nchannels; i++) {
         sr_channel *c = &run->channels[i];
         if (name_is(c->name, speed_names))
-            v = c;
+            *v = c;
         else if (name_is(c->name, x_names))
-            px = c;
+            *px = c;
         else if (name_is(c->name, lat_names))
-            lat = c;
+            *lat = c;
         else if (name_is(c->name, lon_names))
-            lon = c;
+            *lon = c;
     }
+}
+
+void qa_gps_channels(const sr_run *run, bool *need)
+{
+    sr_channel *c[4];
+    find_gps(run, &c[0], &c[1], &c[2], &c[3]);
+    for (int k = 0; k < 4; k++)
+        if (c[k])
+            need[c[k] - run->channels] = true;
+}
+
+static void check_gps(sr_run *run, const sr_qa_thresholds *t, cJSON *chans)
+{
+    sr_channel *v, *px, *lat, *lon;
+    find_gps(run, &v, &px, &lat, &lon);
     sr_channel *pos = px ? px : (lat && lon && lat->n == lon->n && lat->rate == lon->rate) ? lat : NULL;
-    if (!v || !pos || !v->data || !pos->data)
+    if (!v || !pos || !v->data || !pos->data || (!px && !lon->data))
         return;
     /* lat/lon: degrees are kept for geographic coordinates (ingest.c), radians
      * otherwise; metres on a sphere (WGS-84 mean radius) */
     const double R = 6371008.8;
     double ks = lat && !strcmp(lat->unit, "deg") ? 3.14159265358979323846 / 180.0 : 1.0;
-    flag f;
-    flag_begin(&f, pos, "gps_jump", "fail");
+    qa_flag f;
+    qa_flag_begin(&f, pos, "gps_jump", "fail");
     int64_t last = 0;
     double vmax_since = 0;
     for (int64_t i = 1; i < pos->n; i++) {
@@ -495,7 +186,7 @@ static void check_gps(sr_run *run, const sr_qa_thresholds *t, cJSON *chans)
         double dt = (double)(i - last) / pos->rate;
         double allowed = t->gps_factor * vmax_since * dt + t->gps_slack_m;
         if (d > allowed)
-            flag_mark(&f, last, i);
+            qa_flag_mark(&f, last, i);
         last = i;
         vmax_since = 0;
     }
@@ -504,7 +195,7 @@ static void check_gps(sr_run *run, const sr_qa_thresholds *t, cJSON *chans)
     cJSON_AddNumberToObject(th, "slack_m", t->gps_slack_m);
     cJSON_AddStringToObject(th, "speed_channel", v->name);
     cJSON *co = cJSON_GetObjectItem(chans, pos->name);
-    flag_end(&f, cJSON_GetObjectItem(co, "flags"), th);
+    qa_flag_end(&f, cJSON_GetObjectItem(co, "flags"), th);
 }
 
 /* The reader's "possibly truncated" (a cut at a block boundary that the
@@ -555,46 +246,76 @@ static void check_durations(sr_run *run, const sr_qa_thresholds *t, cJSON *chans
     }
 }
 
+/* Passes from memory: every wanted channel's samples, in windows of the
+ * size a re-read run store gives, so both paths run the same code. */
+#define QA_WINDOW 8192
+static sr_status feed_memory(void *user, qa_stream *q, const bool *want, sr_error *err)
+{
+    (void)err;
+    const sr_run *run = user;
+    for (size_t i = 0; i < run->nchannels; i++) {
+        const sr_channel *c = &run->channels[i];
+        for (int64_t k = 0; c->data && (!want || want[i]) && k < c->n; k += QA_WINDOW)
+            qa_stream_feed(q, i, c->data + k, (size_t)(c->n - k < QA_WINDOW ? c->n - k : QA_WINDOW));
+    }
+    return SR_OK;
+}
+
 sr_status sr_qa_run(sr_run *run, const sr_qa_thresholds *th, cJSON **qa_json, int *nfail,
                     int *nwarn, sr_error *err)
 {
     sr_qa_thresholds t = th ? *th : sr_qa_defaults();
+    qa_stream *q;
+    sr_status s = qa_stream_new(run, &t, &q, err);
+    if (s == SR_OK)
+        s = feed_memory(run, q, NULL, err);
+    if (s != SR_OK) {
+        qa_stream_free(q);
+        return s;
+    }
+    return qa_complete(run, q, &t, feed_memory, run, qa_json, nfail, nwarn, err);
+}
+
+static cJSON *thresholds_json(const sr_qa_thresholds *t)
+{
+    cJSON *tj = cJSON_CreateObject();
+    cJSON_AddNumberToObject(tj, "sat_frac", t->sat_frac);
+    cJSON_AddNumberToObject(tj, "clip_min_s", t->clip_min_s);
+    cJSON_AddNumberToObject(tj, "clip_min_samples", t->clip_min_samples);
+    cJSON_AddNumberToObject(tj, "flat_min_s", t->flat_min_s);
+    cJSON_AddNumberToObject(tj, "flat_rel", t->flat_rel);
+    cJSON_AddNumberToObject(tj, "spike_z", t->spike_z);
+    cJSON_AddNumberToObject(tj, "gps_factor", t->gps_factor);
+    cJSON_AddNumberToObject(tj, "gps_slack_m", t->gps_slack_m);
+    cJSON_AddNumberToObject(tj, "duration_tol_s", t->duration_tol_s);
+    return tj;
+}
+
+sr_status qa_complete(sr_run *run, qa_stream *q, const sr_qa_thresholds *th, qa_source_fn src,
+                      void *user, cJSON **qa_json, int *nfail, int *nwarn, sr_error *err)
+{
+    sr_qa_thresholds t = *th;
+    bool *want = malloc((run->nchannels + 1) * sizeof *want);
+    sr_status s = want ? SR_OK : sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "QA of run %s", run->id);
+    while (s == SR_OK && qa_stream_next_pass(q, want, err, &s))
+        s = src(user, q, want, err);
+    free(want);
+    if (s != SR_OK) {
+        qa_stream_free(q);
+        return s;
+    }
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "run", run->id);
-    cJSON *tj = cJSON_AddObjectToObject(root, "thresholds");
-    cJSON_AddNumberToObject(tj, "sat_frac", t.sat_frac);
-    cJSON_AddNumberToObject(tj, "clip_min_s", t.clip_min_s);
-    cJSON_AddNumberToObject(tj, "clip_min_samples", t.clip_min_samples);
-    cJSON_AddNumberToObject(tj, "flat_min_s", t.flat_min_s);
-    cJSON_AddNumberToObject(tj, "flat_rel", t.flat_rel);
-    cJSON_AddNumberToObject(tj, "spike_z", t.spike_z);
-    cJSON_AddNumberToObject(tj, "gps_factor", t.gps_factor);
-    cJSON_AddNumberToObject(tj, "gps_slack_m", t.gps_slack_m);
-    cJSON_AddNumberToObject(tj, "duration_tol_s", t.duration_tol_s);
+    cJSON_AddItemToObject(root, "thresholds", thresholds_json(&t));
     cJSON *chans = cJSON_AddObjectToObject(root, "channels");
     const cJSON *gaps_all = cJSON_GetObjectItem(cJSON_GetObjectItem(run->extra, "ingest"), "gaps");
-    size_t nmax = 1;
-    for (size_t i = 0; i < run->nchannels; i++)
-        nmax = (size_t)run->channels[i].n > nmax ? (size_t)run->channels[i].n : nmax;
-    double *work = malloc(nmax * sizeof *work);
-    if (!work) {
-        cJSON_Delete(root);
-        return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "QA of run %s", run->id);
-    }
     for (size_t i = 0; i < run->nchannels; i++) {
         sr_channel *c = &run->channels[i];
         cJSON *co = cJSON_AddObjectToObject(chans, c->name);
-        cJSON *flags = cJSON_AddArrayToObject(co, "flags");
-        const char *src = c->source[0] ? c->source : c->name;
-        const cJSON *gaps = cJSON_GetObjectItem(gaps_all, src);
-        sr_status s = check_channel(c, &t, gaps, work, flags, err);
-        if (s != SR_OK) {
-            free(work);
-            cJSON_Delete(root);
-            return s;
-        }
+        const char *sname = c->source[0] ? c->source : c->name;
+        cJSON_AddItemToObject(co, "flags", qa_stream_flags(q, i, cJSON_GetObjectItem(gaps_all, sname)));
     }
-    free(work);
+    qa_stream_free(q);
     check_gps(run, &t, chans);
     check_durations(run, &t, chans);
     check_truncation(run, chans);

@@ -44,10 +44,15 @@ typedef struct acc {
     double *hv, *hk;             /* held block: values, sample positions (t - t0) * rate */
     size_t hn, hcap;
     int64_t hoff;                /* its byte offset, -1 unknown */
+    int64_t base;                /* sample index of v[0]: streaming keeps only a window */
+    const sr_sie_sink *sink;     /* NULL: the whole channel stays in v */
+    size_t out;                  /* the channel's index in the sink's run */
 } acc;
 
+/* Room for samples up to index need - 1 (v holds those from base on). */
 static sr_status grow(acc *a, int64_t need, sr_error *err)
 {
+    need -= a->base;
     if (need <= a->cap)
         return SR_OK;
     int64_t cap = a->cap ? a->cap : need > 65536 ? need : 65536;
@@ -59,6 +64,35 @@ static sr_status grow(acc *a, int64_t need, sr_error *err)
                             a->name, (long long)need);
     a->v = v;
     a->cap = cap;
+    return SR_OK;
+}
+
+/* Streaming: the samples placed since the last call go to the sink, and
+ * the window starts over (memory: one block per channel). */
+static sr_status acc_emit(acc *a, sr_error *err)
+{
+    if (!a->sink || a->n == a->base)
+        return SR_OK;
+    sr_status s = a->sink->put(a->sink->user, a->out, a->v, (size_t)(a->n - a->base), err);
+    a->base = a->n;
+    return s;
+}
+
+/* count NaN samples (a gap's fill), in pieces when streaming: a gap of up
+ * to 1e8 samples never sits in memory at once. */
+static sr_status acc_nan(acc *a, int64_t count, sr_error *err)
+{
+    while (count > 0) {
+        int64_t k = a->sink && count > 65536 ? 65536 : count;
+        sr_status s = grow(a, a->n + k, err);
+        for (int64_t i = 0; i < k && s == SR_OK; i++)
+            a->v[a->n++ - a->base] = NAN;
+        if (s == SR_OK)
+            s = acc_emit(a, err);
+        if (s != SR_OK)
+            return s;
+        count -= k;
+    }
     return SR_OK;
 }
 
@@ -102,21 +136,26 @@ static sr_status index_damage(acc *a, int64_t place, int64_t jump, const char *w
     }
     sie_file_problem(a->f, &e);
     a->f->damage.skipped++;
-    if (place >= 0) {
-        sr_status st = grow(a, a->n + (int64_t)a->hn, err);
-        if (st != SR_OK)
-            return st;
-        note_gap(a, a->n, a->n + (int64_t)a->hn, "bad_index");
-        for (size_t i = 0; i < a->hn; i++)
-            a->v[a->n++] = NAN;
-    }
+    size_t hn = a->hn;
     a->hn = 0;
+    if (place >= 0) {
+        note_gap(a, a->n, a->n + (int64_t)hn, "bad_index");
+        return acc_nan(a, (int64_t)hn, err);
+    }
     return SR_OK;
 }
 
+static sr_status place_held(acc *a, double knext, sr_error *err);
+
 /* Place the held block; knext: position of the next block's first sample,
- * NAN at the end of the channel. */
+ * NAN at the end of the channel. Streaming: then hand it on. */
 static sr_status flush_held(acc *a, double knext, sr_error *err)
+{
+    sr_status s = place_held(a, knext, err);
+    return s == SR_OK ? acc_emit(a, err) : s;
+}
+
+static sr_status place_held(acc *a, double knext, sr_error *err)
 {
     size_t n = a->hn;
     if (n == 0)
@@ -145,7 +184,7 @@ static sr_status flush_held(acc *a, double knext, sr_error *err)
         return st;
     /* fast case: the block continues the grid exactly */
     if (jump == 0 && fabs(kd[n - 1] - (double)(a->n + (int64_t)n - 1)) < 0.5) {
-        memcpy(a->v + a->n, a->hv, n * sizeof *a->hv);
+        memcpy(a->v + (a->n - a->base), a->hv, n * sizeof *a->hv);
         a->n += (int64_t)n;
         return SR_OK;
     }
@@ -157,11 +196,10 @@ static sr_status flush_held(acc *a, double knext, sr_error *err)
                 return index_damage(a, -1, k - a->n, "a gap inside the block beyond the "
                                     "bound", err);
             }
-            if ((st = grow(a, k + (int64_t)(n - i), err)) != SR_OK)
-                return st;
             note_gap(a, a->n, k, "gap");
-            while (a->n < k)
-                a->v[a->n++] = NAN;
+            if ((st = acc_nan(a, k - a->n, err)) != SR_OK ||
+                (st = grow(a, k + (int64_t)(n - i), err)) != SR_OK)
+                return st;
         } else if (k < a->n) {
             note_gap(a, k, a->n, "index_backwards");
             a->jumps++;
@@ -169,7 +207,7 @@ static sr_status flush_held(acc *a, double knext, sr_error *err)
                    a->jumps < 100) {
             a->jumps++;
         }
-        a->v[a->n++] = a->hv[i];
+        a->v[a->n++ - a->base] = a->hv[i];
     }
     return SR_OK;
 }
@@ -343,7 +381,7 @@ static sr_status choose_test(const sr_sie_file *f, const char *path, int64_t *te
 /* Lists the test's channels that are not converted (in nc) and opens an
  * accumulator for each time history, refusing two with one name. */
 static sr_status open_accumulators(sr_sie_file *f, const char *path, int64_t test_id, acc *accs,
-                                   cJSON *nc, sr_error *err)
+                                   cJSON *nc, const sr_sie_sink *sink, sr_error *err)
 {
     sr_status s = SR_OK;
     for (size_t i = 0; i < f->nch && s == SR_OK; i++) {
@@ -368,14 +406,66 @@ static sr_status open_accumulators(sr_sie_file *f, const char *path, int64_t tes
                         .gaps = cJSON_CreateArray(), .hoff = -1};
         /* the eDAQ layout tells the count from the block sizes: one
          * allocation of the right size, no doubling copies */
-        if (ci->samples > 0 && ci->samples <= SIE_MAX_FILL * 100LL)
+        if (ci->samples > 0 && ci->samples <= SIE_MAX_FILL * 100LL && !sink)
             s = grow(&accs[i], ci->samples, err);
+        accs[i].sink = sink;
     }
     return s;
 }
 
+/* A run channel for time history i: its name, units, rate, the logger's
+ * name as source and the declared range (core:range_min/max, for the
+ * saturation check) in its qa object. Takes v (may be NULL) on success. */
+static sr_status add_channel(const sr_sie_channel_info *ci, double t0, double *v, int64_t n,
+                             sr_run *run, sr_error *err)
+{
+    sr_channel *ch;
+    sr_status s = sr_run_adopt_channel(run, ci->name, "", ci->units, ci->rate, t0, v, n, &ch, err);
+    if (s != SR_OK)
+        return s;
+    copy_str(ch->source, sizeof ch->source, ci->name);
+    if (isfinite(ci->range_min) && isfinite(ci->range_max) && ci->range_max > ci->range_min) {
+        double r[2] = {ci->range_min, ci->range_max};
+        ch->qa = cJSON_CreateObject();
+        cJSON_AddItemToObject(ch->qa, "range", cJSON_CreateDoubleArray(r, 2));
+    }
+    return SR_OK;
+}
+
+/* Streaming: the run's channels before any data (the sink's layout). */
+static sr_status layout_accumulators(const sr_sie_file *f, acc *accs, sr_run *run, sr_error *err)
+{
+    sr_status s = SR_OK;
+    for (size_t i = 0; i < f->nch && s == SR_OK; i++)
+        if (accs[i].used) {
+            accs[i].out = run->nchannels;
+            s = add_channel(&f->info[i], 0.0, NULL, 0, run, err);
+        }
+    return s;
+}
+
+/* Streaming: the layout to the sink, with the expected counts (declared or
+ * counted from the block sizes; for the WAV/RF64 choice). */
+static sr_status begin_sink(const sr_sie_file *f, acc *accs, const sr_sie_sink *sink, sr_run *run,
+                            sr_error *err)
+{
+    int64_t *expected = calloc(f->nch + 1, sizeof *expected);
+    sr_status s = expected ? layout_accumulators(f, accs, run, err)
+                           : sr_error_set(err, SR_E_NOMEM, f->src.path, -1, -1, "out of memory");
+    for (size_t i = 0, k = 0; s == SR_OK && i < f->nch; i++)
+        if (accs[i].used)
+            expected[k++] = f->info[i].samples;
+    if (s == SR_OK && run->nchannels > 0)
+        s = sink->begin(sink->user, run, expected, err);
+    free(expected);
+    return s;
+}
+
 /* Hands each filled accumulator to the run as a channel (the run takes the
- * values without a copy), with its declared range and its gaps. */
+ * values without a copy), with its declared range and its gaps; streaming:
+ * completes the layout's channel (start time, count, gaps). An empty channel
+ * is an error, or dropped under --salvage (streaming cannot drop a column it
+ * has written: SR_E_UNSUPPORTED, the caller converts the whole way). */
 static sr_status adopt_accumulators(sr_sie_file *f, const char *path, acc *accs, sr_run *run,
                                     cJSON *gaps_all, sr_error *err)
 {
@@ -389,25 +479,20 @@ static sr_status adopt_accumulators(sr_sie_file *f, const char *path, acc *accs,
             s = sr_error_set(err, SR_E_FORMAT, path, (int64_t)f->eff[i].def.file_off, -1,
                              "channel %lld \"%s\" has no data: its blocks hold no samples",
                              (long long)ci->id, ci->name);
-        if (s == SR_OK && a->n > 0) {
-            sr_channel *ch;
-            s = sr_run_adopt_channel(run, ci->name, "", ci->units, ci->rate, a->t0, a->v, a->n,
-                                     &ch, err);
-            if (s == SR_OK) {
-                a->v = NULL; /* the run owns it now (not on failure) */
-                copy_str(ch->source, sizeof ch->source, ci->name);
-                if (isfinite(ci->range_min) && isfinite(ci->range_max) &&
-                    ci->range_max > ci->range_min) {
-                    /* declared range (core:range_min/max), for the saturation check */
-                    double r[2] = {ci->range_min, ci->range_max};
-                    ch->qa = cJSON_CreateObject();
-                    cJSON_AddItemToObject(ch->qa, "range", cJSON_CreateDoubleArray(r, 2));
-                }
-                if (cJSON_GetArraySize(a->gaps) > 0) {
-                    cJSON_AddItemToObject(gaps_all, ci->name, a->gaps);
-                    a->gaps = NULL;
-                }
-            }
+        else if (a->n == 0 && a->sink)
+            s = sr_error_set(err, SR_E_UNSUPPORTED, path, -1, -1,
+                             "channel %s is empty (streaming keeps every column)", ci->name);
+        if (s != SR_OK || a->n == 0)
+            continue;
+        if (a->sink) {
+            run->channels[a->out].t0 = a->t0;
+            run->channels[a->out].n = a->n;
+        } else if ((s = add_channel(ci, a->t0, a->v, a->n, run, err)) == SR_OK) {
+            a->v = NULL; /* the run owns it now (not on failure) */
+        }
+        if (s == SR_OK && cJSON_GetArraySize(a->gaps) > 0) {
+            cJSON_AddItemToObject(gaps_all, ci->name, a->gaps);
+            a->gaps = NULL;
         }
     }
     return s;
@@ -441,6 +526,12 @@ static void note_damage(const sr_sie_file *f, cJSON *ing)
 }
 
 sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_error *err)
+{
+    return sr_sie_file_stream(f, test_id, NULL, out, err);
+}
+
+sr_status sr_sie_file_stream(sr_sie_file *f, int64_t test_id, const sr_sie_sink *sink,
+                             sr_run **out, sr_error *err)
 {
     *out = NULL;
     const char *path = f->src.path;
@@ -478,7 +569,9 @@ sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out, sr_e
      * channels interleave: sr_sie_decode_values_all reads them in file
      * order, not channel by channel) */
     if (s == SR_OK)
-        s = open_accumulators(f, path, test_id, accs, nc, err);
+        s = open_accumulators(f, path, test_id, accs, nc, sink, err);
+    if (s == SR_OK && sink)
+        s = begin_sink(f, accs, sink, run, err);
     /* values only, times implicit where the layout allows (sie.h) */
     if (s == SR_OK)
         s = sr_sie_decode_values_all(f, test_id, acc_all_cb, accs, err);

@@ -1,5 +1,5 @@
 # Unit tests of libsnowride-core, one file per module.
-foreach(t status runstore runstore_bad filter numerics units profile json cli_subcommand stats_select)
+foreach(t status runstore runstore_bad filter numerics units profile json cli_subcommand stats_select runstore_stream)
   snowride_unit_test(core_${t} test_${t}.c LIBS snowride-core sr::matio sr::sndfile m)
 endforeach()
 

@@ -101,4 +101,39 @@ sr_status sr_run_export_mat(const sr_run *run, const char *path, bool force, sr_
 /* Sample-file name for a rate: "500Hz.wav", "12.5Hz.wav". */
 void sr_run_rate_file(double rate, char *buf, size_t size);
 
+/* ---- Streaming (bounded memory, issue 18) ----
+ * Write a run as its samples arrive: begin with the layout (the run's
+ * channels: names, units, rates; no data), append samples per channel in any
+ * interleaving, close the sample files, set what is known only at the end
+ * (t0, qa, events, extra: the writer sets each channel's n, file and column)
+ * and commit (run.json, then the folder moves into place atomically). Memory:
+ * 512 KiB per channel plus one chunk of frames per file; a channel far ahead
+ * of the others of its file spills to disk in the staging folder. The bytes
+ * equal those of sr_run_write for the same data, except that the WAV/RF64
+ * choice is made at begin from expected (per channel sample counts, may be
+ * NULL = small), not from the final size. */
+typedef struct sr_run_stream sr_run_stream;
+sr_status sr_run_stream_begin(sr_run *layout, const int64_t *expected, const char *dir,
+                              bool force, sr_run_stream **out, sr_error *err);
+sr_status sr_run_stream_append(sr_run_stream *w, size_t channel, const double *v, size_t n,
+                               sr_error *err);
+/* Pads shorter channels with NaN and closes the sample files, which can
+ * then be read back (sr_run_stream_read) in the staging folder below. */
+sr_status sr_run_stream_close_files(sr_run_stream *w, sr_error *err);
+const char *sr_run_stream_path(const sr_run_stream *w);
+/* run.json from the layout, commit; frees w (also on failure). */
+sr_status sr_run_stream_commit(sr_run_stream *w, sr_error *err);
+/* Remove everything written; frees w. NULL-safe. */
+void sr_run_stream_abort(sr_run_stream *w);
+
+/* Read the samples of a run's channels (file and column set, as by
+ * sr_run_read or the streaming writer) from dir in windows of 8192 frames:
+ * cb(user, channel index, values, n) in sample order per channel, one
+ * sample file after another. want: per channel, NULL = all; files with no
+ * wanted channel are not read. */
+typedef sr_status (*sr_run_chunk_cb)(void *user, size_t channel, const double *v, size_t n,
+                                     sr_error *err);
+sr_status sr_run_stream_read(const char *dir, const sr_run *run, const bool *want,
+                             sr_run_chunk_cb cb, void *user, sr_error *err);
+
 #endif

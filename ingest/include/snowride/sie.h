@@ -184,4 +184,20 @@ sr_status sr_sie_read_to_run(const char *path, int64_t test_id,
 sr_status sr_sie_file_to_run(sr_sie_file *f, int64_t test_id, sr_run **out,
                              sr_error *err);
 
+/* Streaming form (bounded memory: one block per channel): begin receives
+ * the run's channels (metadata, no data; expected[k] = channel k's declared
+ * or block-counted samples, -1 unknown) before any value; put receives each
+ * channel's values in order (file units; gap fills as NaN) in pieces, the
+ * channels interleaved in file order; *out is then the run as
+ * sr_sie_file_to_run gives it but without data (n, t0, gaps, damage set).
+ * A channel that stays empty (--salvage) is SR_E_UNSUPPORTED here: use the
+ * whole form. */
+typedef struct sr_sie_sink {
+    sr_status (*begin)(void *user, sr_run *layout, const int64_t *expected, sr_error *err);
+    sr_status (*put)(void *user, size_t channel, const double *v, size_t n, sr_error *err);
+    void *user;
+} sr_sie_sink;
+sr_status sr_sie_file_stream(sr_sie_file *f, int64_t test_id, const sr_sie_sink *sink,
+                             sr_run **out, sr_error *err);
+
 #endif

@@ -1,0 +1,85 @@
+/* qa_internal.h — the parts of the QA (qa.h) shared by its files: flags
+ * under construction, exact order statistics in passes (qa_order.c) and the
+ * per-channel checks fed in windows (qa_stream.c). Private to ingest. */
+#ifndef SNOWRIDE_QA_INTERNAL_H
+#define SNOWRIDE_QA_INTERNAL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <cjson/cJSON.h>
+#include "snowride/qa.h"
+#include "snowride/runstore.h"
+
+#define QA_MAX_RANGES 50     /* ranges kept per flag; "count" has them all */
+
+/* A flag under construction: ranges of flagged sample indices (given in
+ * increasing order). */
+typedef struct qa_flag {
+    cJSON *obj, *ranges;
+    int64_t count, nranges;
+    int64_t open_from, last;
+    const sr_channel *ch;
+} qa_flag;
+void qa_flag_begin(qa_flag *f, const sr_channel *ch, const char *check, const char *severity);
+void qa_flag_mark(qa_flag *f, int64_t a, int64_t b);
+/* Attach to flags when anything was marked; otherwise discard (threshold
+ * is consumed either way). */
+void qa_flag_end(qa_flag *f, cJSON *flags, cJSON *threshold);
+/* A flag begun but never ended (a channel without those checks). */
+void qa_flag_drop(qa_flag *f);
+
+/* ---- exact k-th smallest (0-based) in passes (qa_order.c) ---- */
+#define QA_ORDER_BINS 4096
+#define QA_ORDER_CAP 4096
+enum { QA_ORDER_HIST, QA_ORDER_COLLECT, QA_ORDER_DONE };
+typedef struct qa_order {
+    int64_t k;
+    double lo, hi;         /* current interval; right end included when closed */
+    bool closed;
+    int state, passes;
+    int64_t below, count;  /* this pass: values < lo, values inside */
+    double vmin, vmax;     /* of the values inside */
+    uint32_t *hist;
+    double *edge, scale;
+    double *vals;
+    int64_t nvals;
+    double value;          /* the answer once state == QA_ORDER_DONE */
+} qa_order;
+/* k < 0: nothing wanted (done at once). [lo, hi]: every value's range. */
+void qa_order_init(qa_order *o, int64_t k, double lo, double hi);
+bool qa_order_begin(qa_order *o);   /* false: out of memory */
+void qa_order_add(qa_order *o, double x);
+void qa_order_end(qa_order *o);
+void qa_order_free(qa_order *o);
+/* Type 7 (Hyndman & Fan; numpy's default): h = (m-1)p/100, the ranks
+ * floor(h) and floor(h) + 1 and the weight f = h - floor(h). */
+void qa_percentile_ranks(int64_t m, double p, int64_t *lo, double *f);
+double qa_percentile_value(double a, double b, double f, bool have_b);
+
+/* ---- the per-sample checks in passes over the data (qa_stream.c) ---- */
+typedef struct qa_stream qa_stream;
+/* The channels' metadata (quantity, rate, qa "range") must be final; the
+ * sample counts are learnt in the first pass. gaps_all: run.json
+ * extra.ingest.gaps. */
+sr_status qa_stream_new(const sr_run *run, const sr_qa_thresholds *t, qa_stream **out,
+                        sr_error *err);
+void qa_stream_feed(qa_stream *q, size_t ch, const double *v, size_t n);
+/* Ends a pass; true when another is needed, want[ch] = channel ch needs it. */
+bool qa_stream_next_pass(qa_stream *q, bool *want, sr_error *err, sr_status *status);
+/* Finite minimum and maximum of a channel (after the first pass). */
+void qa_stream_range(const qa_stream *q, size_t ch, double *lo, double *hi);
+/* After the last pass: each channel's flags, in the order of the checks. */
+cJSON *qa_stream_flags(qa_stream *q, size_t ch, const cJSON *gaps);
+void qa_stream_free(qa_stream *q);
+
+/* One pass over the wanted channels' samples: qa_stream_feed each. */
+typedef sr_status (*qa_source_fn)(void *user, qa_stream *q, const bool *want, sr_error *err);
+/* The passes after the first (already fed) from src, then qa.json as
+ * sr_qa_run gives it (GPS checks use the data of the GPS channels, which
+ * must be in memory). Takes q. */
+sr_status qa_complete(sr_run *run, qa_stream *q, const sr_qa_thresholds *t, qa_source_fn src,
+                      void *user, cJSON **qa_json, int *nfail, int *nwarn, sr_error *err);
+/* Marks (need[i] = true) the channels the GPS check reads whole. */
+void qa_gps_channels(const sr_run *run, bool *need);
+
+#endif
