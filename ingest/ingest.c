@@ -24,6 +24,7 @@
 #include "snowride/textlog.h"
 #include "snowride/units.h"
 #include "ingest_str.h"
+#include "ingest_internal.h"
 
 #define DEFAULT_DEBOUNCE_S 0.05   /* mechanical switch bounce lasts a few ms */
 
@@ -58,6 +59,13 @@ static bool has_ext(const char *path, const char *ext)
 {
     size_t a = strlen(path), b = strlen(ext);
     return a > b && !strcasecmp(path + a - b, ext);
+}
+
+bool ingest_streamable(const char *input, const sr_ingest_options *o)
+{
+    const char *whole = getenv("SNOWRIDE_INGEST_WHOLE");
+    return !(whole && whole[0] && strcmp(whole, "0")) && !o->split && !o->csv && !o->mat &&
+           (looks_sie(input) || has_ext(input, ".sie"));
 }
 
 sr_status sr_ingest_read(const char *input, const sr_ingest_options *opt, sr_run **out,
@@ -100,8 +108,27 @@ static bool is_geographic(const char *name)
     return strcasestr(name, "latitude") || strcasestr(name, "longitude");
 }
 
-/* Convert one channel to SI; returns the status for an unknown unit. */
-static sr_status to_si(sr_channel *c, const char *file, sr_error *err, bool strict_unit)
+void ingest_calib_apply(const ingest_calib *k, double *x, size_t n)
+{
+    if (!k || !(k->raw || k->linear || k->si))
+        return;
+    /* the steps in their order, each as it was written for whole channels */
+    for (size_t i = 0; i < n; i++) {
+        double v = x[i];
+        if (k->raw)
+            v = ((v * k->a_scale + k->a_offset) - k->b_offset) / k->b_scale;
+        if (k->linear)
+            v = k->slope * v + k->offset;
+        if (k->si)
+            v = v * k->si_scale + k->si_offset;
+        x[i] = v;
+    }
+}
+
+/* Convert one channel to SI (the step goes to k); returns the status for
+ * an unknown unit. */
+static sr_status to_si(sr_channel *c, const char *file, sr_error *err, bool strict_unit,
+                       ingest_calib *k)
 {
     const sr_unit *u;
     if (sr_unit_lookup(c->unit, &u) != SR_OK) {
@@ -117,9 +144,11 @@ static sr_status to_si(sr_channel *c, const char *file, sr_error *err, bool stri
             copy_str(c->quantity, sizeof c->quantity, "geographic_angle");
         return SR_OK;
     }
-    if (u->scale != 1.0 || u->offset != 0.0)
-        for (int64_t i = 0; i < c->n; i++)
-            c->data[i] = c->data[i] * u->scale + u->offset;
+    if (u->scale != 1.0 || u->offset != 0.0) {
+        k->si = true;
+        k->si_scale = u->scale;
+        k->si_offset = u->offset;
+    }
     if (u->scale != 1.0 || u->offset != 0.0 || strcmp(c->unit, u->si)) {
         char buf[600];
         snprintf(buf, sizeof buf, "%s%s%s -> %s (x%.10g%+.10g)", c->calibration,
@@ -130,8 +159,8 @@ static sr_status to_si(sr_channel *c, const char *file, sr_error *err, bool stri
     /* ranges declared in the file's units follow the data */
     cJSON *range = c->qa ? cJSON_GetObjectItem(c->qa, "range") : NULL;
     if (cJSON_GetArraySize(range) == 2) {
-        for (int k = 0; k < 2; k++) {
-            cJSON *it = cJSON_GetArrayItem(range, k);
+        for (int e = 0; e < 2; e++) {
+            cJSON *it = cJSON_GetArrayItem(range, e);
             cJSON_SetNumberValue(it, it->valuedouble * u->scale + u->offset);
         }
     }
@@ -154,100 +183,36 @@ static void set_range(sr_channel *c, double lo, double hi)
 
 sr_status sr_ingest_apply_manifest(sr_run *run, const cJSON *m, const char *mpath, sr_error *err)
 {
+    return ingest_apply_manifest(run, m, mpath, NULL, err);
+}
+
+static sr_status map_channel(sr_run *run, sr_channel *c, const cJSON *mc, const char *mfile,
+                             ingest_calib *k, sr_error *err);
+
+sr_status ingest_apply_manifest(sr_run *run, const cJSON *m, const char *mpath, ingest_calib *cal,
+                                sr_error *err)
+{
     const char *mfile = mpath ? mpath : "manifest";
     cJSON *unmapped = cJSON_CreateArray();
     for (size_t i = 0; i < run->nchannels; i++) {
         sr_channel *c = &run->channels[i];
+        ingest_calib k;
+        memset(&k, 0, sizeof k);
         if (!c->source[0])
             copy_str(c->source, sizeof c->source, c->name);
         const cJSON *mc = m ? manifest_channel(m, c->source) : NULL;
-        if (!mc) {
+        if (!mc)
             cJSON_AddItemToArray(unmapped, cJSON_CreateString(c->name));
-            sr_status s = to_si(c, run->source, err, false);
-            if (s != SR_OK) {
-                cJSON_Delete(unmapped);
-                return s;
-            }
-            continue;
-        }
-        if (!cJSON_IsObject(mc)) {
-            cJSON_Delete(unmapped);
-            return sr_error_set(err, SR_E_FORMAT, mfile, -1, -1,
-                                "channels.%s: expected an object", c->source);
-        }
-        const char *name = sr_json_string_or(mc, "name", c->name);
-        const char *raw_unit = sr_json_string_or(mc, "raw_unit", NULL);
-        double slope = sr_json_number_or(mc, "slope", 1.0);
-        double offset = sr_json_number_or(mc, "offset", 0.0);
-        const char *unit = sr_json_string_or(mc, "unit", NULL);
-        if (!isfinite(slope) || slope == 0 || !isfinite(offset)) {
-            cJSON_Delete(unmapped);
-            return sr_error_set(err, SR_E_RANGE, mfile, -1, -1,
-                                "channels.%s: slope must be finite and non-zero", c->source);
-        }
-        /* the file's unit to the unit the calibration expects */
-        if (raw_unit && strcmp(raw_unit, c->unit)) {
-            const sr_unit *a, *b;
-            if (sr_unit_lookup(c->unit, &a) != SR_OK || sr_unit_lookup(raw_unit, &b) != SR_OK ||
-                strcmp(a->si, b->si)) {
-                cJSON_Delete(unmapped);
-                return sr_error_set(err, SR_E_MISMATCH, mfile, -1, -1,
-                                    "channels.%s: the file gives \"%s\", the manifest expects raw "
-                                    "unit \"%s\"", c->source, c->unit, raw_unit);
-            }
-            for (int64_t k = 0; k < c->n; k++)
-                c->data[k] = ((c->data[k] * a->scale + a->offset) - b->offset) / b->scale;
-            copy_str(c->unit, sizeof c->unit, raw_unit);
-        }
-        if (cJSON_GetObjectItem(mc, "slope") || cJSON_GetObjectItem(mc, "offset")) {
-            for (int64_t k = 0; k < c->n; k++)
-                c->data[k] = slope * c->data[k] + offset;
-            char buf[300];
-            snprintf(buf, sizeof buf, "EU = %.10g*%s %+.10g", slope, c->unit[0] ? c->unit : "raw",
-                     offset);
-            copy_str(c->calibration, sizeof c->calibration, buf);
-            /* a declared range in raw units follows the calibration */
-            cJSON *range = c->qa ? cJSON_GetObjectItem(c->qa, "range") : NULL;
-            if (cJSON_GetArraySize(range) == 2) {
-                double r0 = slope * cJSON_GetArrayItem(range, 0)->valuedouble + offset;
-                double r1 = slope * cJSON_GetArrayItem(range, 1)->valuedouble + offset;
-                set_range(c, r0 < r1 ? r0 : r1, r0 < r1 ? r1 : r0);
-            }
-        }
-        if (unit)
-            copy_str(c->unit, sizeof c->unit, unit);
-        const cJSON *rg = cJSON_GetObjectItem(mc, "range");
-        if (cJSON_GetArraySize(rg) == 2)
-            set_range(c, cJSON_GetArrayItem(rg, 0)->valuedouble,
-                      cJSON_GetArrayItem(rg, 1)->valuedouble);
-        copy_str(c->sensor, sizeof c->sensor, sr_json_string_or(mc, "sensor", c->sensor));
-        if (strcmp(name, c->name)) {
-            if (sr_run_find(run, name)) {
-                cJSON_Delete(unmapped);
-                return sr_error_set(err, SR_E_MISMATCH, mfile, -1, -1,
-                                    "channels.%s: maps to \"%s\", which another channel already "
-                                    "has", c->source, name);
-            }
-            copy_str(c->name, sizeof c->name, name);
-        }
-        sr_status s = to_si(c, mfile, err, true);
+        sr_status s = mc ? map_channel(run, c, mc, mfile, &k, err)
+                         : to_si(c, run->source, err, false, &k);
         if (s != SR_OK) {
             cJSON_Delete(unmapped);
             return s;
         }
-        const sr_canonical *can = sr_canonical_find(c->name);
-        if (can) {
-            /* a switch is thresholded, so its unit (V, counts) does not matter */
-            if (strcmp(can->quantity, "switch") && strcmp(can->unit, c->unit)) {
-                cJSON_Delete(unmapped);
-                return sr_error_set(err, SR_E_MISMATCH, mfile, -1, -1,
-                                    "channels.%s -> %s: unit %s after calibration, but %s is in "
-                                    "%s",
-                                    c->source, c->name, c->unit[0] ? c->unit : "(none)", c->name,
-                                    can->unit[0] ? can->unit : "(none)");
-            }
-            copy_str(c->quantity, sizeof c->quantity, can->quantity);
-        }
+        if (c->data)
+            ingest_calib_apply(&k, c->data, (size_t)c->n);
+        if (cal)
+            cal[i] = k;
     }
     if (!run->extra)
         run->extra = cJSON_CreateObject();
@@ -255,6 +220,86 @@ sr_status sr_ingest_apply_manifest(sr_run *run, const cJSON *m, const char *mpat
     if (!ing)
         ing = cJSON_AddObjectToObject(run->extra, "ingest");
     cJSON_AddItemToObject(ing, "unmapped", unmapped);
+    return SR_OK;
+}
+
+/* A channel the manifest names: its raw unit, calibration, name, range,
+ * sensor, SI unit (the steps go to k). */
+static sr_status map_channel(sr_run *run, sr_channel *c, const cJSON *mc, const char *mfile,
+                             ingest_calib *k, sr_error *err)
+{
+    if (!cJSON_IsObject(mc)) {
+        return sr_error_set(err, SR_E_FORMAT, mfile, -1, -1,
+                            "channels.%s: expected an object", c->source);
+    }
+    const char *name = sr_json_string_or(mc, "name", c->name);
+    const char *raw_unit = sr_json_string_or(mc, "raw_unit", NULL);
+    double slope = sr_json_number_or(mc, "slope", 1.0);
+    double offset = sr_json_number_or(mc, "offset", 0.0);
+    const char *unit = sr_json_string_or(mc, "unit", NULL);
+    if (!isfinite(slope) || slope == 0 || !isfinite(offset)) {
+        return sr_error_set(err, SR_E_RANGE, mfile, -1, -1,
+                            "channels.%s: slope must be finite and non-zero", c->source);
+    }
+    /* the file's unit to the unit the calibration expects */
+    if (raw_unit && strcmp(raw_unit, c->unit)) {
+        const sr_unit *a, *b;
+        if (sr_unit_lookup(c->unit, &a) != SR_OK || sr_unit_lookup(raw_unit, &b) != SR_OK ||
+            strcmp(a->si, b->si)) {
+            return sr_error_set(err, SR_E_MISMATCH, mfile, -1, -1,
+                                "channels.%s: the file gives \"%s\", the manifest expects raw "
+                                "unit \"%s\"", c->source, c->unit, raw_unit);
+        }
+        *k = (ingest_calib){.raw = true, .a_scale = a->scale, .a_offset = a->offset,
+                            .b_scale = b->scale, .b_offset = b->offset};
+        copy_str(c->unit, sizeof c->unit, raw_unit);
+    }
+    if (cJSON_GetObjectItem(mc, "slope") || cJSON_GetObjectItem(mc, "offset")) {
+        k->linear = true;
+        k->slope = slope;
+        k->offset = offset;
+        char buf[300];
+        snprintf(buf, sizeof buf, "EU = %.10g*%s %+.10g", slope, c->unit[0] ? c->unit : "raw",
+                 offset);
+        copy_str(c->calibration, sizeof c->calibration, buf);
+        /* a declared range in raw units follows the calibration */
+        cJSON *range = c->qa ? cJSON_GetObjectItem(c->qa, "range") : NULL;
+        if (cJSON_GetArraySize(range) == 2) {
+            double r0 = slope * cJSON_GetArrayItem(range, 0)->valuedouble + offset;
+            double r1 = slope * cJSON_GetArrayItem(range, 1)->valuedouble + offset;
+            set_range(c, r0 < r1 ? r0 : r1, r0 < r1 ? r1 : r0);
+        }
+    }
+    if (unit)
+        copy_str(c->unit, sizeof c->unit, unit);
+    const cJSON *rg = cJSON_GetObjectItem(mc, "range");
+    if (cJSON_GetArraySize(rg) == 2)
+        set_range(c, cJSON_GetArrayItem(rg, 0)->valuedouble,
+                  cJSON_GetArrayItem(rg, 1)->valuedouble);
+    copy_str(c->sensor, sizeof c->sensor, sr_json_string_or(mc, "sensor", c->sensor));
+    if (strcmp(name, c->name)) {
+        if (sr_run_find(run, name)) {
+            return sr_error_set(err, SR_E_MISMATCH, mfile, -1, -1,
+                                "channels.%s: maps to \"%s\", which another channel already "
+                                "has", c->source, name);
+        }
+        copy_str(c->name, sizeof c->name, name);
+    }
+    sr_status s = to_si(c, mfile, err, true, k);
+    if (s != SR_OK)
+        return s;
+    const sr_canonical *can = sr_canonical_find(c->name);
+    if (can) {
+        /* a switch is thresholded, so its unit (V, counts) does not matter */
+        if (strcmp(can->quantity, "switch") && strcmp(can->unit, c->unit)) {
+            return sr_error_set(err, SR_E_MISMATCH, mfile, -1, -1,
+                                "channels.%s -> %s: unit %s after calibration, but %s is in "
+                                "%s",
+                                c->source, c->name, c->unit[0] ? c->unit : "(none)", c->name,
+                                can->unit[0] ? can->unit : "(none)");
+        }
+        copy_str(c->quantity, sizeof c->quantity, can->quantity);
+    }
     return SR_OK;
 }
 
@@ -282,38 +327,21 @@ static sr_channel *find_flag(sr_run *run, const char *name)
     return best;
 }
 
-/* A press is the first rising crossing of 60 % of the span that is still
- * above 40 % debounce_s later: contact bounce (a few ms) and glitches
- * shorter than debounce_s are ignored, and the event keeps the time of
- * first contact. Releases are found the same way. */
-static void switch_events(sr_run *run, const sr_channel *c, double debounce_s)
+/* The presses of the flag switch (events.c) of a channel held whole. */
+static void switch_events(sr_run *run, size_t ch, double debounce_s)
 {
+    const sr_channel *c = &run->channels[ch];
     double lo = INFINITY, hi = -INFINITY;
     for (int64_t i = 0; i < c->n; i++)
         if (isfinite(c->data[i])) {
             lo = c->data[i] < lo ? c->data[i] : lo;
             hi = c->data[i] > hi ? c->data[i] : hi;
         }
-    if (!(hi > lo))
+    ingest_switch d;
+    if (!ingest_switch_begin(&d, run, ch, lo, hi, c->n, debounce_s))
         return;
-    double on = lo + 0.6 * (hi - lo), off = lo + 0.4 * (hi - lo);
-    double hd = ceil(debounce_s * c->rate); /* compared in double: no overflow */
-    int64_t hold = hd < (double)c->n ? (int64_t)hd : c->n;
-    if (hold < 1)
-        hold = 1;
-    bool state = c->data[0] >= on;
-    for (int64_t i = 1; i < c->n; i++) {
-        double x = c->data[i];
-        int64_t j = i + hold < c->n ? i + hold : c->n - 1;
-        if (!state && x >= on && c->data[j] > off) {
-            sr_run_add_event(run, "flag", sr_channel_time(c, i));
-            state = true;
-            i = j;
-        } else if (state && x <= off && c->data[j] < on) {
-            state = false;
-            i = j;
-        }
-    }
+    ingest_switch_feed(&d, c->data, (size_t)c->n);
+    ingest_switch_end(&d);
 }
 
 /* ---- split ---- */
@@ -421,6 +449,12 @@ static sr_status write_one(sr_run *run, const char *dir, const sr_ingest_options
         cJSON_Delete(qa);
         return s;
     }
+    ingest_note_result(res, run, qa, nf, nw);
+    return SR_OK;
+}
+
+void ingest_note_result(sr_ingest_result *res, const sr_run *run, cJSON *qa, int nf, int nw)
+{
     if (res) {
         res->nruns++;
         res->qa_fail += nf;
@@ -433,7 +467,6 @@ static sr_status write_one(sr_run *run, const char *dir, const sr_ingest_options
         }
     }
     cJSON_Delete(qa);
-    return SR_OK;
 }
 
 /* The manifest run's field measurements (protractor inclinations, final
@@ -460,6 +493,35 @@ static sr_status add_measured(sr_run *run, const cJSON *mrun, const sr_ingest_op
 
 /* One run (test test_id) read, mapped, named and given its events. multi:
  * one of several tests converted together (its id gets the test's). */
+sr_status ingest_name_run(sr_run *run, const char *input, const sr_ingest_options *o,
+                          int64_t test_id, bool multi, const cJSON *m, const cJSON *mrun,
+                          long *flag, double *debounce_s, sr_error *err)
+{
+    const char *id = o->run_id ? o->run_id : mrun ? sr_json_string_or(mrun, "id", NULL) : NULL;
+    if (id && multi) {
+        char buf[sizeof run->id];
+        snprintf(buf, sizeof buf, "%.100s_T%lld", id, (long long)test_id);
+        copy_str(run->id, sizeof run->id, buf);
+    } else if (id) {
+        copy_str(run->id, sizeof run->id, id);
+    }
+    sr_status s = add_measured(run, mrun, o, input, err);
+    const cJSON *ev = cJSON_GetObjectItem(m, "events");
+    const char *fname = o->flag_channel ? o->flag_channel : sr_json_string_or(ev, "channel", NULL);
+    *debounce_s = o->debounce_s > 0 ? o->debounce_s
+                                    : sr_json_number_or(ev, "debounce_s", DEFAULT_DEBOUNCE_S);
+    sr_channel *fc = s == SR_OK ? find_flag(run, fname) : NULL;
+    *flag = fc ? (long)(fc - run->channels) : -1;
+    if (s == SR_OK && fname && !fc)
+        s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,
+                         "no flag channel \"%s\" in the recording", fname);
+    else if (fc)
+        copy_str(fc->quantity, sizeof fc->quantity, "switch");
+    return s;
+}
+
+/* One run (test test_id) read whole, mapped, named and given its events.
+ * multi: one of several tests converted together (its id gets the test's). */
 static sr_status build_run(const char *input, const sr_ingest_options *o, int64_t test_id,
                            bool multi, const cJSON *m, const cJSON *mrun, sr_run **out,
                            sr_error *err)
@@ -467,35 +529,15 @@ static sr_status build_run(const char *input, const sr_ingest_options *o, int64_
     sr_ingest_options oo = *o;
     oo.test_id = test_id;
     sr_run *run = NULL;
+    long flag = -1;
+    double deb = 0;
     sr_status s = sr_ingest_read(input, &oo, &run, err);
     if (s == SR_OK)
         s = sr_ingest_apply_manifest(run, m, o->manifest, err);
-    if (s == SR_OK) {
-        const char *id = o->run_id ? o->run_id : mrun ? sr_json_string_or(mrun, "id", NULL) : NULL;
-        if (id && multi) {
-            char buf[sizeof run->id];
-            snprintf(buf, sizeof buf, "%.100s_T%lld", id, (long long)test_id);
-            copy_str(run->id, sizeof run->id, buf);
-        } else if (id) {
-            copy_str(run->id, sizeof run->id, id);
-        }
-        s = add_measured(run, mrun, o, input, err);
-    }
-    if (s == SR_OK) {
-        const cJSON *ev = cJSON_GetObjectItem(m, "events");
-        const char *flag = o->flag_channel ? o->flag_channel
-                                           : sr_json_string_or(ev, "channel", NULL);
-        double deb = o->debounce_s > 0 ? o->debounce_s
-                                       : sr_json_number_or(ev, "debounce_s", DEFAULT_DEBOUNCE_S);
-        sr_channel *fc = find_flag(run, flag);
-        if (flag && !fc)
-            s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,
-                             "no flag channel \"%s\" in the recording", flag);
-        else if (fc) {
-            copy_str(fc->quantity, sizeof fc->quantity, "switch");
-            switch_events(run, fc, deb);
-        }
-    }
+    if (s == SR_OK)
+        s = ingest_name_run(run, input, o, test_id, multi, m, mrun, &flag, &deb, err);
+    if (s == SR_OK && flag >= 0)
+        switch_events(run, (size_t)flag, deb);
     if (s == SR_OK && o->split && run->nevents == 0)
         s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,
                          "--split: no flag events in the recording (flag channel?)");
@@ -602,6 +644,14 @@ sr_status sr_ingest_convert(const char *input, const char *outdir, const sr_inge
     if (s == SR_OK)
         s = sr_adir_begin(outdir, o.force, &d, err);
     for (size_t k = 0; k < nt && s == SR_OK; k++) {
+        if (ingest_streamable(input, &o)) {
+            s = ingest_convert_stream(input, sr_adir_path(d), nt == 1, &o, ids[k], nt > 1, m,
+                                      mrun, &th, res, err);
+            if (s != SR_E_UNSUPPORTED)
+                continue;
+            sr_error_clear(err); /* this test needs the whole path */
+            s = SR_OK;
+        }
         sr_run *run = NULL;
         s = build_run(input, &o, ids[k], nt > 1, m, mrun, &run, err);
         if (s == SR_OK)

@@ -1,0 +1,235 @@
+/* convert_stream.c — `convert` of an SIE test in bounded memory (issue 18
+ * item 1): decode, calibrate, QA and write block by block.
+ *
+ * 1. The SIE reader streams each channel's values (sie.h sr_sie_file_stream:
+ *    one block per channel in memory); before the first value the run's
+ *    layout is mapped, calibrated and named (the manifest, the flag channel),
+ *    so every value is calibrated as it arrives (ingest_calib_apply, the
+ *    steps of the whole path in the same order: the same bits), counted by
+ *    the QA's first pass and appended to the streaming run-store writer
+ *    (core runstore.h; queues of 512 KiB per channel).
+ * 2. The sample files are closed and read back in windows of 8192 frames
+ *    for the QA's further passes (exact order statistics, then the checks,
+ *    qa_stream.c) and the flag switch's events (events.c).
+ * 3. The GPS check compares the position with the speed sample by sample
+ *    and reads those channels whole (10 Hz in the seed's loggers: 0.6 MB
+ *    for two hours).
+ * 4. run.json and qa.json are written and the store committed, inside the
+ *    caller's staging folder (all outputs of a convert appear together).
+ * Memory: about 64 KiB x 8 B of queue + 300 KiB of QA state per channel,
+ * independent of the recording's length (bench/ingest_convert.c measures
+ * it). --split, --csv and --mat take the whole path (ingest.c). */
+#include "ingest_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "snowride/fsutil.h"
+#include "snowride/json.h"
+#include "snowride/sie.h"
+#include "qa_internal.h"
+
+#define BUF_SAMPLES 65536
+
+typedef struct conv {
+    const char *input, *stage;
+    bool at_root, multi;
+    const sr_ingest_options *o;
+    int64_t test_id;
+    const cJSON *m, *mrun;
+    const sr_qa_thresholds *th;
+    sr_run *run;              /* the layout (no data), owned by the reader */
+    ingest_calib *cal;
+    qa_stream *qa;
+    sr_run_stream *w;
+    double *buf;
+    long flag;
+    double debounce_s;
+    ingest_switch sw;
+    int pass;                 /* re-read passes done */
+} conv;
+
+/* The layout, before any value: mapped, named, the writer and QA opened. */
+static sr_status conv_begin(void *user, sr_run *run, const int64_t *expected, sr_error *err)
+{
+    conv *k = user;
+    k->run = run;
+    k->cal = calloc(run->nchannels + 1, sizeof *k->cal);
+    k->buf = malloc(BUF_SAMPLES * sizeof *k->buf);
+    if (!k->cal || !k->buf)
+        return sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
+    sr_status s = ingest_apply_manifest(run, k->m, k->o->manifest, k->cal, err);
+    if (s == SR_OK)
+        s = ingest_name_run(run, k->input, k->o, k->test_id, k->multi, k->m, k->mrun, &k->flag,
+                            &k->debounce_s, err);
+    char dir[1200];
+    if (k->at_root)
+        snprintf(dir, sizeof dir, "%s", k->stage);
+    else
+        snprintf(dir, sizeof dir, "%s/%s", k->stage, run->id);
+    if (s == SR_OK)
+        s = sr_run_stream_begin(run, expected, dir, true, &k->w, err);
+    if (s == SR_OK)
+        s = qa_stream_new(run, k->th, &k->qa, err);
+    return s;
+}
+
+/* Values of one channel: calibrated, counted, written. */
+static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_error *err)
+{
+    conv *k = user;
+    sr_status s = SR_OK;
+    while (n > 0 && s == SR_OK) {
+        size_t m = n < BUF_SAMPLES ? n : BUF_SAMPLES;
+        memcpy(k->buf, v, m * sizeof *v);
+        ingest_calib_apply(&k->cal[ch], k->buf, m);
+        qa_stream_feed(k->qa, ch, k->buf, m);
+        s = sr_run_stream_append(k->w, ch, k->buf, m, err);
+        v += m;
+        n -= m;
+    }
+    return s;
+}
+
+/* A window read back from the written store: to the QA's pass, and in the
+ * first pass to the flag switch. */
+static sr_status reread_chunk(void *user, size_t ch, const double *v, size_t n, sr_error *err)
+{
+    (void)err;
+    conv *k = user;
+    qa_stream_feed(k->qa, ch, v, n);
+    if (k->pass == 1 && (long)ch == k->flag)
+        ingest_switch_feed(&k->sw, v, n);
+    return SR_OK;
+}
+
+static sr_status reread(void *user, qa_stream *q, const bool *want, sr_error *err)
+{
+    (void)q;
+    conv *k = user;
+    k->pass++;
+    bool *w = malloc((k->run->nchannels + 1) * sizeof *w);
+    if (!w)
+        return sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
+    for (size_t i = 0; i < k->run->nchannels; i++)
+        w[i] = want[i] || (k->pass == 1 && (long)i == k->flag);
+    sr_status s = sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
+    free(w);
+    if (s == SR_OK && k->pass == 1 && k->flag >= 0)
+        ingest_switch_end(&k->sw);
+    return s;
+}
+
+static sr_status load_chunk(void *user, size_t ch, const double *v, size_t n, sr_error *err)
+{
+    (void)err;
+    sr_channel *c = &((conv *)user)->run->channels[ch];
+    memcpy(c->data + c->n, v, n * sizeof *v);
+    c->n += (int64_t)n;
+    return SR_OK;
+}
+
+/* The GPS check's channels, whole (they are small: see the top). */
+static sr_status load_gps(conv *k, sr_error *err)
+{
+    sr_run *run = k->run;
+    bool *need = calloc(run->nchannels + 1, sizeof *need);
+    int64_t *n = calloc(run->nchannels + 1, sizeof *n);
+    sr_status s = need && n ? SR_OK : sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "memory");
+    if (s == SR_OK)
+        qa_gps_channels(run, need);
+    for (size_t i = 0; i < run->nchannels && s == SR_OK; i++) {
+        sr_channel *c = &run->channels[i];
+        n[i] = c->n;
+        if (!need[i])
+            continue;
+        c->data = malloc((size_t)(c->n > 0 ? c->n : 1) * sizeof *c->data);
+        if (!c->data)
+            s = sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "GPS channel %s", c->name);
+        c->n = 0; /* counted again as it is read */
+    }
+    if (s == SR_OK)
+        s = sr_run_stream_read(sr_run_stream_path(k->w), run, need, load_chunk, k, err);
+    for (size_t i = 0; n && i < run->nchannels; i++)
+        run->channels[i].n = n[i];
+    free(need);
+    free(n);
+    return s;
+}
+
+/* After the decode: QA passes over the written store, events, qa.json,
+ * commit. */
+static sr_status conv_finish(conv *k, sr_ingest_result *res, sr_error *err)
+{
+    sr_status s = sr_run_stream_close_files(k->w, err);
+    bool want_sw = false;
+    if (s == SR_OK && k->flag >= 0) {
+        double lo, hi;
+        qa_stream_range(k->qa, (size_t)k->flag, &lo, &hi);
+        want_sw = ingest_switch_begin(&k->sw, k->run, (size_t)k->flag, lo, hi,
+                                      k->run->channels[k->flag].n, k->debounce_s);
+    }
+    if (!want_sw)
+        k->flag = -1;
+    if (s == SR_OK)
+        s = load_gps(k, err);
+    cJSON *qa = NULL;
+    int nf = 0, nw = 0;
+    if (s == SR_OK) {
+        s = qa_complete(k->run, k->qa, k->th, reread, k, &qa, &nf, &nw, err);
+        k->qa = NULL;
+    }
+    /* (the flag channel has samples, so its QA's check pass, the first
+     * re-read, fed the switch) */
+    if (s == SR_OK && k->o->strict && nf > 0)
+        s = sr_error_set(err, SR_E_RANGE, k->run->source, -1, -1,
+                         "run %s: %d channel(s) failed QA (--strict)", k->run->id, nf);
+    if (s == SR_OK) {
+        char p[4400];
+        sr_path_join(p, sizeof p, sr_run_stream_path(k->w), "qa.json");
+        s = sr_json_write_file(p, qa, true, err);
+    }
+    if (s == SR_OK) {
+        s = sr_run_stream_commit(k->w, err);
+        k->w = NULL;
+    }
+    if (s != SR_OK) {
+        cJSON_Delete(qa);
+        return s;
+    }
+    ingest_note_result(res, k->run, qa, nf, nw);
+    return SR_OK;
+}
+
+sr_status ingest_convert_stream(const char *input, const char *stage, bool at_root,
+                                const sr_ingest_options *o, int64_t test_id, bool multi,
+                                const cJSON *m, const cJSON *mrun, const sr_qa_thresholds *th,
+                                sr_ingest_result *res, sr_error *err)
+{
+    sr_sie_read_options so = sr_sie_read_options_default();
+    so.salvage = o->salvage;
+    sr_sie_file *f;
+    sr_status s = sr_sie_open(input, &so, &f, err);
+    if (s != SR_OK)
+        return s;
+    conv k = {.input = input, .stage = stage, .at_root = at_root, .multi = multi, .o = o,
+              .test_id = test_id, .m = m, .mrun = mrun, .th = th, .flag = -1};
+    sr_sie_sink sink = {conv_begin, conv_put, &k};
+    sr_run *run = NULL;
+    s = sr_sie_file_stream(f, test_id, &sink, &run, err);
+    sr_sie_close(f);
+    if (s == SR_OK && !k.w)
+        s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,
+                         "test %lld has no time-history channel with data", (long long)test_id);
+    if (s == SR_OK)
+        s = conv_finish(&k, res, err);
+    sr_run_stream_abort(k.w);
+    qa_stream_free(k.qa);
+    ingest_switch_free(&k.sw);
+    free(k.cal);
+    free(k.buf);
+    sr_run_free(run);
+    return s;
+}
