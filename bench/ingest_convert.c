@@ -15,7 +15,8 @@
  *             (then fsync-free, as convert; the file is removed).
  * Prints the three times, convert / I/O bound (target <= 4) and the peak
  * memory against the target 64 MiB + 1 MiB per channel. Everything it
- * wrote is deleted. Usage: bench_ingest_convert [MB] [--no-day]. */
+ * wrote is deleted. Usage: bench_ingest_convert [MB] [--no-day]
+ * [--day-s SECONDS] (the day's length, default 7200 s). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -210,9 +211,12 @@ int main(int argc, char **argv)
 {
     double mb = 208.0;
     int day = 1;
+    double day_s = 7200;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--no-day"))
             day = 0;
+        else if (!strcmp(argv[i], "--day-s") && i + 1 < argc)
+            day_s = atof(argv[++i]);
         else
             mb = atof(argv[i]);
     }
@@ -231,7 +235,7 @@ int main(int argc, char **argv)
     printf("bench_ingest_convert: program %s; times are wall clock, one run each\n", prog);
     int rc = one("A", tmp, prog, 4, 2000.0, (long long)(mb * 1e6 / 2 / 4));
     if (rc == 0 && day)
-        rc = one("day", tmp, prog, 32, 2500.0, 2LL * 3600 * 2500);
+        rc = one("day", tmp, prog, 32, 2500.0, (long long)(day_s * 2500));
     char cmd[200];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
     if (system(cmd) != 0)

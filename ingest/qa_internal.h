@@ -29,27 +29,45 @@ void qa_flag_end(qa_flag *f, cJSON *flags, cJSON *threshold);
 void qa_flag_drop(qa_flag *f);
 
 /* ---- exact k-th smallest (0-based) in passes (qa_order.c) ---- */
-#define QA_ORDER_BINS 4096
-#define QA_ORDER_CAP 4096
-enum { QA_ORDER_HIST, QA_ORDER_COLLECT, QA_ORDER_DONE };
+#define QA_ORDER_BINS1 32768  /* first pass, shared by a variable's ranks */
+#define QA_ORDER_BINS 4096    /* later passes, per rank */
+#define QA_ORDER_CAP 4096     /* values collected to pick a rank from */
+#define QA_ORDER_DEPTH 12
+enum { QA_ORDER_LEVEL1, QA_ORDER_HIST, QA_ORDER_COLLECT, QA_ORDER_DONE };
+typedef struct qa_level {
+    double lo, scale;      /* bin = floor((x - lo) * scale), clamped to [0, nb) */
+    int nb, j;             /* bins; the one kept */
+} qa_level;
+typedef struct qa_hist {
+    qa_level lev;
+    uint32_t *count;
+    double *first;         /* a bin's value, NaN once its values differ */
+} qa_hist;
 typedef struct qa_order {
-    int64_t k;
-    double lo, hi;         /* current interval; right end included when closed */
-    bool closed;
-    int state, passes;
-    int64_t below, count;  /* this pass: values < lo, values inside */
-    double vmin, vmax;     /* of the values inside */
-    uint32_t *hist;
-    double *edge, scale;
+    int64_t k, r;          /* global rank; rank inside the current set */
+    int state, depth;
+    qa_level lev[QA_ORDER_DEPTH];
+    qa_hist h;
     double *vals;
     int64_t nvals;
     double value;          /* the answer once state == QA_ORDER_DONE */
 } qa_order;
-/* k < 0: nothing wanted (done at once). [lo, hi]: every value's range. */
-void qa_order_init(qa_order *o, int64_t k, double lo, double hi);
-bool qa_order_begin(qa_order *o);   /* false: out of memory */
-void qa_order_add(qa_order *o, double x);
-void qa_order_end(qa_order *o);
+typedef struct qa_var {
+    double lo, hi;         /* every value's range (from the pass before) */
+    qa_level l1;
+    qa_hist h1;
+    qa_order *t[4];
+    int nt;
+    bool deep;             /* a rank past the first level (this pass) */
+} qa_var;
+void qa_var_init(qa_var *v, double lo, double hi);
+/* Rank k of the variable wanted in o (k < 0: none; o done at once). */
+void qa_var_want(qa_var *v, qa_order *o, int64_t k);
+bool qa_var_pending(const qa_var *v);
+bool qa_var_begin(qa_var *v);   /* before a pass; false: out of memory */
+void qa_var_add(qa_var *v, double x);
+void qa_var_end(qa_var *v);
+void qa_var_free(qa_var *v);
 void qa_order_free(qa_order *o);
 /* Type 7 (Hyndman & Fan; numpy's default): h = (m-1)p/100, the ranks
  * floor(h) and floor(h) + 1 and the weight f = h - floor(h). */

@@ -1,25 +1,29 @@
-/* qa_order.c — an exact order statistic of a stream, in passes over the
- * data with bounded memory (qa_internal.h), for the QA's p1/p99 and medians.
+/* qa_order.c — exact order statistics of a stream, in passes over the data
+ * with bounded memory (qa_internal.h), for the QA's p1/p99 and medians.
  *
- * Each pass counts the values below the current interval [lo, hi] and sorts
- * those inside into QA_ORDER_BINS bins with explicit edges (bin membership by
- * comparison only, so every pass agrees with the previous one on which value
- * is where). The bin holding the wanted rank becomes the next interval; once
- * it holds at most QA_ORDER_CAP values they are collected and the rank is
- * picked from them, or once all its values are equal (min == max) that is
- * the answer. The result is the exact k-th smallest value, the one a full
- * sort gives, so the type-7 percentile built from it is bit-identical to
- * core's sr_percentile (tests/ingest/test_qa_stream.c checks both on real
- * and synthetic data). Typically 2-3 passes; at most QA_ORDER_MAX_PASSES
- * (the interval shrinks by 4096 per pass; doubles run out of distinct
- * values first); past that (never seen) the interval's minimum is taken. */
+ * A variable (a channel's finite values, or its |steps|) has up to four
+ * wanted ranks. The first pass sorts every value into QA_ORDER_BINS1 bins
+ * over [min, max] (known from the pass before), shared by the ranks: a
+ * count per bin and whether all its values are equal. Bin of x =
+ * floor((x - lo) * scale), clamped: a monotone function, so the bins are
+ * ordered and the cumulative counts say which bin holds a rank; every later
+ * pass recomputes the same bin with the same operations, so membership never
+ * disagrees between passes. A rank whose bin holds one value is resolved;
+ * otherwise its bin is the next set: collected when it has at most
+ * QA_ORDER_CAP values (the rank then picked after a sort), else binned again
+ * (QA_ORDER_BINS bins over the bin's nominal range). The result is the exact
+ * k-th smallest value, the one a full sort gives, so the type-7 percentile
+ * built from it is bit-identical to core's sr_percentile
+ * (tests/ingest/test_qa_order.c: real and synthetic data). Quantised data
+ * (int16 loggers) resolve in one pass, continuous data in two; the nesting
+ * stops at QA_ORDER_DEPTH levels (the nominal range shrinks 4096-fold a
+ * level, doubles run out of distinct values first), where the bin's first
+ * value is taken (never seen). */
 #include "qa_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define QA_ORDER_MAX_PASSES 16
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -27,116 +31,177 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-void qa_order_init(qa_order *o, int64_t k, double lo, double hi)
+static inline int bin_of(const qa_level *l, double x)
+{
+    double f = (x - l->lo) * l->scale;
+    return !(f >= 0) ? 0 : f >= l->nb - 1 ? l->nb - 1 : (int)f;
+}
+
+static bool hist_alloc(qa_hist *h, const qa_level *l)
+{
+    h->lev = *l;
+    h->count = calloc((size_t)l->nb, sizeof *h->count);
+    h->first = malloc((size_t)l->nb * sizeof *h->first);
+    return h->count && h->first;
+}
+
+static void hist_free(qa_hist *h)
+{
+    free(h->count);
+    free(h->first);
+    h->count = NULL;
+    h->first = NULL;
+}
+
+static inline void hist_add(qa_hist *h, int b, double x)
+{
+    if (h->count[b]++ == 0)
+        h->first[b] = x;
+    else if (h->first[b] != x)
+        h->first[b] = NAN; /* values differ (only finite values come here) */
+}
+
+static qa_level level_over(double lo, double hi, int nb)
+{
+    qa_level l = {lo, nb / (hi - lo), nb, -1};
+    return l;
+}
+
+void qa_var_init(qa_var *v, double lo, double hi)
+{
+    memset(v, 0, sizeof *v);
+    v->lo = lo;
+    v->hi = hi;
+}
+
+void qa_var_want(qa_var *v, qa_order *o, int64_t k)
 {
     memset(o, 0, sizeof *o);
     o->k = k;
-    o->lo = lo;
-    o->hi = hi;
-    o->closed = true;
-    o->state = k < 0 ? QA_ORDER_DONE : QA_ORDER_HIST;
-    if (o->state != QA_ORDER_DONE && !(hi > lo)) {
-        o->state = QA_ORDER_DONE; /* one value (or none) */
-        o->value = lo;
+    o->state = QA_ORDER_DONE;
+    if (k < 0)
+        return;
+    if (!(v->hi > v->lo)) {
+        o->value = v->lo; /* every value equal */
+        return;
     }
+    o->state = QA_ORDER_LEVEL1;
+    v->t[v->nt++] = o;
+}
+
+bool qa_var_pending(const qa_var *v)
+{
+    for (int i = 0; i < v->nt; i++)
+        if (v->t[i]->state != QA_ORDER_DONE)
+            return true;
+    return false;
+}
+
+bool qa_var_begin(qa_var *v)
+{
+    bool level1 = false;
+    for (int i = 0; i < v->nt; i++) {
+        qa_order *o = v->t[i];
+        level1 |= o->state == QA_ORDER_LEVEL1;
+        o->nvals = 0;
+        if (o->state == QA_ORDER_COLLECT && !o->vals &&
+            !(o->vals = malloc(QA_ORDER_CAP * sizeof *o->vals)))
+            return false;
+        if (o->state == QA_ORDER_HIST) {
+            hist_free(&o->h);
+            qa_level l = o->lev[o->depth - 1];
+            double lo = l.lo + l.j / l.scale, hi = l.lo + (l.j + 1) / l.scale;
+            if (!hist_alloc(&o->h, &(qa_level){lo, QA_ORDER_BINS / (hi - lo), QA_ORDER_BINS, -1}))
+                return false;
+        }
+    }
+    v->deep = false;
+    for (int i = 0; i < v->nt; i++)
+        v->deep |= v->t[i]->state == QA_ORDER_COLLECT || v->t[i]->state == QA_ORDER_HIST;
+    v->l1 = level_over(v->lo, v->hi, QA_ORDER_BINS1);
+    return !level1 || hist_alloc(&v->h1, &v->l1);
+}
+
+void qa_var_add(qa_var *v, double x)
+{
+    int b1 = bin_of(&v->l1, x);
+    if (v->h1.count)
+        hist_add(&v->h1, b1, x);
+    for (int i = 0; v->deep && i < v->nt; i++) {
+        qa_order *o = v->t[i];
+        if (o->state != QA_ORDER_COLLECT && o->state != QA_ORDER_HIST)
+            continue;
+        if (b1 != o->lev[0].j)
+            continue;
+        int d = 1;
+        while (d < o->depth && bin_of(&o->lev[d], x) == o->lev[d].j)
+            d++;
+        if (d < o->depth)
+            continue;
+        if (o->state == QA_ORDER_COLLECT) {
+            if (o->nvals < QA_ORDER_CAP)
+                o->vals[o->nvals++] = x;
+        } else {
+            hist_add(&o->h, bin_of(&o->h.lev, x), x);
+        }
+    }
+}
+
+/* The bin of h holding rank o->r: resolved, or the next level. */
+static void descend(qa_order *o, qa_hist *h)
+{
+    int j = 0;
+    int64_t acc = 0;
+    while (j < h->lev.nb - 1 && acc + (int64_t)h->count[j] <= o->r)
+        acc += h->count[j++];
+    o->r -= acc;
+    if (h->count[j] > 0 && !isnan(h->first[j])) {
+        o->value = h->first[j];
+        o->state = QA_ORDER_DONE;
+    } else if (o->depth >= QA_ORDER_DEPTH) {
+        o->value = h->first[j]; /* never reached: see the top */
+        o->state = QA_ORDER_DONE;
+    } else {
+        o->lev[o->depth] = h->lev;
+        o->lev[o->depth].j = j;
+        o->depth++;
+        o->state = h->count[j] <= QA_ORDER_CAP ? QA_ORDER_COLLECT : QA_ORDER_HIST;
+    }
+}
+
+void qa_var_end(qa_var *v)
+{
+    for (int i = 0; i < v->nt; i++) {
+        qa_order *o = v->t[i];
+        if (o->state == QA_ORDER_LEVEL1) {
+            o->r = o->k;
+            descend(o, &v->h1);
+        } else if (o->state == QA_ORDER_HIST) {
+            descend(o, &o->h);
+        } else if (o->state == QA_ORDER_COLLECT) {
+            qsort(o->vals, (size_t)o->nvals, sizeof *o->vals, cmp_double);
+            o->value = o->nvals ? o->vals[o->r < o->nvals ? o->r : o->nvals - 1] : NAN;
+            o->state = QA_ORDER_DONE;
+        }
+        if (o->state == QA_ORDER_DONE)
+            qa_order_free(o);
+    }
+    hist_free(&v->h1);
 }
 
 void qa_order_free(qa_order *o)
 {
-    free(o->hist);
-    free(o->edge);
+    hist_free(&o->h);
     free(o->vals);
-    o->hist = NULL;
-    o->edge = NULL;
     o->vals = NULL;
 }
 
-/* Before a pass: bins and counters (memory only while unresolved). */
-bool qa_order_begin(qa_order *o)
+void qa_var_free(qa_var *v)
 {
-    if (o->state == QA_ORDER_DONE)
-        return true;
-    o->below = o->count = 0;
-    o->vmin = INFINITY;
-    o->vmax = -INFINITY;
-    if (o->state == QA_ORDER_COLLECT) {
-        o->vals = o->vals ? o->vals : malloc(QA_ORDER_CAP * sizeof *o->vals);
-        return o->vals != NULL;
-    }
-    o->hist = o->hist ? o->hist : malloc(QA_ORDER_BINS * sizeof *o->hist);
-    o->edge = o->edge ? o->edge : malloc((QA_ORDER_BINS + 1) * sizeof *o->edge);
-    if (!o->hist || !o->edge)
-        return false;
-    memset(o->hist, 0, QA_ORDER_BINS * sizeof *o->hist);
-    double w = (o->hi - o->lo) / QA_ORDER_BINS;
-    for (int j = 0; j < QA_ORDER_BINS; j++)
-        o->edge[j] = o->lo + w * j;
-    o->edge[QA_ORDER_BINS] = o->hi;
-    o->scale = QA_ORDER_BINS / (o->hi - o->lo);
-    return true;
-}
-
-void qa_order_add(qa_order *o, double x)
-{
-    if (x < o->lo) {
-        o->below++;
-        return;
-    }
-    if (!(x < o->hi || (o->closed && x == o->hi)))
-        return;
-    o->count++;
-    o->vmin = x < o->vmin ? x : o->vmin;
-    o->vmax = x > o->vmax ? x : o->vmax;
-    if (o->state == QA_ORDER_COLLECT) {
-        if (o->nvals < QA_ORDER_CAP)
-            o->vals[o->nvals++] = x;
-        return;
-    }
-    double f = (x - o->lo) * o->scale;
-    int j = !(f >= 0) ? 0 : f >= QA_ORDER_BINS - 1 ? QA_ORDER_BINS - 1 : (int)f;
-    /* the edges decide, not the rounding of f */
-    while (j > 0 && x < o->edge[j])
-        j--;
-    while (j < QA_ORDER_BINS - 1 && x >= o->edge[j + 1])
-        j++;
-    o->hist[j]++;
-}
-
-/* After a pass: resolved, or the next interval chosen. */
-void qa_order_end(qa_order *o)
-{
-    if (o->state == QA_ORDER_DONE)
-        return;
-    o->passes++;
-    int64_t r = o->k - o->below; /* rank inside the interval */
-    if (o->count == 0 || r < 0 || r >= o->count) {
-        o->value = o->count ? o->vmin : o->lo; /* cannot happen with the same data */
-        o->state = QA_ORDER_DONE;
-    } else if (o->vmin == o->vmax) {
-        o->value = o->vmin;
-        o->state = QA_ORDER_DONE;
-    } else if (o->state == QA_ORDER_COLLECT) {
-        qsort(o->vals, (size_t)o->nvals, sizeof *o->vals, cmp_double);
-        o->value = o->vals[r < o->nvals ? r : o->nvals - 1];
-        o->state = QA_ORDER_DONE;
-    } else if (o->passes >= QA_ORDER_MAX_PASSES) {
-        o->value = o->vmin;
-        o->state = QA_ORDER_DONE;
-    } else {
-        int j = 0;
-        int64_t acc = 0; /* values of the bins before j: k stays global */
-        while (j < QA_ORDER_BINS - 1 && acc + (int64_t)o->hist[j] <= r)
-            acc += o->hist[j++];
-        bool last = j == QA_ORDER_BINS - 1;
-        double nlo = o->edge[j], nhi = o->edge[j + 1];
-        o->closed = last ? o->closed : false;
-        o->lo = nlo;
-        o->hi = nhi;
-        o->state = o->hist[j] <= QA_ORDER_CAP ? QA_ORDER_COLLECT : QA_ORDER_HIST;
-        o->nvals = 0;
-    }
-    if (o->state == QA_ORDER_DONE)
-        qa_order_free(o);
+    hist_free(&v->h1);
+    for (int i = 0; i < v->nt; i++)
+        qa_order_free(v->t[i]);
+    v->nt = 0;
 }
 
 /* Type-7 percentile p of m values from the order statistics a = x(lo) and

@@ -51,6 +51,7 @@ typedef struct chan {
     size_t nbig, capbig;
     /* order statistics */
     qa_order ord[O_N];
+    qa_var vx, vs;               /* the finite values and the |steps| */
     double f1, f99, fs;
     double spread, sigma, tol;
     int64_t min_run, win;
@@ -208,46 +209,34 @@ static void clip_min_run(chan *h, const sr_qa_thresholds *t)
 static void order_setup(chan *h)
 {
     int64_t r;
+    qa_var_init(&h->vx, h->lo, h->hi);
+    qa_var_init(&h->vs, h->smin, h->smax);
     qa_percentile_ranks(h->m_fin, 1, &r, &h->f1);
-    qa_order_init(&h->ord[O_P1A], h->m_fin ? r : -1, h->lo, h->hi);
-    qa_order_init(&h->ord[O_P1B], h->m_fin && h->f1 != 0 && r + 1 < h->m_fin ? r + 1 : -1, h->lo,
-                  h->hi);
+    qa_var_want(&h->vx, &h->ord[O_P1A], h->m_fin ? r : -1);
+    qa_var_want(&h->vx, &h->ord[O_P1B], h->m_fin && h->f1 != 0 && r + 1 < h->m_fin ? r + 1 : -1);
     qa_percentile_ranks(h->m_fin, 99, &r, &h->f99);
-    qa_order_init(&h->ord[O_P99A], h->m_fin ? r : -1, h->lo, h->hi);
-    qa_order_init(&h->ord[O_P99B], h->m_fin && h->f99 != 0 && r + 1 < h->m_fin ? r + 1 : -1,
-                  h->lo, h->hi);
+    qa_var_want(&h->vx, &h->ord[O_P99A], h->m_fin ? r : -1);
+    qa_var_want(&h->vx, &h->ord[O_P99B], h->m_fin && h->f99 != 0 && r + 1 < h->m_fin ? r + 1 : -1);
     qa_percentile_ranks(h->m_step, 50, &r, &h->fs);
-    qa_order_init(&h->ord[O_STA], h->m_step ? r : -1, h->smin, h->smax);
-    qa_order_init(&h->ord[O_STB], h->m_step && h->fs != 0 && r + 1 < h->m_step ? r + 1 : -1,
-                  h->smin, h->smax);
+    qa_var_want(&h->vs, &h->ord[O_STA], h->m_step ? r : -1);
+    qa_var_want(&h->vs, &h->ord[O_STB], h->m_step && h->fs != 0 && r + 1 < h->m_step ? r + 1 : -1);
 }
 
 static bool orders_done(const chan *h)
 {
-    for (int k = 0; k < O_N; k++)
-        if (h->ord[k].state != QA_ORDER_DONE)
-            return false;
-    return true;
+    return !qa_var_pending(&h->vx) && !qa_var_pending(&h->vs);
 }
 
 static void feed_order(chan *h, const double *v, size_t n)
 {
-    bool want_x = false, want_s = false;
-    for (int k = 0; k < O_N; k++)
-        if (h->ord[k].state != QA_ORDER_DONE)
-            *(k < O_STA ? &want_x : &want_s) = true;
+    bool want_x = qa_var_pending(&h->vx), want_s = qa_var_pending(&h->vs);
     for (size_t i = 0; i < n; i++) {
         double x = v[i];
         if (isfinite(x)) {
-            for (int k = 0; want_x && k < O_STA; k++)
-                if (h->ord[k].state != QA_ORDER_DONE)
-                    qa_order_add(&h->ord[k], x);
-            if (want_s && isfinite(h->prev)) {
-                double s = fabs(x - h->prev);
-                for (int k = O_STA; k < O_N; k++)
-                    if (h->ord[k].state != QA_ORDER_DONE)
-                        qa_order_add(&h->ord[k], s);
-            }
+            if (want_x)
+                qa_var_add(&h->vx, x);
+            if (want_s && isfinite(h->prev))
+                qa_var_add(&h->vs, fabs(x - h->prev));
         }
         h->prev = x;
     }
@@ -404,6 +393,9 @@ static void flat_step(chan *h, int64_t j, double x)
     }
 }
 
+static inline double min2(double a, double b) { return b < a ? b : a; }
+static inline double max2(double a, double b) { return b > a ? b : a; }
+
 /* Median of 5: of x0..x3, the smallest and the largest lie on opposite
  * sides of the median of all five, so dropping them leaves it: the median
  * of x4 and the middle two of x0..x3. Samples with a NaN: insertion sort
@@ -421,9 +413,9 @@ static double median5(const double *x)
             }
         return a[2];
     }
-    double f = fmax(fmin(x[0], x[1]), fmin(x[2], x[3]));
-    double g = fmin(fmax(x[0], x[1]), fmax(x[2], x[3]));
-    double lo = fmin(f, g), hi = fmax(f, g);
+    double f = max2(min2(x[0], x[1]), min2(x[2], x[3]));
+    double g = min2(max2(x[0], x[1]), max2(x[2], x[3]));
+    double lo = min2(f, g), hi = max2(f, g);
     return x[4] < lo ? lo : x[4] > hi ? hi : x[4];
 }
 
@@ -532,8 +524,8 @@ static sr_status pass_end(qa_stream *q, chan *h, sr_error *err)
         order_setup(h);
         h->pass = P_ORDER;
     } else if (h->pass == P_ORDER) {
-        for (int k = 0; k < O_N; k++)
-            qa_order_end(&h->ord[k]);
+        qa_var_end(&h->vx);
+        qa_var_end(&h->vs);
     } else if (h->pass == P_CHECK) {
         checks_end(h, &q->t);
         h->pass = P_DONE;
@@ -541,14 +533,13 @@ static sr_status pass_end(qa_stream *q, chan *h, sr_error *err)
     }
     /* switches have no checks that need the order statistics */
     if (h->pass == P_ORDER && (orders_done(h) || h->is_switch)) {
-        for (int k = 0; k < O_N; k++)
-            qa_order_free(&h->ord[k]);
+        qa_var_free(&h->vx);
+        qa_var_free(&h->vs);
         s = check_setup(h, &q->t, err);
         h->pass = P_CHECK;
     }
-    for (int k = 0; s == SR_OK && h->pass == P_ORDER && k < O_N; k++)
-        if (!qa_order_begin(&h->ord[k]))
-            s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "QA of %s", h->c->name);
+    if (s == SR_OK && h->pass == P_ORDER && (!qa_var_begin(&h->vx) || !qa_var_begin(&h->vs)))
+        s = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "QA of %s", h->c->name);
     h->prev = NAN;
     return s;
 }
@@ -637,8 +628,8 @@ void qa_stream_free(qa_stream *q)
         chan *h = &q->ch[i];
         free(h->runs_small);
         free(h->runs_big);
-        for (int k = 0; k < O_N; k++)
-            qa_order_free(&h->ord[k]);
+        qa_var_free(&h->vx);
+        qa_var_free(&h->vs);
         mono_free(&h->mx);
         mono_free(&h->mn);
         for (int k = 0; k < 5; k++)
