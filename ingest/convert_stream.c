@@ -49,6 +49,7 @@ typedef struct conv {
     double debounce_s;
     ingest_switch sw;
     int pass;                 /* re-read passes done */
+    int64_t *fill;            /* GPS channels: samples loaded */
 } conv;
 
 /* The layout, before any value: mapped, named, the writer and QA opened. */
@@ -125,9 +126,9 @@ static sr_status reread(void *user, qa_stream *q, const bool *want, sr_error *er
 static sr_status load_chunk(void *user, size_t ch, const double *v, size_t n, sr_error *err)
 {
     (void)err;
-    sr_channel *c = &((conv *)user)->run->channels[ch];
-    memcpy(c->data + c->n, v, n * sizeof *v);
-    c->n += (int64_t)n;
+    conv *k = user;
+    memcpy(k->run->channels[ch].data + k->fill[ch], v, n * sizeof *v);
+    k->fill[ch] += (int64_t)n;
     return SR_OK;
 }
 
@@ -136,26 +137,19 @@ static sr_status load_gps(conv *k, sr_error *err)
 {
     sr_run *run = k->run;
     bool *need = calloc(run->nchannels + 1, sizeof *need);
-    int64_t *n = calloc(run->nchannels + 1, sizeof *n);
-    sr_status s = need && n ? SR_OK : sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "memory");
+    k->fill = calloc(run->nchannels + 1, sizeof *k->fill);
+    sr_status s = need && k->fill ? SR_OK
+                                  : sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "memory");
     if (s == SR_OK)
         qa_gps_channels(run, need);
     for (size_t i = 0; i < run->nchannels && s == SR_OK; i++) {
         sr_channel *c = &run->channels[i];
-        n[i] = c->n;
-        if (!need[i])
-            continue;
-        c->data = malloc((size_t)(c->n > 0 ? c->n : 1) * sizeof *c->data);
-        if (!c->data)
+        if (need[i] && !(c->data = malloc((size_t)(c->n > 0 ? c->n : 1) * sizeof *c->data)))
             s = sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "GPS channel %s", c->name);
-        c->n = 0; /* counted again as it is read */
     }
     if (s == SR_OK)
         s = sr_run_stream_read(sr_run_stream_path(k->w), run, need, load_chunk, k, err);
-    for (size_t i = 0; n && i < run->nchannels; i++)
-        run->channels[i].n = n[i];
     free(need);
-    free(n);
     return s;
 }
 
@@ -223,13 +217,21 @@ sr_status ingest_convert_stream(const char *input, const char *stage, bool at_ro
     if (s == SR_OK && !k.w)
         s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,
                          "test %lld has no time-history channel with data", (long long)test_id);
-    if (s == SR_OK)
+    if (s == SR_OK) {
+        /* run.json's keys in the whole path's order: the reader's record
+         * first, then what the manifest left unmapped */
+        cJSON *ing = cJSON_GetObjectItem(run->extra, "ingest");
+        cJSON *um = cJSON_DetachItemFromObject(ing, "unmapped");
+        if (um)
+            cJSON_AddItemToObject(ing, "unmapped", um);
         s = conv_finish(&k, res, err);
+    }
     sr_run_stream_abort(k.w);
     qa_stream_free(k.qa);
     ingest_switch_free(&k.sw);
     free(k.cal);
     free(k.buf);
+    free(k.fill);
     sr_run_free(run);
     return s;
 }
