@@ -65,6 +65,7 @@ bool ingest_streamable(const char *input, const sr_ingest_options *o)
 {
     const char *whole = getenv("SNOWRIDE_INGEST_WHOLE");
     return !(whole && whole[0] && strcmp(whole, "0")) && !o->split && !o->csv && !o->mat &&
+           sr_path_exists(input) && !sr_path_is_dir(input) &&
            (looks_sie(input) || has_ext(input, ".sie"));
 }
 
