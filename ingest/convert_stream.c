@@ -202,10 +202,8 @@ sr_status ingest_convert_stream(const char *input, const char *stage, bool at_ro
                                 const cJSON *m, const cJSON *mrun, const sr_qa_thresholds *th,
                                 sr_ingest_result *res, sr_error *err)
 {
-    sr_sie_read_options so = sr_sie_read_options_default();
-    so.salvage = o->salvage;
     sr_sie_file *f;
-    sr_status s = sr_sie_open(input, &so, &f, err);
+    sr_status s = ingest_open_sie(input, o->salvage, &f, err);
     if (s != SR_OK)
         return s;
     conv k = {.input = input, .stage = stage, .at_root = at_root, .multi = multi, .o = o,

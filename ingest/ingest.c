@@ -61,6 +61,13 @@ static bool has_ext(const char *path, const char *ext)
     return a > b && !strcasecmp(path + a - b, ext);
 }
 
+sr_status ingest_open_sie(const char *input, bool salvage, sr_sie_file **f, sr_error *err)
+{
+    sr_sie_read_options so = sr_sie_read_options_default();
+    so.salvage = salvage;
+    return sr_sie_open(input, &so, f, err);
+}
+
 bool ingest_streamable(const char *input, const sr_ingest_options *o)
 {
     const char *whole = getenv("SNOWRIDE_INGEST_WHOLE");
@@ -589,10 +596,8 @@ static sr_status tests_to_convert(const char *input, const sr_ingest_options *o,
     ids[0] = o->test_id;
     if (o->test_id >= 0 || !(looks_sie(input) || has_ext(input, ".sie")))
         return SR_OK;
-    sr_sie_read_options so = sr_sie_read_options_default();
-    so.salvage = o->salvage;
     sr_sie_file *f;
-    sr_status s = sr_sie_open(input, &so, &f, err);
+    sr_status s = ingest_open_sie(input, o->salvage, &f, err);
     if (s != SR_OK)
         return s;
     size_t k = 0;

@@ -9,6 +9,7 @@
 #include "snowride/ingest.h"
 #include "snowride/qa.h"
 #include "snowride/runstore.h"
+#include "snowride/sie.h"
 
 /* ---- the flag switch's presses, fed in windows (events.c) ---- */
 typedef struct ingest_switch {
@@ -62,6 +63,8 @@ sr_status ingest_convert_stream(const char *input, const char *stage, bool at_ro
  * (those hold whole channels), and SNOWRIDE_INGEST_WHOLE unset (tests
  * compare both paths). */
 bool ingest_streamable(const char *input, const sr_ingest_options *o);
+/* sr_sie_open with the default options and salvage as asked. */
+sr_status ingest_open_sie(const char *input, bool salvage, sr_sie_file **f, sr_error *err);
 /* Record a written run's QA in res (as the whole path does); takes qa. */
 void ingest_note_result(sr_ingest_result *res, const sr_run *run, cJSON *qa, int nf, int nw);
 
