@@ -349,6 +349,19 @@ static void clip_run_end(chan *h, int64_t end)
  * window [fi, j) with its running maximum and minimum. */
 static void flat_step(chan *h, int64_t j, double x)
 {
+    /* the common case of a live signal: a window of one sample that x
+     * leaves at once; the loop below would drop it and start over at x */
+    if (!h->extend && j - h->fi == 1 && isfinite(x) && !(0 > h->tol)) {
+        double w = mono_front(&h->mx), a = x > w ? x : w, b = x < w ? x : w;
+        if (a - b > h->tol) {
+            h->fi = j;
+            h->mx.head = h->mn.head = 0;
+            h->mx.len = h->mn.len = 1;
+            h->mx.idx[0] = h->mn.idx[0] = j;
+            h->mx.val[0] = h->mn.val[0] = x;
+            return;
+        }
+    }
     for (;;) {
         if (h->extend) {
             if (isfinite(x)) {
