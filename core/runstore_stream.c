@@ -61,6 +61,7 @@ struct sr_run_stream {
     rate_file *files;
     size_t nfiles;
     double *frame_buf, *col_buf;
+    size_t nch;                /* the layout's channels (abort runs without it) */
     bool closed;
 };
 
@@ -238,13 +239,15 @@ sr_status sr_run_stream_begin(sr_run *layout, const int64_t *expected, const cha
     w->run = layout;
     snprintf(w->target, sizeof w->target, "%s", dir);
     size_t nch = layout->nchannels, maxcol = 0;
+    w->nch = nch;
     w->q = calloc(nch, sizeof *w->q);
     w->file_of = calloc(nch, sizeof *w->file_of);
     sr_status s = w->q && w->file_of ? SR_OK
                                      : sr_error_set(err, SR_E_NOMEM, dir, -1, -1, "out of memory");
+    for (size_t i = 0; i < nch && w->q; i++)
+        w->q[i].spill = -1; /* before anything can fail: abort closes them */
     for (size_t i = 0; i < nch && s == SR_OK; i++) {
         layout->channels[i].n = 0;
-        w->q[i].spill = -1;
         if (!(w->q[i].buf = malloc(QUEUE_SAMPLES * sizeof(double))))
             s = sr_error_set(err, SR_E_NOMEM, dir, -1, -1, "out of memory");
     }
@@ -382,7 +385,7 @@ void sr_run_stream_abort(sr_run_stream *w)
             sf_close(w->files[r].sf);
         free(w->files[r].cols);
     }
-    for (size_t i = 0; w->q && i < w->run->nchannels; i++) {
+    for (size_t i = 0; w->q && i < w->nch; i++) {
         if (w->q[i].spill >= 0)
             close(w->q[i].spill);
         free(w->q[i].buf);

@@ -189,7 +189,8 @@ static void clip_min_run(chan *h, const sr_qa_thresholds *t)
     if (h->run_len > 0)
         count_run(h, h->run_len);
     h->run_len = 0;
-    qsort(h->runs_big, h->nbig, sizeof *h->runs_big, cmp_i64);
+    if (h->nbig > 1)
+        qsort(h->runs_big, h->nbig, sizeof *h->runs_big, cmp_i64);
     double mr = ceil(t->clip_min_s * h->c->rate); /* clamped in double: no overflow */
     h->min_run = mr < (double)h->n + 1 ? (int64_t)mr : h->n + 1;
     if (h->min_run < t->clip_min_samples)
