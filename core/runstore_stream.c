@@ -392,12 +392,9 @@ void sr_run_stream_abort(sr_run_stream *w)
     }
     if (w->dir)
         sr_adir_abort(w->dir);
-    free(w->files);
-    free(w->q);
-    free(w->file_of);
-    free(w->frame_buf);
-    free(w->col_buf);
-    free(w);
+    void *owned[] = {w->files, w->q, w->file_of, w->frame_buf, w->col_buf, w};
+    for (size_t i = 0; i < sizeof owned / sizeof owned[0]; i++)
+        free(owned[i]);
 }
 
 /* ---- reading in windows ---- */

@@ -137,6 +137,21 @@ static void check_gps(sr_run *run, const sr_qa_thresholds *t, cJSON *chans)
     qa_flag_end(&f, cJSON_GetObjectItem(co, "flags"), th);
 }
 
+/* A warning of one range [a, b] on channel c's flags in chans; returns its
+ * (empty) threshold object to fill. */
+static cJSON *run_warning(cJSON *chans, const sr_channel *c, const char *check, double a, double b)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "check", check);
+    cJSON_AddStringToObject(o, "severity", "warn");
+    double r[2] = {a, b};
+    cJSON_AddItemToArray(cJSON_AddArrayToObject(o, "ranges"), cJSON_CreateDoubleArray(r, 2));
+    cJSON_AddNumberToObject(o, "count", 1);
+    cJSON *th = cJSON_AddObjectToObject(o, "threshold");
+    cJSON_AddItemToArray(cJSON_GetObjectItem(cJSON_GetObjectItem(chans, c->name), "flags"), o);
+    return th;
+}
+
 /* The reader's "possibly truncated" (a cut at a block boundary that the
  * format cannot prove): a warning on every channel, from its last sample. */
 static void check_truncation(sr_run *run, cJSON *chans)
@@ -146,16 +161,9 @@ static void check_truncation(sr_run *run, cJSON *chans)
         return;
     for (size_t i = 0; i < run->nchannels; i++) {
         const sr_channel *c = &run->channels[i];
-        cJSON *o = cJSON_CreateObject();
-        cJSON_AddStringToObject(o, "check", "possibly_truncated");
-        cJSON_AddStringToObject(o, "severity", "warn");
-        double e = sr_channel_time(c, c->n > 0 ? c->n - 1 : 0), r[2] = {e, e};
-        cJSON *rs = cJSON_AddArrayToObject(o, "ranges");
-        cJSON_AddItemToArray(rs, cJSON_CreateDoubleArray(r, 2));
-        cJSON_AddNumberToObject(o, "count", 1);
-        cJSON *th = cJSON_AddObjectToObject(o, "threshold");
-        cJSON_AddStringToObject(th, "why", pt->valuestring);
-        cJSON_AddItemToArray(cJSON_GetObjectItem(cJSON_GetObjectItem(chans, c->name), "flags"), o);
+        double e = sr_channel_time(c, c->n > 0 ? c->n - 1 : 0);
+        cJSON_AddStringToObject(run_warning(chans, c, "possibly_truncated", e, e), "why",
+                                pt->valuestring);
     }
 }
 
@@ -172,16 +180,8 @@ static void check_durations(sr_run *run, const sr_qa_thresholds *t, cJSON *chans
         double e = c->t0 + (double)c->n / c->rate;
         if (tend - e <= t->duration_tol_s)
             continue;
-        cJSON *o = cJSON_CreateObject();
-        cJSON_AddStringToObject(o, "check", "duration");
-        cJSON_AddStringToObject(o, "severity", "warn");
-        double r[2] = {e, tend};
-        cJSON *rs = cJSON_AddArrayToObject(o, "ranges");
-        cJSON_AddItemToArray(rs, cJSON_CreateDoubleArray(r, 2));
-        cJSON_AddNumberToObject(o, "count", 1);
-        cJSON *th = cJSON_AddObjectToObject(o, "threshold");
-        cJSON_AddNumberToObject(th, "tolerance_s", t->duration_tol_s);
-        cJSON_AddItemToArray(cJSON_GetObjectItem(cJSON_GetObjectItem(chans, c->name), "flags"), o);
+        cJSON_AddNumberToObject(run_warning(chans, c, "duration", e, tend), "tolerance_s",
+                                t->duration_tol_s);
     }
 }
 
@@ -217,16 +217,15 @@ sr_status sr_qa_run(sr_run *run, const sr_qa_thresholds *th, cJSON **qa_json, in
 
 static cJSON *thresholds_json(const sr_qa_thresholds *t)
 {
+    const struct { const char *key; double value; } rows[] = {
+        {"sat_frac", t->sat_frac}, {"clip_min_s", t->clip_min_s},
+        {"clip_min_samples", t->clip_min_samples}, {"flat_min_s", t->flat_min_s},
+        {"flat_rel", t->flat_rel}, {"spike_z", t->spike_z}, {"gps_factor", t->gps_factor},
+        {"gps_slack_m", t->gps_slack_m}, {"duration_tol_s", t->duration_tol_s},
+    };
     cJSON *tj = cJSON_CreateObject();
-    cJSON_AddNumberToObject(tj, "sat_frac", t->sat_frac);
-    cJSON_AddNumberToObject(tj, "clip_min_s", t->clip_min_s);
-    cJSON_AddNumberToObject(tj, "clip_min_samples", t->clip_min_samples);
-    cJSON_AddNumberToObject(tj, "flat_min_s", t->flat_min_s);
-    cJSON_AddNumberToObject(tj, "flat_rel", t->flat_rel);
-    cJSON_AddNumberToObject(tj, "spike_z", t->spike_z);
-    cJSON_AddNumberToObject(tj, "gps_factor", t->gps_factor);
-    cJSON_AddNumberToObject(tj, "gps_slack_m", t->gps_slack_m);
-    cJSON_AddNumberToObject(tj, "duration_tol_s", t->duration_tol_s);
+    for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++)
+        cJSON_AddNumberToObject(tj, rows[i].key, rows[i].value);
     return tj;
 }
 

@@ -29,9 +29,12 @@ enum { P_STATS, P_ORDER, P_CHECK, P_DONE };
 enum { O_P1A, O_P1B, O_P99A, O_P99B, O_STA, O_STB, O_N };
 
 /* Monotone queue of (index, value) for a sliding maximum or minimum. */
+typedef struct mono_item {
+    int64_t idx;
+    double val;
+} mono_item;
 typedef struct mono {
-    int64_t *idx;
-    double *val;
+    mono_item *q;
     size_t cap, head, len;
 } mono;
 
@@ -252,36 +255,29 @@ static double ord_value(const chan *h, int k)
 
 static bool mono_alloc(mono *m, size_t cap)
 {
-    m->idx = malloc(cap * sizeof *m->idx);
-    m->val = malloc(cap * sizeof *m->val);
-    m->cap = cap;
-    m->head = m->len = 0;
-    return m->idx && m->val;
+    *m = (mono){malloc(cap * sizeof *m->q), cap, 0, 0};
+    return m->q != NULL;
 }
 
 static void mono_free(mono *m)
 {
-    free(m->idx);
-    free(m->val);
-    m->idx = NULL;
-    m->val = NULL;
+    free(m->q);
+    m->q = NULL;
 }
 
-static double mono_front(const mono *m) { return m->val[m->head]; }
+static double mono_front(const mono *m) { return m->q[m->head].val; }
 
 static void mono_push(mono *m, int64_t i, double x, int sign)
 {
     /* sign +1 keeps the maximum at the front, -1 the minimum */
-    while (m->len && sign * (m->val[(m->head + m->len - 1) % m->cap] - x) <= 0)
+    while (m->len && sign * (m->q[(m->head + m->len - 1) % m->cap].val - x) <= 0)
         m->len--;
-    size_t at = (m->head + m->len++) % m->cap;
-    m->idx[at] = i;
-    m->val[at] = x;
+    m->q[(m->head + m->len++) % m->cap] = (mono_item){i, x};
 }
 
 static void mono_pop_to(mono *m, int64_t i)
 {
-    while (m->len && m->idx[m->head] < i) {
+    while (m->len && m->q[m->head].idx < i) {
         m->head = (m->head + 1) % m->cap;
         m->len--;
     }
@@ -358,8 +354,7 @@ static void flat_step(chan *h, int64_t j, double x)
             h->fi = j;
             h->mx.head = h->mn.head = 0;
             h->mx.len = h->mn.len = 1;
-            h->mx.idx[0] = h->mn.idx[0] = j;
-            h->mx.val[0] = h->mn.val[0] = x;
+            h->mx.q[0] = h->mn.q[0] = (mono_item){j, x};
             return;
         }
     }

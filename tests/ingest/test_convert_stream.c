@@ -46,12 +46,11 @@ static double sample(int c, int i, int test)
     }
 }
 
-static const char *make_recording(void)
+/* The two-test day into path. */
+static void make_recording(const char *path)
 {
-    static char path[700];
-    snprintf(path, sizeof path, "%s/day.sie", dir);
-    sr_sie_writer *w;
     sr_error err;
+    sr_sie_writer *w = NULL;
     sr_sie_writer_open(path, true, NULL, &w, &err);
     for (int test = 0; test < 2; test++) {
         sr_sie_writer_begin_test(w, "2007-02-14T10:00:00-0500", NULL, &err);
@@ -93,7 +92,6 @@ static const char *make_recording(void)
         sr_sie_writer_end_test(w, &err);
     }
     SR_CHECK(sr_sie_writer_close(w, &err) == SR_OK, "recording written");
-    return path;
 }
 
 static const char *make_manifest(void)
@@ -147,13 +145,9 @@ static void both_ways(const char *what, const char *input, const sr_ingest_optio
     free(out);
 }
 
-static void realdata(void)
+/* shared: the folder holding realdata/ */
+static void realdata(const char *shared)
 {
-    const char *shared = sr_test_shared_dir();
-    if (!shared) {
-        printf("test_convert_stream: ../shared/realdata absent: real files skipped\n");
-        return;
-    }
     const char *files[] = {"sie_comprehensive2_VBM_20050908.sie", "sie_float_conversions_20050908.sie",
                            "sie_min_timhis_a_19EFAA61.sie", "sie_seek_test.sie",
                            "can_raw_test-v-1-5-0-129-build-1218.sie"};
@@ -188,7 +182,9 @@ int main(void)
 {
     sr_test_begin("ingest_convert_stream");
     snprintf(dir, sizeof dir, "%s", sr_test_tmpdir());
-    const char *rec = make_recording();
+    char rec[700];
+    snprintf(rec, sizeof rec, "%s/day.sie", dir);
+    make_recording(rec);
     sr_ingest_options o = sr_ingest_options_default();
     both_ways("two tests, no manifest", rec, &o);
     o.manifest = make_manifest();
@@ -197,6 +193,9 @@ int main(void)
     both_ways("--test 0, manifest", rec, &o);
     o.strict = true;
     both_ways("--test 0 --strict (QA fails)", rec, &o);
-    realdata();
+    if (sr_test_shared_dir())
+        realdata(sr_test_shared_dir());
+    else
+        printf("test_convert_stream: ../shared/realdata absent: real files skipped\n");
     return sr_test_end();
 }
