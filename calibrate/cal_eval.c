@@ -55,6 +55,7 @@ sr_status sr_cal_simulate(const sr_cal_problem *c, size_t k, const sr_vehicle *v
 typedef struct pool {
     sr_cal_problem *c;
     size_t K, ntasks, next;
+    size_t order[SR_CAL_MAX_RUNS]; /* runs, longest simulation first */
     const double *X;
     double *R;
     pthread_mutex_t lock;
@@ -102,7 +103,7 @@ static void *worker(void *arg)
         pthread_mutex_unlock(&P->lock);
         if (t >= P->ntasks)
             return NULL;
-        task(P, t / P->c->nruns, t % P->c->nruns);
+        task(P, t / P->c->nruns, P->order[t % P->c->nruns]);
     }
 }
 
@@ -110,6 +111,15 @@ sr_status sr_cal_eval(sr_cal_problem *c, size_t K, const double *X, double *R, s
 {
     pool P = {.c = c, .K = K, .ntasks = K * c->nruns, .X = X, .R = R, .st = SR_OK};
     sr_error_clear(&P.err);
+    /* longest first, so that the threads finish a batch together */
+    for (size_t k = 0; k < c->nruns; k++) {
+        size_t m = k;
+        while (m > 0 && c->runs[P.order[m - 1]].duration < c->runs[k].duration) {
+            P.order[m] = P.order[m - 1];
+            m--;
+        }
+        P.order[m] = k;
+    }
     pthread_mutex_init(&P.lock, NULL);
     int jobs = c->opts.jobs > 0 ? c->opts.jobs : 1;
     if ((size_t)jobs > P.ntasks)

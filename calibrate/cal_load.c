@@ -21,6 +21,7 @@ void sr_cal_opts_default(sr_cal_opts *o)
     o->max_iter = 25;
     o->starts = 1;
     o->fd_step = 0.02;
+    o->broyden_max = 8;
     o->rtol = 1e-4;
     o->seed = 14;
 }

@@ -20,12 +20,20 @@
 
 typedef struct fitctx {
     sr_cal_problem *c;
-    double *X, *R;          /* (np+1) parameter vectors and their residuals */
+    double *X, *R;          /* one parameter vector and its residuals (f calls) */
     double ucache[SR_CAL_MAX_PARAMS];
     bool have_cache;
+    cal_jac jac;            /* the Jacobian in u (cal_jac.c) */
+    bool force_fd;          /* the next df call takes differences */
+    bool jac_updated;       /* the Jacobian GSL holds is a Broyden update */
     sr_status st;
     sr_error err;
 } fitctx;
+
+static double fd_step(const sr_cal_problem *c)
+{
+    return c->opts.fd_step > 0 ? c->opts.fd_step : 0.02;
+}
 
 static void u_to_x(const sr_cal_problem *c, const double *u, double *x)
 {
@@ -33,57 +41,60 @@ static void u_to_x(const sr_cal_problem *c, const double *u, double *x)
         x[j] = sr_cal_to_x(&c->p[j], u[j]);
 }
 
+static void get_u(const sr_cal_problem *c, const gsl_vector *u, double *uu)
+{
+    for (size_t j = 0; j < c->np; j++)
+        uu[j] = gsl_vector_get(u, j);
+}
+
+/* Residuals at u into F->R, from the cache when u is the last point. */
+static sr_status eval_at(fitctx *F, const double *uu)
+{
+    sr_cal_problem *c = F->c;
+    if (F->have_cache && !memcmp(uu, F->ucache, c->np * sizeof *uu))
+        return SR_OK;
+    u_to_x(c, uu, F->X);
+    sr_status st = sr_cal_eval(c, 1, F->X, F->R, &F->err);
+    if (st != SR_OK)
+        return st;
+    memcpy(F->ucache, uu, c->np * sizeof *uu);
+    F->have_cache = true;
+    return SR_OK;
+}
+
 static int f_cb(const gsl_vector *u, void *params, gsl_vector *f)
 {
     fitctx *F = params;
-    sr_cal_problem *c = F->c;
     double uu[SR_CAL_MAX_PARAMS];
-    for (size_t j = 0; j < c->np; j++)
-        uu[j] = gsl_vector_get(u, j);
-    u_to_x(c, uu, F->X);
-    sr_status st = sr_cal_eval(c, 1, F->X, F->R, &F->err);
-    if (st != SR_OK) {
-        F->st = st;
+    get_u(F->c, u, uu);
+    if ((F->st = eval_at(F, uu)) != SR_OK)
         return GSL_EFAILED;
-    }
-    for (size_t i = 0; i < c->nres; i++)
+    for (size_t i = 0; i < F->c->nres; i++)
         gsl_vector_set(f, i, F->R[i]);
-    memcpy(F->ucache, uu, sizeof uu);
-    F->have_cache = true;
     return GSL_SUCCESS;
 }
 
+/* GSL asks for the Jacobian at the point it has just accepted (whose
+ * residuals are cached): a Broyden update from the last one while the
+ * budget lasts, differences otherwise (cal_jac.c). */
 static int df_cb(const gsl_vector *u, void *params, gsl_matrix *J)
 {
     fitctx *F = params;
     sr_cal_problem *c = F->c;
     size_t np = c->np, n = c->nres;
     double uu[SR_CAL_MAX_PARAMS];
-    for (size_t j = 0; j < np; j++)
-        uu[j] = gsl_vector_get(u, j);
-    bool cached = F->have_cache && !memcmp(uu, F->ucache, np * sizeof *uu);
-    /* row 0: the point itself (unless cached), rows 1..np: one step each */
-    size_t first = cached ? 1 : 0;
-    double h = c->opts.fd_step > 0 ? c->opts.fd_step : 0.02;
-    for (size_t q = first; q <= np; q++) {
-        double v[SR_CAL_MAX_PARAMS];
-        memcpy(v, uu, sizeof v);
-        if (q > 0)
-            v[q - 1] += h;
-        u_to_x(c, v, F->X + q * np);
-    }
-    sr_status st = sr_cal_eval(c, np + 1 - first, F->X + first * np, F->R + first * n, &F->err);
-    if (st != SR_OK) {
-        F->st = st;
+    get_u(c, u, uu);
+    if ((F->st = eval_at(F, uu)) != SR_OK)
         return GSL_EFAILED;
-    }
-    if (!cached) {
-        F->have_cache = true;
-        memcpy(F->ucache, uu, sizeof uu);
-    }
-    for (size_t q = 1; q <= np; q++)
-        for (size_t i = 0; i < n; i++)
-            gsl_matrix_set(J, i, q - 1, (F->R[q * n + i] - F->R[i]) / h);
+    bool update = !F->force_fd && F->jac.updates < c->opts.broyden_max &&
+                  cal_jac_broyden(c, &F->jac, uu, F->R);
+    if (!update && (F->st = cal_jac_fd(c, &F->jac, uu, F->R, fd_step(c), &F->err)) != SR_OK)
+        return GSL_EFAILED;
+    F->force_fd = false;
+    F->jac_updated = update;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < np; j++)
+            gsl_matrix_set(J, i, j, F->jac.J[i * np + j]);
     return GSL_SUCCESS;
 }
 
@@ -125,6 +136,8 @@ static void record(sr_cal_problem *c, int s, int it, const gsl_vector *u, const 
     h->chi2 = chi;
     for (size_t j = 0; j < c->np; j++)
         h->x[j] = sr_cal_to_x(&c->p[j], gsl_vector_get(u, j));
+    if (c->opts.on_iter)
+        c->opts.on_iter(c->opts.on_iter_ctx, c, h);
 }
 
 typedef struct start_result {
@@ -134,8 +147,58 @@ typedef struct start_result {
     char stop[128];
 } start_result;
 
-/* One start: iterate to convergence or max_iter; the result's Jacobian is
- * turned from u to x (J_x = J_u / (dx/du)). */
+/* Restart the trust region at its current point with a difference
+ * Jacobian (after it stalled or converged on an updated one). */
+static int refresh(fitctx *F, gsl_multifit_nlinear_fdf *fdf, gsl_multifit_nlinear_workspace *w)
+{
+    double u[SR_CAL_MAX_PARAMS];
+    get_u(F->c, w->x, u);
+    gsl_vector_view uv = gsl_vector_view_array(u, F->c->np);
+    F->force_fd = true;
+    return gsl_multifit_nlinear_init(&uv.vector, fdf, w);
+}
+
+/* The iterations of one start. A convergence or a stall on a Broyden
+ * Jacobian is not trusted: the start goes on from there with differences,
+ * and ends only when the test passes (or the trust region stalls) on a
+ * difference Jacobian. */
+static int iterate_start(fitctx *F, int s, gsl_multifit_nlinear_fdf *fdf,
+                         gsl_multifit_nlinear_workspace *w, char *stop, size_t size)
+{
+    sr_cal_problem *c = F->c;
+    int gs = GSL_SUCCESS;
+    snprintf(stop, size, "iteration limit (%d)", c->opts.max_iter);
+    for (int it = 1; gs == GSL_SUCCESS && it <= c->opts.max_iter; it++) {
+        bool updated = F->jac_updated;
+        gs = gsl_multifit_nlinear_iterate(w);
+        if (gs == GSL_ENOPROG && updated) {
+            gs = refresh(F, fdf, w);
+            continue;
+        }
+        if (gs == GSL_ENOPROG) {
+            snprintf(stop, size, "no further progress (trust region, %d iterations)", it);
+            return GSL_SUCCESS;
+        }
+        if (gs != GSL_SUCCESS)
+            break;
+        record(c, s, it, w->x, w->f);
+        int info = 0;
+        if (gsl_multifit_nlinear_test(1e-4, 1e-6, 1e-6, &info, w) != GSL_SUCCESS)
+            continue;
+        if (F->jac_updated) {
+            gs = refresh(F, fdf, w);
+            continue;
+        }
+        snprintf(stop, size, "converged (%s, %d iterations)",
+                 info == 1 ? "step below xtol" : "gradient below gtol", it);
+        break;
+    }
+    return gs;
+}
+
+/* One start: iterate to convergence or max_iter; the result's Jacobian, a
+ * difference one at the estimate, is turned from u to x (J_x = J_u / the
+ * secant dx/du of the step taken). */
 static sr_status one_start(fitctx *F, int s, start_result *out, sr_error *err)
 {
     sr_cal_problem *c = F->c;
@@ -155,28 +218,21 @@ static sr_status one_start(fitctx *F, int s, start_result *out, sr_error *err)
     double u0[SR_CAL_MAX_PARAMS];
     start_point(c, s, u0);
     gsl_vector_view uv = gsl_vector_view_array(u0, np);
-    F->have_cache = false;
     F->st = SR_OK;
+    F->force_fd = true;
+    F->jac.valid = false;
     int gs = gsl_multifit_nlinear_init(&uv.vector, &fdf, w);
-    snprintf(out->stop, sizeof out->stop, "iteration limit (%d)", c->opts.max_iter);
-    if (gs == GSL_SUCCESS)
+    if (gs == GSL_SUCCESS) {
         record(c, s, 0, w->x, w->f);
-    for (int it = 1; gs == GSL_SUCCESS && it <= c->opts.max_iter; it++) {
-        gs = gsl_multifit_nlinear_iterate(w);
-        if (gs == GSL_ENOPROG) {
-            snprintf(out->stop, sizeof out->stop, "no further progress (trust region)");
-            gs = GSL_SUCCESS;
-            break;
-        }
-        if (gs != GSL_SUCCESS)
-            break;
-        record(c, s, it, w->x, w->f);
-        int info = 0;
-        if (gsl_multifit_nlinear_test(1e-4, 1e-6, 1e-6, &info, w) == GSL_SUCCESS) {
-            snprintf(out->stop, sizeof out->stop, "converged (%s, %d iterations)",
-                     info == 1 ? "step below xtol" : "gradient below gtol", it);
-            break;
-        }
+        gs = iterate_start(F, s, &fdf, w, out->stop, sizeof out->stop);
+    }
+    double u[SR_CAL_MAX_PARAMS];
+    get_u(c, w->x, u);
+    if (gs == GSL_SUCCESS && F->st == SR_OK && F->jac_updated) {
+        /* the covariance needs differences at the estimate */
+        F->st = eval_at(F, u);
+        if (F->st == SR_OK)
+            F->st = cal_jac_fd(c, &F->jac, u, F->R, fd_step(c), &F->err);
     }
     sr_status st = SR_OK;
     if (F->st != SR_OK) {
@@ -191,29 +247,33 @@ static sr_status one_start(fitctx *F, int s, start_result *out, sr_error *err)
         if (!out->J)
             st = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "Jacobian");
         for (size_t j = 0; j < np && st == SR_OK; j++) {
-            out->u[j] = gsl_vector_get(w->x, j);
-            /* the secant of the difference actually taken, dx per unit of u */
-            double h = c->opts.fd_step > 0 ? c->opts.fd_step : 0.02;
-            double d = (sr_cal_to_x(&c->p[j], out->u[j] + h) - sr_cal_to_x(&c->p[j], out->u[j])) / h;
+            out->u[j] = u[j];
+            double h = fd_step(c);
+            double d = (sr_cal_to_x(&c->p[j], u[j] + h) - sr_cal_to_x(&c->p[j], u[j])) / h;
             for (size_t i = 0; i < n; i++)
-                out->J[i * np + j] = gsl_matrix_get(w->J, i, j) / d;
+                out->J[i * np + j] = F->jac.J[i * np + j] / d;
         }
     }
     gsl_multifit_nlinear_free(w);
     return st;
 }
 
-/* Residuals at the given values into dst (malloc'ed). */
-static sr_status residuals_at(fitctx *F, const double *x, double **dst, double *chi2,
+/* Residuals at u into dst (malloc'ed); the last point's from the cache. */
+static sr_status residuals_at(fitctx *F, const double *u, double **dst, double *chi2,
                               sr_error *err)
 {
     sr_cal_problem *c = F->c;
     *dst = malloc(c->nres * sizeof **dst);
     if (!*dst)
         return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "residuals");
-    sr_status st = sr_cal_eval(c, 1, x, *dst, err);
+    sr_status st = eval_at(F, u);
+    if (st != SR_OK) {
+        *err = F->err;
+        return st;
+    }
+    memcpy(*dst, F->R, c->nres * sizeof **dst);
     *chi2 = 0;
-    for (size_t i = 0; st == SR_OK && i < c->nres; i++)
+    for (size_t i = 0; i < c->nres; i++)
         *chi2 += (*dst)[i] * (*dst)[i];
     return st;
 }
@@ -222,17 +282,16 @@ sr_status sr_cal_solve(sr_cal_problem *c, sr_error *err)
 {
     gsl_set_error_handler_off();
     fitctx F = {.c = c};
-    F.X = malloc((c->np + 1) * c->np * sizeof *F.X);
-    F.R = malloc((c->np + 1) * c->nres * sizeof *F.R);
-    if (!F.X || !F.R) {
+    F.X = malloc(c->np * sizeof *F.X);
+    F.R = malloc(c->nres * sizeof *F.R);
+    if (!F.X || !F.R || cal_jac_init(&F.jac, c->nres, c->np, err) != SR_OK) {
         free(F.X);
         free(F.R);
         return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "solver buffers");
     }
-    double x0[SR_CAL_MAX_PARAMS];
-    for (size_t j = 0; j < c->np; j++)
-        x0[j] = c->p[j].start;
-    sr_status st = residuals_at(&F, x0, &c->r_start, &c->chi2_start, err);
+    double u0[SR_CAL_MAX_PARAMS];
+    start_point(c, 0, u0); /* the vehicle's values: start 0's first point */
+    sr_status st = residuals_at(&F, u0, &c->r_start, &c->chi2_start, err);
     start_result best = {.chi2 = INFINITY};
     int starts = c->opts.starts > 0 ? c->opts.starts : 1;
     for (int s = 0; s < starts && st == SR_OK; s++) {
@@ -250,15 +309,13 @@ sr_status sr_cal_solve(sr_cal_problem *c, sr_error *err)
         snprintf(c->stop_reason, sizeof c->stop_reason, "%s", best.stop);
         for (size_t j = 0; j < c->np; j++)
             c->p[j].value = sr_cal_to_x(&c->p[j], best.u[j]);
-        double x[SR_CAL_MAX_PARAMS];
-        for (size_t j = 0; j < c->np; j++)
-            x[j] = c->p[j].value;
-        st = residuals_at(&F, x, &c->r_end, &c->chi2_end, err);
+        st = residuals_at(&F, best.u, &c->r_end, &c->chi2_end, err);
     }
     if (st == SR_OK)
         sr_cal_statistics(c, best.J, c->chi2_end);
     free(best.J);
     free(F.X);
     free(F.R);
+    cal_jac_free(&F.jac);
     return st;
 }

@@ -190,6 +190,9 @@ sr_status sr_cal_write_json(const sr_cal_problem *c, const char *path, bool forc
     cJSON_AddStringToObject(root, "stop", c->stop_reason);
     cJSON_AddNumberToObject(root, "simulations", (double)c->nsims);
     cJSON_AddNumberToObject(root, "simulations_failed", (double)c->nsim_failed);
+    cJSON_AddNumberToObject(root, "jacobians_fd", (double)c->jac_fd);
+    cJSON_AddNumberToObject(root, "jacobians_broyden", (double)c->jac_broyden);
+    cJSON_AddNumberToObject(root, "sim_seconds", c->sim_seconds);
     cJSON_AddNumberToObject(root, "best_start", c->start_best);
     params_json(c, root);
     cJSON *hist = cJSON_AddArrayToObject(root, "history");

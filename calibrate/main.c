@@ -1,5 +1,6 @@
 /* main.c — snowride-calibrate: fit vehicle parameters to a test day's field
  * runs (docs/calibrate.md). Options struct, parse, check, run. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +10,7 @@
 #include "snowride/cli.h"
 #include "snowride/fsutil.h"
 #include "snowride/log.h"
+#include "snowride/proc.h"
 
 static const sr_program PROG = {
     "snowride-calibrate",
@@ -47,6 +49,8 @@ static const sr_program PROG = {
     "  --accel              Levenberg-Marquardt with geodesic acceleration (default: plain\n"
     "                       LM, which converged better on simulated residuals)\n"
     "  --fd-step H          finite-difference step in the transformed variable (0.02)\n"
+    "  --broyden N          Broyden updates of the Jacobian between difference Jacobians\n"
+    "                       (default 8; 0: differences at every accepted step)\n"
     "  --rtol R             integrator tolerance of the calibration runs (default 1e-4)\n"
     "\n"
     "Example:\n"
@@ -63,7 +67,7 @@ typedef struct cal_cli_opts {
 } cal_cli_opts;
 
 enum { O_VEH = SR_OPT_FIRST_FREE, O_PARAM, O_RUNS, O_NORES, O_WIN, O_SDT, O_STARTS, O_ITER,
-       O_FD, O_RTOL, O_DRIVE, O_ACCEL };
+       O_FD, O_RTOL, O_DRIVE, O_ACCEL, O_BROYDEN };
 
 static int parse_groups(const sr_cli *cli, char *s, sr_cal_opts *o)
 {
@@ -97,6 +101,13 @@ static int parse_option(const sr_cli *cli, int c, cal_cli_opts *o)
         return o->cal.nruns ? 0 : sr_cli_usage_error(cli, "--runs: empty list");
     case O_NORES: return parse_groups(cli, optarg, &o->cal);
     case O_ACCEL: o->cal.accel = true; return 0;
+    case O_BROYDEN:
+        if (!sr_cli_parse_long(cli, "--broyden", optarg, &v))
+            return 2;
+        if (v < 0 || v > 1000)
+            return sr_cli_usage_error(cli, "--broyden must be 0..1000");
+        o->cal.broyden_max = (int)v;
+        return 0;
     case O_DRIVE:
         if (!strcmp(optarg, "track"))
             o->cal.drive = SR_CAL_DRIVE_TRACK;
@@ -139,7 +150,8 @@ static int cal_parse(int argc, char **argv, cal_cli_opts *o, sr_cli *cli, int *s
                             {"window", 1, 0, O_WIN}, {"speed-dt", 1, 0, O_SDT},
                             {"starts", 1, 0, O_STARTS}, {"max-iter", 1, 0, O_ITER},
                             {"fd-step", 1, 0, O_FD}, {"rtol", 1, 0, O_RTOL},
-                            {"drive", 1, 0, O_DRIVE}, {"accel", 0, 0, O_ACCEL}, {0, 0, 0, 0}};
+                            {"drive", 1, 0, O_DRIVE}, {"accel", 0, 0, O_ACCEL},
+                            {"broyden", 1, 0, O_BROYDEN}, {0, 0, 0, 0}};
     int c, rc;
     while ((c = sr_cli_next_option(cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts, stop)) !=
            SR_CLI_END) {
@@ -228,9 +240,25 @@ static void summary(const sr_cal_problem *c, double wall)
         printf("%-24s %12.5g %12.5g   [%10.5g, %10.5g]  %s%s\n", p->path, p->start, p->value,
                p->ci_lo, p->ci_hi, p->identifiable ? "" : "NOT IDENTIFIABLE: ", p->note);
     }
-    printf("%llu simulations (%llu failed) in %.1f s wall, %.1f ms per simulation\n",
+    double load[3] = {0, 0, 0};
+    if (getloadavg(load, 3) < 1)
+        load[0] = NAN;
+    printf("%llu simulations (%llu failed) in %.1f s wall, %.1f ms per simulation, "
+           "%llu difference Jacobians + %llu Broyden updates, load average %.2f\n",
            (unsigned long long)c->nsims, (unsigned long long)c->nsim_failed, wall,
-           c->nsims ? 1e3 * c->sim_seconds / (double)c->nsims : 0.0);
+           c->nsims ? 1e3 * c->sim_seconds / (double)c->nsims : 0.0,
+           (unsigned long long)c->jac_fd, (unsigned long long)c->jac_broyden, load[0]);
+}
+
+/* One progress line per iteration on stderr (not with -q). */
+static void on_iter(void *ctx, const sr_cal_problem *c, const sr_cal_iter *it)
+{
+    const double *t0 = ctx;
+    fprintf(stderr, "snowride-calibrate: start %d iteration %d: chi2 %.5g, %llu simulations, "
+                    "%llu + %llu Jacobians (differences + Broyden), %.1f s\n",
+            it->start, it->iter, it->chi2, (unsigned long long)c->nsims,
+            (unsigned long long)c->jac_fd, (unsigned long long)c->jac_broyden,
+            sr_monotonic_s() - *t0);
 }
 
 static int cal_run(const cal_cli_opts *o)
@@ -244,8 +272,14 @@ static int cal_run(const cal_cli_opts *o)
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     sr_status st = cal_check(o, &v, p, &np, &err);
+    double t_start = sr_monotonic_s();
+    sr_cal_opts co = o->cal;
+    if (!o->quiet) {
+        co.on_iter = on_iter;
+        co.on_iter_ctx = &t_start;
+    }
     if (st == SR_OK)
-        st = sr_cal_load(o->out_dir, v, o->vehicle, p, np, &o->cal, &c, &err);
+        st = sr_cal_load(o->out_dir, v, o->vehicle, p, np, &co, &c, &err);
     if (st == SR_OK) {
         if (!o->quiet)
             fprintf(stderr, "snowride-calibrate: %zu parameters, %zu runs, %zu residuals%s%s\n",

@@ -63,6 +63,13 @@ static const sr_program PROG = {
     "                    units missing or failed with their logs, or the summary\n"
     "  --vehicle FILE    the vehicle file of every simulation (default: the built-in\n"
     "                    mxz800-2004.json), e.g. snowride-calibrate's vehicle.json\n"
+    "  --calibrate       add snowride-calibrate (docs/calibrate.md) once the runs' motion\n"
+    "                    and the profiles are rebuilt: OUT/calibrate/ (vehicle.json and\n"
+    "                    its report, linked from the day report), then a Sim_cal\n"
+    "                    simulation of every vehicle run with that vehicle, which the\n"
+    "                    report compares beside Sim_track\n"
+    "  --calibrate-args 'A B ...'  snowride-calibrate options for that unit (implies\n"
+    "                    --calibrate), e.g. '--runs C2P1,C4P1 --param centre.spring.scale'\n"
     "  --default         use the embedded test day (snowride-testday OUT/day)\n"
     "  --force           run every unit, even the up-to-date ones\n"
     "  -q                nothing on stdout or stderr but errors\n"
@@ -74,7 +81,9 @@ static const sr_program PROG = {
     "  snowride pipeline out                # embedded day, report in out/report/index.html\n"
     "  snowride pipeline /data/day1 out1    # a real day\n"};
 
-enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE, OPT_CLUSTER, OPT_VEHICLE };
+enum { OPT_EMIT = SR_OPT_FIRST_FREE, OPT_DEFAULT, OPT_DRIVE, OPT_CLUSTER, OPT_VEHICLE,
+       OPT_CALIBRATE, OPT_CAL_ARGS };
+#define MAX_CAL_ARGS 24
 
 /* Marker of a folder the pipeline created (or adopted empty). */
 #define OUT_MARKER ".snowride-pipeline"
@@ -130,7 +139,25 @@ typedef struct pipe_opts {
     bool use_default;
     sr_pipe_drive drive;
     const char *day, *out;
+    bool calibrate;            /* --calibrate */
+    char cal_buf[2048];        /* --calibrate-args, split at blanks into cal_args */
+    const char *cal_args[MAX_CAL_ARGS + 1];
 } pipe_opts;
+
+/* --calibrate-args 'A B ...': snowride-calibrate's own options, split at blanks. */
+static int parse_cal_args(pipe_opts *o, const char *text)
+{
+    snprintf(o->cal_buf, sizeof o->cal_buf, "%s", text);
+    size_t n = 0;
+    for (char *t = strtok(o->cal_buf, " \t"); t; t = strtok(NULL, " \t")) {
+        if (n == MAX_CAL_ARGS)
+            return sr_cli_usage_error(&o->cli, "--calibrate-args: at most %d words", MAX_CAL_ARGS);
+        o->cal_args[n++] = t;
+    }
+    o->cal_args[n] = NULL;
+    o->calibrate = true;
+    return -1;
+}
 
 static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
 {
@@ -145,6 +172,8 @@ static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
                                          {"drive", required_argument, 0, OPT_DRIVE},
                                          {"cluster", required_argument, 0, OPT_CLUSTER},
                                          {"vehicle", required_argument, 0, OPT_VEHICLE},
+                                         {"calibrate", no_argument, 0, OPT_CALIBRATE},
+                                         {"calibrate-args", required_argument, 0, OPT_CAL_ARGS},
                                          {0, 0, 0, 0}};
     int c, stop;
     while ((c = sr_cli_next_option(&o->cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts,
@@ -177,6 +206,11 @@ static int parse_pipe_opts(pipe_opts *o, int argc, char **argv)
             o->emit = argv[optind++];
             break;
         case OPT_DEFAULT: o->use_default = true; break;
+        case OPT_CALIBRATE: o->calibrate = true; break;
+        case OPT_CAL_ARGS:
+            if ((stop = parse_cal_args(o, optarg)) >= 0)
+                return stop;
+            break;
         case OPT_DRIVE:
             if (strcmp(optarg, "both") == 0)
                 o->drive = SR_PIPE_DRIVE_BOTH;
@@ -321,9 +355,10 @@ static void setup_line(const pipe_opts *o, const sr_pipeline *p, char *buf, size
     snprintf(buf, size,
              "mkdir -p '%s' && cp -R '%s/pipeline.json' '%s/geometry' '%s/' && echo '" OUT_MARKER_TEXT "' > "
              "'%s/" OUT_MARKER "' && mkdir -p '%s'/logs '%s'/runs '%s'/profiles '%s'/roughness "
-             "'%s'/sim '%s'/sim_torque '%s'/sim_lp '%s'/stamps",
+             "'%s'/sim '%s'/sim_torque '%s'/sim_lp '%s'/stamps%s%s%s",
              p->out, o->emit, o->emit, p->out, p->out, p->out, p->out, p->out, p->out, p->out, p->out,
-             p->out, p->out);
+             p->out, p->out, o->calibrate ? " '" : "", o->calibrate ? p->out : "",
+             o->calibrate ? "'/sim_cal" : "");
 }
 
 /* --cluster KIND DIR: job arrays (or GNU parallel level files) in DIR, whose
@@ -477,6 +512,8 @@ static int run_pipeline(const pipe_opts *o)
     po.drive = o->drive;
     po.manifest_from = plan_manifest[0] ? plan_manifest : NULL;
     po.vehicle = o->vehicle;
+    po.calibrate = o->calibrate;
+    po.calibrate_args = o->cal_args;
     sr_pipeline *p = NULL;
     sr_status st = sr_pipeline_plan(&po, &p, &err);
     if (plan_day[0])

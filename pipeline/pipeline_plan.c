@@ -168,7 +168,8 @@ static void aux_path(const plan *pl, char *buf, size_t size, const char *rel)
 }
 
 static const char *const OUT_SUBDIRS[] = {"logs", "runs", "profiles", "roughness", "sim",
-                                          "sim_torque", "sim_lp", "geometry", "stamps"};
+                                          "sim_torque", "sim_lp", "geometry", "stamps",
+                                          "sim_cal"};
 
 static sr_status plan_dirs(plan *pl, sr_error *err)
 {
@@ -178,7 +179,8 @@ static sr_status plan_dirs(plan *pl, sr_error *err)
         sr_path_join(path, sizeof path, pl->o->aux, "geometry");
         return sr_mkdirs(path, err);
     }
-    for (size_t i = 0; i < sizeof OUT_SUBDIRS / sizeof *OUT_SUBDIRS && st == SR_OK; i++) {
+    size_t nsub = sizeof OUT_SUBDIRS / sizeof *OUT_SUBDIRS - (pl->o->calibrate ? 0 : 1);
+    for (size_t i = 0; i < nsub && st == SR_OK; i++) {
         sr_path_join(path, sizeof path, pl->out, OUT_SUBDIRS[i]);
         st = sr_mkdirs(path, err);
     }
@@ -423,7 +425,7 @@ static int plan_motion(plan *pl, const cJSON *r, const char *id, int iu)
  * listed in the run's "sims" with its label and drive. */
 static sr_unit *plan_sim(plan *pl, cJSON *jsims, const char *unit_name, const char *profile,
                          const char *dir, const char *id, const char *label, const char *drive,
-                         const char *from, double speed)
+                         const char *from, double speed, const char *vehicle)
 {
     sr_pipeline *p = pl->p;
     sr_unit *v = new_unit(p, "sim", unit_name);
@@ -450,10 +452,10 @@ static sr_unit *plan_sim(plan *pl, cJSON *jsims, const char *unit_name, const ch
         arg(v, "%s", from);
         arg(v, "--on-profile");
     }
-    if (pl->o->vehicle) { /* --vehicle FILE: validate any vehicle file (a calibrated one) */
+    if (vehicle) { /* --vehicle FILE: validate any vehicle file (a calibrated one) */
         arg(v, "--vehicle");
-        arg(v, "%s", pl->o->vehicle);
-        input(v, pl->o->vehicle);
+        arg(v, "%s", vehicle);
+        input(v, vehicle);
     }
     arg(v, "-o");
     arg(v, "%s", path);
@@ -494,7 +496,8 @@ static void plan_lowpass(plan *pl, cJSON *jsims, const seg_info *si, const char 
     snprintf(w->output, sizeof w->output, "%s", lp);
     char lpid[96];
     snprintf(lpid, sizeof lpid, "%s-lp", id);
-    sr_unit *x = plan_sim(pl, jsims, lpid, lp, "sim_lp", id, "Sim_LP", drive, from, speed);
+    sr_unit *x = plan_sim(pl, jsims, lpid, lp, "sim_lp", id, "Sim_LP", drive, from, speed,
+                          pl->o->vehicle);
     if (!x)
         return;
     input(x, p->units[mu].output);
@@ -526,7 +529,8 @@ static void plan_run_sims(plan *pl, const cJSON *r, cJSON *jsims, const seg_info
         char uname[96];
         snprintf(uname, sizeof uname, "%s%s", id, k ? "-torque" : "");
         sr_unit *v = plan_sim(pl, jsims, uname, si->profile, kinds[k].dir, id,
-                              by_speed ? "Sim_speed" : kinds[k].label, drive, from, speed);
+                              by_speed ? "Sim_speed" : kinds[k].label, drive, from, speed,
+                              pl->o->vehicle);
         if (!v)
             return;
         input(v, p->units[mu].output);
@@ -565,6 +569,70 @@ static sr_status plan_vehicle_runs(plan *pl, sr_error *err)
         if (si && si->profile_unit >= 0) /* no profile: validate lists it as not simulated */
             plan_run_sims(pl, r, jsims, si, id, mu);
     }
+    return SR_OK;
+}
+
+/* --calibrate: one snowride-calibrate unit over every vehicle run once its
+ * motion is rebuilt and its segment profiled (docs/calibrate.md), then a
+ * Sim_cal simulation of each run, track-driven like Sim_track, with the
+ * calibrated vehicle.json; validate depends on them like on every sim. */
+static sr_status plan_calibrate(plan *pl, sr_error *err)
+{
+    sr_pipeline *p = pl->p;
+    sr_unit *u = new_unit(p, "calibrate", "day");
+    if (!u)
+        return sr_error_set(err, SR_E_RANGE, pl->mpath, -1, -1, "too many units");
+    int cu = (int)(u - p->units);
+    char cal[SR_PIPE_PATH - 32], veh[SR_PIPE_PATH], ipath[SR_PIPE_PATH];
+    snprintf(cal, sizeof cal, "%s/calibrate", pl->out);
+    snprintf(veh, sizeof veh, "%s/vehicle.json", cal);
+    sr_path_join(ipath, sizeof ipath, pl->out, "pipeline.json");
+    program(p, u, "calibrate");
+    arg(u, "%s", pl->out);
+    arg(u, "-o");
+    arg(u, "%s", cal);
+    arg(u, "--force");
+    if (pl->o->vehicle) {
+        arg(u, "--vehicle");
+        arg(u, "%s", pl->o->vehicle);
+        input(u, pl->o->vehicle);
+    }
+    for (const char *const *a = pl->o->calibrate_args; a && *a; a++)
+        arg(u, "%s", *a);
+    input(u, ipath);
+    for (int i = 0; i < pl->nmot; i++) {
+        input(u, p->units[pl->motion_units[i]].output);
+        dep(u, pl->motion_units[i]);
+    }
+    for (size_t i = 0; i < pl->nseg; i++)
+        if (pl->seg[i].profile_unit >= 0) {
+            input(u, pl->seg[i].profile);
+            dep(u, pl->seg[i].profile_unit);
+        }
+    snprintf(u->output, sizeof u->output, "%s", veh);
+    /* the runs in pipeline.json's order are the motion units' order */
+    int k = 0;
+    const cJSON *jr;
+    cJSON_ArrayForEach(jr, pl->jruns)
+    {
+        int mu = pl->motion_units[k++];
+        const char *id = sr_json_string_or(jr, "id", "");
+        seg_info *si = find_seg(pl->seg, pl->nseg, sr_json_string_or(jr, "segment", NULL));
+        if (!si || si->profile_unit < 0)
+            continue;
+        char from[SR_PIPE_PATH], uname[96];
+        snprintf(from, sizeof from, "%s/runs/%s", pl->out, id);
+        snprintf(uname, sizeof uname, "%s-cal", id);
+        sr_unit *v = plan_sim(pl, cJSON_GetObjectItemCaseSensitive(jr, "sims"), uname,
+                              si->profile, "sim_cal", id, "Sim_cal", "track", from, 0, veh);
+        if (!v)
+            return sr_error_set(err, SR_E_RANGE, pl->mpath, -1, -1, "too many units");
+        input(v, p->units[mu].output);
+        dep(v, cu);
+        dep(v, si->profile_unit);
+        dep(v, mu);
+    }
+    cJSON_AddStringToObject(pl->index, "calibrate", "calibrate/index.html");
     return SR_OK;
 }
 
@@ -666,6 +734,8 @@ sr_status sr_pipeline_plan(const sr_pipeline_opts *o, sr_pipeline **pp, sr_error
     if (st == SR_OK) {
         plan_index(pl, o->day);
         st = plan_vehicle_runs(pl, err);
+        if (st == SR_OK && o->calibrate)
+            st = plan_calibrate(pl, err);
         aux_path(pl, ipath, sizeof ipath, "pipeline.json");
         if (st == SR_OK)
             st = write_part(pl->index, ipath, err);

@@ -442,6 +442,13 @@ void sr_vreport_summary(sr_html *h, const sr_cmp *const *cmps, const sr_comparab
                    "the unfiltered simulation says the ride metrics do not come from the "
                    "profile's shortest wavelengths. Hover a dash for the reason it is empty.</p>\n",
                 lo, hi, 100 * (n ? comps[0].tol : SR_COMPARABLE_TOL));
+    bool cal = false; /* pipeline --calibrate: Sim_cal rides the calibrated vehicle */
+    for (size_t r = 0; r < n && !cal; r++)
+        cal = series_of(cmps[r], "Sim_cal") > 0;
+    if (cal)
+        sr_html_raw(h, "<p>Calibrated vehicle (Sim_cal on each run's page): <a href=\"../calibrate/"
+                       "index.html\">calibration report</a> (Table 4.3 default and calibrated side "
+                       "by side, parameter intervals).</p>\n");
     if (segs && n)
         segment_table(h, cmps, comps, segs, n, lo, hi);
     bool any = false;

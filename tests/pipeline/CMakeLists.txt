@@ -20,3 +20,7 @@ snowride_unit_test(pipeline_engine test_pipeline_engine.c LIBS snowride-pipeline
 # reproduces every truth pass over the validation window.
 snowride_unit_test(null_truth test_null_truth.c LIBS snowride-fixtures snowride-sim-model)
 snowride_cli_test(pipeline_vehicle COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_vehicle.sh)
+# pipeline --calibrate (issue 14 item 4): the calibrate unit, Sim_cal units and
+# the report's link, on a one-pass day with one run and one parameter
+snowride_cli_test(pipeline_calibrate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_calibrate.sh
+                  TIMEOUT 240)

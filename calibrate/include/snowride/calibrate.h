@@ -140,6 +140,8 @@ typedef enum sr_cal_drive {
     SR_CAL_DRIVE_TORQUE        /* replay the field's tau_b; Vxl(t) is that residual */
 } sr_cal_drive;
 
+struct sr_cal_problem;
+struct sr_cal_iter;
 typedef struct sr_cal_opts {
     sr_cal_drive drive;        /* default track */
     const char *const *runs;   /* run ids to use; NULL/0: every vehicle run */
@@ -151,9 +153,14 @@ typedef struct sr_cal_opts {
     int starts;                /* multi-start: 1 = from the vehicle's values */
     bool accel;                /* geodesic acceleration (lmaccel) instead of plain LM */
     double fd_step;            /* forward-difference step in the transformed variable (0.02) */
+    int broyden_max;           /* Broyden updates between difference Jacobians (default 8;
+                                  0: a difference Jacobian at every accepted step) */
     double rtol;               /* integrator rtol of the calibration runs (1e-4) */
     bool no_groups[SR_CAL_G_COUNT]; /* residual groups switched off */
     unsigned seed;             /* multi-start points */
+    /* called after every iteration (progress lines; NULL: none) */
+    void (*on_iter)(void *ctx, const struct sr_cal_problem *c, const struct sr_cal_iter *it);
+    void *on_iter_ctx;
 } sr_cal_opts;
 void sr_cal_opts_default(sr_cal_opts *o);
 
@@ -187,6 +194,7 @@ typedef struct sr_cal_problem {
     char stop_reason[128];
     /* counters (guarded by the evaluator) */
     uint64_t nsims, nsim_failed;
+    uint64_t jac_fd, jac_broyden; /* difference Jacobians taken, Broyden updates made */
     double sim_seconds;        /* summed over threads */
 } sr_cal_problem;
 

@@ -10,6 +10,8 @@
  *                track (follows its Xg(t))  -> OUT/sim/<run>/         label Sim_track
  *                torque (replays its tau_b) -> OUT/sim_torque/<run>/  label Sim_torque
  *                (the manifest's "drive": "speed" runs: a speed-controlled Sim_speed)
+ *   calibrate    (--calibrate) every run and profile -> OUT/calibrate/ (vehicle.json, report),
+ *                then per run track-driven with it  -> OUT/sim_cal/<run>/ label Sim_cal
  *   validate     everything              -> OUT/report/index.html, metrics.json/.csv
  *
  * A unit runs when its output is missing or older than one of its inputs;
@@ -77,6 +79,11 @@ typedef struct sr_pipeline_opts {
     sr_pipe_drive drive;
     const char *vehicle;             /* NULL: the built-in vehicle; else the vehicle file
                                         every simulation uses (--vehicle FILE) */
+    bool calibrate;                  /* --calibrate: a calibrate unit after the motion and
+                                        profile units (OUT/calibrate, snowride-calibrate)
+                                        and a Sim_cal simulation of every vehicle run with
+                                        its vehicle.json, which validate compares too */
+    const char *const *calibrate_args; /* extra snowride-calibrate arguments (NULL-ended) */
     const char *manifest_from;       /* NULL: DAY/manifest.json; else where to read it now,
                                         the units still naming DAY/manifest.json (a job
                                         folder plans the embedded day from a copy generated
