@@ -8,7 +8,11 @@
  *   - --param parsing: bounds, defaults, every error;
  *   - the statistics on a linear problem whose covariance is known in
  *     closed form (sigma^2 (J^T J)^-1 for two columns), and a problem with
- *     a zero column and one with two identical columns (not identifiable). */
+ *     a zero column and one with two identical columns (not identifiable);
+ *   - Broyden's update (cal_jac.c) against its defining properties (Dennis
+ *     & Schnabel §8.1): the secant equation J+ du = df, no change on the
+ *     directions orthogonal to du, and, on a linear map A, J = A after
+ *     updates along np orthogonal steps. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +20,7 @@
 
 #include "snowride/calibrate.h"
 #include "testlib.h"
+#include "../../calibrate/cal_internal.h"
 
 #define TEST_ASSERT(c) SR_CHECK((c), "%s", #c)
 #define TEST_ASSERT_NEAR(a, b, tol) sr_check_close(#a, (a), (b), (tol), "closed form")
@@ -164,6 +169,64 @@ static void test_statistics(void)
     free(c);
 }
 
+static void test_broyden(void)
+{
+    enum { N = 5, P = 3 };
+    sr_cal_problem *c = calloc(1, sizeof *c);
+    sr_error err;
+    cal_jac J;
+    TEST_ASSERT(cal_jac_init(&J, N, P, &err) == SR_OK);
+    double A[N][P], f[N], u[P] = {0.1, -0.2, 0.3};
+    for (int i = 0; i < N; i++) {
+        f[i] = 0.5 * i;
+        for (int j = 0; j < P; j++) {
+            A[i][j] = sin(1.0 + i + 3.0 * j);
+            J.J[i * P + j] = cos(2.0 * i - j); /* a wrong start */
+        }
+    }
+    memcpy(J.u, u, sizeof u);
+    memcpy(J.f, f, sizeof f);
+    J.valid = true;
+    /* three orthogonal steps on the linear map f(u) = f0 + A (u - u0) */
+    const double steps[P][P] = {{0.02, 0.01, 0}, {-0.01, 0.02, 0.03}, {0.03, -0.06, 0.05}};
+    for (int k = 0; k < P; k++) {
+        double Jold[N * P], u1[P], f1[N], v[P] = {0};
+        memcpy(Jold, J.J, sizeof Jold);
+        for (int j = 0; j < P; j++)
+            u1[j] = J.u[j] + steps[k][j];
+        for (int i = 0; i < N; i++) {
+            f1[i] = f[i];
+            for (int j = 0; j < P; j++)
+                f1[i] += A[i][j] * (u1[j] - u[j]);
+        }
+        double df[N];
+        for (int i = 0; i < N; i++)
+            df[i] = f1[i] - J.f[i];
+        TEST_ASSERT(cal_jac_broyden(c, &J, u1, f1));
+        /* v orthogonal to this step: (steps[k] x e_z) */
+        v[0] = steps[k][1];
+        v[1] = -steps[k][0];
+        for (int i = 0; i < N; i++) {
+            double sec = 0, keep = 0, keep_old = 0;
+            for (int j = 0; j < P; j++) {
+                sec += J.J[i * P + j] * steps[k][j];
+                keep += J.J[i * P + j] * v[j];
+                keep_old += Jold[i * P + j] * v[j];
+            }
+            TEST_ASSERT_NEAR(sec, df[i], 1e-13);
+            TEST_ASSERT_NEAR(keep, keep_old, 1e-13);
+        }
+    }
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < P; j++)
+            TEST_ASSERT_NEAR(J.J[i * P + j], A[i][j], 1e-12);
+    TEST_ASSERT(c->jac_broyden == P && J.updates == P);
+    /* a zero step changes nothing */
+    TEST_ASSERT(!cal_jac_broyden(c, &J, J.u, J.f));
+    cal_jac_free(&J);
+    free(c);
+}
+
 int main(void)
 {
     sr_test_begin("calibrate_units");
@@ -171,5 +234,6 @@ int main(void)
     test_transform();
     test_parse();
     test_statistics();
+    test_broyden();
     return sr_test_end();
 }
