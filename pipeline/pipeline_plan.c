@@ -64,6 +64,15 @@ static void dep(sr_unit *u, int d)
         u->deps[u->ndeps++] = d;
 }
 
+/* u reads unit d's output and runs after it. */
+static void needs(const sr_pipeline *p, sr_unit *u, int d)
+{
+    if (d < 0)
+        return;
+    input(u, p->units[d].output);
+    dep(u, d);
+}
+
 static void program(sr_pipeline *p, sr_unit *u, const char *stage)
 {
     char name[64];
@@ -600,15 +609,10 @@ static sr_status plan_calibrate(plan *pl, sr_error *err)
     for (const char *const *a = pl->o->calibrate_args; a && *a; a++)
         arg(u, "%s", *a);
     input(u, ipath);
-    for (int i = 0; i < pl->nmot; i++) {
-        input(u, p->units[pl->motion_units[i]].output);
-        dep(u, pl->motion_units[i]);
-    }
+    for (int i = 0; i < pl->nmot; i++)
+        needs(p, u, pl->motion_units[i]);
     for (size_t i = 0; i < pl->nseg; i++)
-        if (pl->seg[i].profile_unit >= 0) {
-            input(u, pl->seg[i].profile);
-            dep(u, pl->seg[i].profile_unit);
-        }
+        needs(p, u, pl->seg[i].profile_unit); /* its output is the profile */
     snprintf(u->output, sizeof u->output, "%s", veh);
     /* the runs in pipeline.json's order are the motion units' order */
     int k = 0;
@@ -651,19 +655,12 @@ static void plan_report(plan *pl, const char *ipath)
     arg(u, "%s/report", pl->out);
     arg(u, "--force");
     input(u, ipath);
-    for (int i = 0; i < pl->nsim; i++) {
-        input(u, p->units[pl->sim_units[i]].output);
-        dep(u, pl->sim_units[i]);
-    }
-    for (int i = 0; i < pl->nmot; i++) {
-        input(u, p->units[pl->motion_units[i]].output);
-        dep(u, pl->motion_units[i]);
-    }
+    for (int i = 0; i < pl->nsim; i++)
+        needs(p, u, pl->sim_units[i]);
+    for (int i = 0; i < pl->nmot; i++)
+        needs(p, u, pl->motion_units[i]);
     for (size_t i = 0; i < pl->nseg; i++)
-        if (pl->seg[i].psd_unit >= 0) {
-            input(u, pl->seg[i].psd);
-            dep(u, pl->seg[i].psd_unit);
-        }
+        needs(p, u, pl->seg[i].psd_unit); /* its output is the PSD */
     int day_units[2] = {pl->env_unit, pl->fit_unit};
     const char *day_files[2] = {pl->envelope, pl->fitpath};
     for (int i = 0; i < 2; i++)

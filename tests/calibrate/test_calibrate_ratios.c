@@ -5,7 +5,10 @@
  * track mode. Verified against the truth vehicle built here from day A's
  * manifest (truth_vehicle.changes on the built-in vehicle); the calibrated
  * vehicle is cli.calibrate_recovery's CAL/vehicle.json.
- *   test_calibrate_ratios WORKDIR */
+ *   test_calibrate_ratios WORKDIR
+ *   test_calibrate_ratios DAY OUT CAL_VEHICLE   every run, whole windows (the
+ *                                               whole default calibration's
+ *                                               check, bench/calibrate_day) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,9 +40,10 @@ int main(int argc, char **argv)
     if (argc < 2)
         sr_test_skip("usage: test_calibrate_ratios WORKDIR");
     char day[900], out[900], veh[900];
-    snprintf(day, sizeof day, "%s/dayA", argv[1]);
-    snprintf(out, sizeof out, "%s/outA", argv[1]);
-    snprintf(veh, sizeof veh, "%s/calA/vehicle.json", argv[1]);
+    bool whole = argc >= 4;
+    snprintf(day, sizeof day, whole ? "%s" : "%s/dayA", argv[1]);
+    snprintf(out, sizeof out, whole ? "%s" : "%s/outA", whole ? argv[2] : argv[1]);
+    snprintf(veh, sizeof veh, whole ? "%s" : "%s/calA/vehicle.json", whole ? argv[3] : argv[1]);
     sr_error e;
     sr_vehicle *truth = truth_vehicle(day), *cal = NULL;
     SR_CHECK(truth != NULL, "truth vehicle from %s", day);
@@ -50,9 +54,9 @@ int main(int argc, char **argv)
     const char *runs[] = {"C2P1", "C4P1"};
     sr_cal_opts o;
     sr_cal_opts_default(&o);
-    o.runs = runs;
-    o.nruns = 2;
-    o.max_window = 3;
+    o.runs = whole ? NULL : runs;
+    o.nruns = whole ? 0 : 2;
+    o.max_window = whole ? 0 : 3;
     sr_cal_param p;
     SR_CHECK(sr_cal_param_parse("centre.spring.scale", cal, &p, &e) == SR_OK, "a parameter");
     sr_cal_problem *c = NULL;

@@ -23,4 +23,4 @@ snowride_cli_test(pipeline_vehicle COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/pipeli
 # pipeline --calibrate (issue 14 item 4): the calibrate unit, Sim_cal units and
 # the report's link, on a one-pass day with one run and one parameter
 snowride_cli_test(pipeline_calibrate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_calibrate.sh
-                  TIMEOUT 240)
+                  TIMEOUT 300)

@@ -7,11 +7,18 @@
 # stages leave, and the truth the day's manifest records (the calibrated
 # centre spring must move from the default 1 most of the way to the truth).
 set -u
+B="$SNOWRIDE_BIN_DIR"
 T=$(mktemp -d "${TMPDIR:-/tmp}/snowride-pipe-cal-XXXXXX")
 trap 'rm -rf "$T"' EXIT
-fail=0
-check() { if eval "$2"; then echo "PASS: $1"; else echo "FAIL: $1"; fail=1; fi; }
-B="$SNOWRIDE_BIN_DIR"
+nfail=0
+check() { # NAME CONDITION: the condition (a shell line) must hold
+  if eval "$2"; then
+    echo "PASS: $1"
+  else
+    echo "FAIL: $1"
+    nfail=$((nfail + 1))
+  fi
+}
 "$B/snowride-testday" -o "$T/day" --passes 1 -q || { echo "FAIL: testday"; exit 1; }
 ARGS='--runs C2P1 --param centre.spring.scale --param front.spring.scale --window 3 --max-iter 12'
 # the plan: levels of the units (jobs.txt groups them by "# level k")
@@ -58,5 +65,5 @@ for path in ("centre.spring.scale", "front.spring.scale"):
 sys.exit(0 if ok else 1)
 PY
 check "calibrated centre and front springs within 10 % of the truth" "[ $? -eq 0 ]"
-[ $fail -eq 0 ] && echo "pipeline --calibrate: all passed"
-exit $fail
+[ $nfail -eq 0 ] && echo "pipeline --calibrate: all passed"
+[ $nfail -eq 0 ]
