@@ -32,6 +32,14 @@
 #include "cal_internal.h"
 
 #define SPEED_NOISE 0.05        /* m/s */
+/* tau_b is the drive axle's torsional strain scaled to a torque (§2.3): the
+ * scale is known to a few per cent, and at full throttle the logged torque
+ * sits on the engine's limit however the vehicle moves. A relative floor
+ * keeps those samples (0.5 N m of scatter on a flat 140 N m) from
+ * outweighing everything else: measured on the embedded day's default
+ * calibration, the tau_b group was 16529 of chi2 18564 and bent the springs
+ * and traction far from the truth (docs/calibrate.md). */
+#define TAU_REL 0.05
 #define AXLE_RPM 0.10472        /* rad/s: 1 rpm */
 #define AXLE_BLIND 1.5708       /* rad/s: the timing light is blind below 15 rpm */
 #define LOGGER_BITS 12
@@ -203,7 +211,8 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
             continue;
         }
         double n = samples_in(run, name, r->t_lo, r->t_hi);
-        r->sigma = sqrt(sc * sc / n + quant2 + floor * floor +
+        double rel = track && g == SR_CAL_G_SPEED ? TAU_REL * r->field : 0.0;
+        r->sigma = sqrt(sc * sc / n + quant2 + floor * floor + rel * rel +
                         process_var(r, run->field, c->opts.speed_dt)) + 1e-9;
         snprintf(r->label, sizeof r->label, "%s %s(%.2f s)", run->id, name, t);
         used++;
