@@ -158,21 +158,32 @@ static int refresh(fitctx *F, gsl_multifit_nlinear_fdf *fdf, gsl_multifit_nlinea
     return gsl_multifit_nlinear_init(&uv.vector, fdf, w);
 }
 
+/* chi2 stalled: it fell by less than STALL_REL over the last STALL_N
+ * iterations (GSL's own tests look at the step and the gradient only; on
+ * simulated residuals the fit can creep along a flat valley for many
+ * iterations, each a residual evaluation of every run). */
+#define STALL_N 3
+#define STALL_REL 1e-3
+
 /* The iterations of one start. A convergence or a stall on a Broyden
  * Jacobian is not trusted: the start goes on from there with differences,
- * and ends only when the test passes (or the trust region stalls) on a
+ * and ends only when a test passes (or the trust region stalls) on a
  * difference Jacobian. */
 static int iterate_start(fitctx *F, int s, gsl_multifit_nlinear_fdf *fdf,
                          gsl_multifit_nlinear_workspace *w, char *stop, size_t size)
 {
     sr_cal_problem *c = F->c;
-    int gs = GSL_SUCCESS;
+    int gs = GSL_SUCCESS, since = 0;
+    double last[STALL_N + 1];
+    gsl_blas_ddot(w->f, w->f, &last[0]);
     snprintf(stop, size, "iteration limit (%d)", c->opts.max_iter);
     for (int it = 1; gs == GSL_SUCCESS && it <= c->opts.max_iter; it++) {
         bool updated = F->jac_updated;
         gs = gsl_multifit_nlinear_iterate(w);
         if (gs == GSL_ENOPROG && updated) {
             gs = refresh(F, fdf, w);
+            since = 0;
+            gsl_blas_ddot(w->f, w->f, &last[0]);
             continue;
         }
         if (gs == GSL_ENOPROG) {
@@ -182,15 +193,26 @@ static int iterate_start(fitctx *F, int s, gsl_multifit_nlinear_fdf *fdf,
         if (gs != GSL_SUCCESS)
             break;
         record(c, s, it, w->x, w->f);
+        double chi2;
+        gsl_blas_ddot(w->f, w->f, &chi2);
+        if (since == STALL_N)
+            memmove(last, last + 1, STALL_N * sizeof *last);
+        else
+            since++;
+        last[since] = chi2;
         int info = 0;
-        if (gsl_multifit_nlinear_test(1e-4, 1e-6, 1e-6, &info, w) != GSL_SUCCESS)
+        bool stalled = since == STALL_N && last[0] - chi2 < STALL_REL * chi2;
+        if (!stalled && gsl_multifit_nlinear_test(1e-4, 1e-6, 1e-6, &info, w) != GSL_SUCCESS)
             continue;
         if (F->jac_updated) {
             gs = refresh(F, fdf, w);
+            since = 0;
+            gsl_blas_ddot(w->f, w->f, &last[0]);
             continue;
         }
         snprintf(stop, size, "converged (%s, %d iterations)",
-                 info == 1 ? "step below xtol" : "gradient below gtol", it);
+                 stalled ? "chi2 fell < 0.1 % over 3 iterations"
+                 : info == 1 ? "step below xtol" : "gradient below gtol", it);
         break;
     }
     return gs;
