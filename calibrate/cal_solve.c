@@ -174,6 +174,7 @@ static int iterate_start(fitctx *F, int s, gsl_multifit_nlinear_fdf *fdf,
 {
     sr_cal_problem *c = F->c;
     int gs = GSL_SUCCESS, since = 0;
+    bool checked = false; /* a stall was seen and a difference Jacobian taken there */
     double last[STALL_N + 1];
     gsl_blas_ddot(w->f, w->f, &last[0]);
     snprintf(stop, size, "iteration limit (%d)", c->opts.max_iter);
@@ -202,9 +203,14 @@ static int iterate_start(fitctx *F, int s, gsl_multifit_nlinear_fdf *fdf,
         last[since] = chi2;
         int info = 0;
         bool stalled = since == STALL_N && last[0] - chi2 < STALL_REL * chi2;
+        if (since == STALL_N && !stalled)
+            checked = false; /* progress again */
         if (!stalled && gsl_multifit_nlinear_test(1e-4, 1e-6, 1e-6, &info, w) != GSL_SUCCESS)
             continue;
-        if (F->jac_updated) {
+        /* a stall that goes on after a fresh Jacobian ends the start, whatever the
+         * Jacobian now (the steps after a refresh are Broyden updates again) */
+        if (F->jac_updated && !(stalled && checked)) {
+            checked = checked || stalled;
             gs = refresh(F, fdf, w);
             since = 0;
             gsl_blas_ddot(w->f, w->f, &last[0]);
