@@ -10,7 +10,12 @@
 #include "snowride/json.h"
 #include "snowride/log.h"
 #include "snowride/numerics.h"
+#include "snowride/rts.h"
 
+/* passes of the smoother: the first without the survey's heights, each
+ * later one with them at the passages the previous one placed (on the
+ * issue-15 bench 2 passes gave 13.3 mm median, 3 gave 12.0, 4 gave 11.8) */
+#define SMOOTH_PASSES 3
 /* refinements of the gyro bias by the survey's slopes (converges in 2-3) */
 #define SLOPE_ITER 4
 /* m, model error of one survey point against the angle-integrated height
@@ -43,6 +48,7 @@ void sr_trail_opts_default(sr_trail_opts *o)
     o->survey_slopes = false;
     o->length_closure = true;
     o->z_from_angle = false;
+    o->smoother = true;
 }
 
 void sr_trail_sibling_path(const char *profile_path, const char *suffix, char *buf, size_t size)
@@ -358,10 +364,19 @@ static bool slope_bias(const track *tk, const sr_survey *sv, const sr_trail_opts
 /* Warnings (stderr and drift.json): the X scale or the closure beyond what
  * a sound recording shows (issue 15: 3 %, 0.1 deg). */
 static void add_warnings(sr_drift_report *rep, double mismatch, double len_shift,
-                         double sigma_b, const char *run_path)
+                         double sigma_b, bool smoother, const char *run_path)
 {
-    if (isfinite(sigma_b) && fabs(len_shift) > SR_TRAIL_WARN_LENGTH * sigma_b &&
-        rep->nwarn < SR_DRIFT_MAX_WARN) {
+    if (smoother && fabs(len_shift) > SR_TRAIL_WARN_XSCALE && rep->nwarn < SR_DRIFT_MAX_WARN) {
+        /* the smoother explains a length that disagrees with the distance
+         * travelled by the Ax scale error: beyond 3 % (the datasheet's
+         * bound is 1 %) it is the length, the limits or the survey */
+        snprintf(rep->warn[rep->nwarn], sizeof rep->warn[0],
+                 "the segment length needs an Ax scale error of %.1f %% (datasheet bound 1 %%): "
+                 "wrong segment length, limits or survey distances?",
+                 100.0 * len_shift);
+        sr_log_warn("%s: %s", run_path, rep->warn[rep->nwarn++]);
+    } else if (!smoother && isfinite(sigma_b) &&
+               fabs(len_shift) > SR_TRAIL_WARN_LENGTH * sigma_b && rep->nwarn < SR_DRIFT_MAX_WARN) {
         snprintf(rep->warn[rep->nwarn], sizeof rep->warn[0],
                  "the segment length needs a gyro bias %.1f sigma from the rests' and the "
                  "protractor's (%.3g rad/s): wrong segment length, limits or survey distances?",
@@ -385,6 +400,125 @@ static void add_warnings(sr_drift_report *rep, double mismatch, double len_shift
     }
 }
 
+/* The survey points as height measurements for the smoother (rts.h): each
+ * at the sample where the pass-1 track (X scaled to the segment length)
+ * reaches it, raised for the ski's bridging (drift.h) as the drift
+ * correction raises it, relative to the first limit; its slope the
+ * survey's grade there. Endpoints mode: the end point alone. */
+static sr_rts_height *survey_heights(const track *tk, const sr_survey *sv, const sr_trail_opts *o,
+                                     const sr_imu_geometry *geom, double fs, size_t *nh)
+{
+    size_t k = tk->k, m = 0;
+    double L = sr_survey_length(sv), xe = tk->x[k - 1];
+    *nh = 0;
+    double *xs = malloc(k * sizeof *xs);
+    sr_rts_height *h = malloc((sv->n ? sv->n : 1) * sizeof *h);
+    if (!xs || !h || !(xe > 0) || !(L > 0)) {
+        free(xs), free(h);
+        return NULL;
+    }
+    for (size_t i = 0; i < k; i++)
+        xs[i] = tk->x[i] * L / xe;
+    bool rear = o->bridging && geom->ski_length > 0;
+    double front = geom->ski_length - geom->pivot_from_tail;
+    double base = sr_interp1(sv->x, sv->z, sv->n, 0.0);
+    if (rear)
+        base += sr_drift_bridge_raise(xs, tk->z, tk->sl, k, 0.0, tk->z[0], geom->pivot_from_tail,
+                                      front);
+    double sig = isfinite(sv->sigma) ? sv->sigma : sr_survey_default_sigma(sv);
+    for (size_t j = 0; j < sv->n; j++) {
+        double xj = sv->x[j];
+        if (xj <= SR_DRIFT_COVER_TOL || xj > L + SR_DRIFT_COVER_TOL)
+            continue;
+        if (o->drift == SR_DRIFT_ENDPOINTS && xj < L - SR_DRIFT_COVER_TOL)
+            continue;
+        double zj = sr_interp1(xs, tk->z, k, xj), y = sv->z[j];
+        if (rear)
+            y += sr_drift_bridge_raise(xs, tk->z, tk->sl, k, xj, zj, geom->pivot_from_tail,
+                                       front);
+        /* the ski's slope where it passes the point: the running surface's
+         * local slope links an X error to a height error */
+        h[m].slope = sr_interp1(xs, tk->sl, k, xj);
+        h[m].x = xj;
+        h[m].dz = y - base;
+        h[m].sigma = sqrt(sig * sig + SLOPE_MODEL_SIGMA * SLOPE_MODEL_SIGMA);
+        h[m].sample = (size_t)lround(sr_interp1(xs, tk->t, k, xj) * fs);
+        m++;
+    }
+    free(xs);
+    *nh = m;
+    return h;
+}
+
+/* The whole-record smoother (rts.h) on the strapdown without its ramp
+ * zero-velocity update: pass 1 with the rests, the protractor, the
+ * constraint and the segment length; pass 2 adds the survey's heights at
+ * the passages pass 1 places. */
+static sr_status smooth_track(const sr_channel *ch[3], const char *run_path,
+                              const sr_imu_geometry *geom, const sr_survey *sv,
+                              const sr_trail_opts *o, const sr_strapdown_opts *sd0, size_t i0,
+                              size_t i1, sr_strapdown *s, track *tk, sr_rts_result *res0,
+                              sr_error *err)
+{
+    sr_strapdown_opts sd = *sd0;
+    sd.zupt = false;
+    size_t n = (size_t)ch[0]->n;
+    double *fx = malloc(n * sizeof *fx), *fz = malloc(n * sizeof *fz);
+    sr_rts_height *hs = NULL;
+    size_t nh = 0;
+    sr_status st = SR_OK;
+    if (!fx || !fz)
+        st = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
+    const int npass = SMOOTH_PASSES;
+    for (int pass = 0; !st && pass < npass; pass++) {
+        if ((st = run_strapdown(ch, run_path, geom, &sd, s, err)))
+            break;
+        for (size_t i = 0; i < n; i++) {
+            fx[i] = ch[0]->data[i] - geom->ax_offset - s->ax_bias;
+            fz[i] = ch[1]->data[i] - geom->az_offset - s->az_bias;
+        }
+        sr_rts_opts ro;
+        sr_rts_opts_default(&ro);
+        ro.rest_start = s->rest_start;
+        ro.rest_end = s->rest_end;
+        sr_rts_noise_from_data(ch[0]->data, ch[1]->data, ch[2]->data, n, ch[0]->rate, &ro);
+        ro.theta1 = sd.theta1;
+        ro.incl_sigma = sd.incl_sigma;
+        ro.i0 = i0, ro.i1 = i1;
+        ro.length = o->length_closure ? sr_survey_length(sv) : NAN;
+        ro.ref_height = geom->ref_height;
+        ro.heights = hs;
+        ro.nheights = nh;
+        if (pass >= 1 && !hs)
+            st = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory");
+        double b0 = s->gyro_bias, vx1 = s->VX[n - 1], vz1 = s->VZ[n - 1];
+        sr_rts_result res;
+        if (!st)
+            st = sr_rts_correct(s, fx, fz, &ro, pass == 0 ? res0 : &res, err);
+        /* the corrections as the classic path reports them: the bias shift
+         * (in gyro_bias_rests_closure_length_survey), the end velocity
+         * removed, the closure left over */
+        s->gyro_bias_sigma = s->gyro_bias - b0;
+        s->zupt_vx = vx1, s->zupt_vz = vz1;
+        if (isfinite(sd.theta1))
+            s->theta1_mismatch = s->theta[n - 1] - sd.theta1;
+        if (!st)
+            st = extract_track(s, i0, i1, geom, ch[0], o->z_from_angle, run_path, tk, err);
+        if (st) {
+            sr_strapdown_free(s);
+            break;
+        }
+        if (pass + 1 < npass) {
+            free(hs);
+            hs = survey_heights(tk, sv, o, geom, ch[0]->rate, &nh);
+            track_free(tk);
+            sr_strapdown_free(s);
+        }
+    }
+    free(fx), free(fz), free(hs);
+    return st;
+}
+
 /* Steps 2-6 with the gyro bias from all the evidence: the rests and the
  * closure (strapdown.c), the segment length (length_bias), optionally the
  * survey's slopes (slope_bias, iterated: the track moves with the bias). */
@@ -395,6 +529,13 @@ static sr_status rebuild_track(const sr_channel *ch[3], const char *run_path,
                                double *beta_sum, sr_error *err)
 {
     sr_status st;
+    if (o->smoother) {
+        sr_rts_result res;
+        st = smooth_track(ch, run_path, geom, sv, o, sd, i0, i1, s, tk, &res, err);
+        if (!st) /* the Ax scale error the length asked for (add_warnings) */
+            *len_shift = res.ax_scale;
+        return st;
+    }
     if (o->length_closure &&
         (st = length_bias(ch, run_path, geom, sd, i0, i1, sr_survey_length(sv), len_shift, err)))
         return st;
@@ -537,6 +678,9 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
                                &flx);
     double s_theta_bias = s.gyro_bias, mismatch = s.theta1_mismatch;
     double sigma_b = s.gyro_bias_sigma;
+    double innov = len_shift;
+    if (o->smoother) /* rests, closure, the smoother's shift of the bias */
+        len_shift = s.gyro_bias_sigma, beta_sum = 0.0;
     char diag[5][96];
     snprintf(diag[0], sizeof diag[0], "%.6g,%.6g", s.ax_bias, s.az_bias);
     snprintf(diag[1], sizeof diag[1], "%.4f", s.theta1_mismatch * 180.0 / M_PI);
@@ -561,8 +705,10 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
         }
         st = sr_drift_correct(x, z, k, flx, nfl, sv, survey_path, &dop, rep, err);
     }
-    if (!st)
-        add_warnings(rep, mismatch, len_shift, sigma_b, run_path);
+    if (!st && o->smoother)
+        add_warnings(rep, mismatch, innov, sigma_b, true, run_path);
+    else if (!st)
+        add_warnings(rep, mismatch, len_shift, sigma_b, false, run_path);
     free(flx);
     free(sl);
     if (st) {

@@ -21,19 +21,17 @@
 
 /* Tolerances. Error-free sensors with an exact survey of the bridged truth:
  * 0.5 mm in both modes (issue 15). Datasheet errors, 130 m, no station
- * flags, rms against the ground over 10 seeds: issue 15 asks survey median
- * <= 15 mm, worst <= 30 mm and endpoints median <= 100 mm; the rebuild
- * reaches about 24 / 46 / 160 mm (docs/reconstruct.md "Measured"), so these
- * limits guard what it does, not the issue's targets (not met: see the
- * docs). With a flag at every survey station: issue 15 asks <= 5 mm median
- * against the bridged truth; the rebuild gives about 6.4 mm. */
+ * flags, rms against the ground over 10 seeds: issue 15's targets, survey
+ * median <= 15 mm, worst <= 30 mm and endpoints median <= 100 mm (the
+ * whole-record smoother, rts.h; docs/reconstruct.md "Measured"). With a flag
+ * at every survey station: <= 5 mm median against the bridged truth. */
 #define TOL_ERROR_FREE 0.0005
 #define NSEEDS 10
-#define LIM_SURVEY_MED 0.030
-#define LIM_SURVEY_WORST 0.060
-#define LIM_ENDPOINT_MED 0.250
-#define LIM_FLAGS_MED 0.008
-#define LIM_FLAGS_WORST 0.012
+#define LIM_SURVEY_MED 0.015
+#define LIM_SURVEY_WORST 0.030
+#define LIM_ENDPOINT_MED 0.100
+#define LIM_FLAGS_MED 0.005
+#define LIM_FLAGS_WORST 0.008
 
 typedef struct scen {
     double length, c0, grade, speed;
@@ -114,6 +112,11 @@ static int run_cases(const scen *sc, size_t ncase, const sr_drift_mode *mode, co
         sr_trail_opts_default(&o);
         o.drift = mode[c];
         o.bridging = !sc->bridged_survey;
+        /* an error-free recording has an exact protractor too; the rebuild
+         * is told so (--incl-sigma), else the smoother may trade the start
+         * pitch against the ski's rotations about its contacts */
+        if (!sc->errors)
+            o.sd.incl_sigma = 1e-7;
         sr_drift_report rep;
         if (!st)
             st = sr_trail_rebuild(run, "test", &ski, &sv, "survey", &o, &prof, &rep, &err);
@@ -208,27 +211,25 @@ int main(void)
         med_worst(sv_g, n, &med, &worst);
         printf("survey mode vs ground: median %.2f mm, worst %.2f mm\n", med * 1e3, worst * 1e3);
         sr_check_close("datasheet errors, survey, no flags: median rms vs ground (m)", med, 0.0,
-                       LIM_SURVEY_MED, "regression guard (issue 15 target 15 mm: not met)");
+                       LIM_SURVEY_MED, "issue 15 target");
         sr_check_close("datasheet errors, survey, no flags: worst rms vs ground (m)", worst, 0.0,
-                       LIM_SURVEY_WORST, "regression guard (issue 15 target 30 mm: not met)");
+                       LIM_SURVEY_WORST, "issue 15 target");
         med_worst(ep_g, n, &med, &worst);
         printf("endpoint mode vs ground: median %.2f mm, worst %.2f mm\n", med * 1e3,
                worst * 1e3);
         sr_check_close("datasheet errors, endpoints: median rms vs ground (m)", med, 0.0,
-                       LIM_ENDPOINT_MED, "regression guard (issue 15 target 100 mm: not met)");
+                       LIM_ENDPOINT_MED, "issue 15 target");
         med_worst(fl_t, n, &med, &worst);
         printf("station flags vs bridged truth: median %.2f mm, worst %.2f mm\n", med * 1e3,
                worst * 1e3);
         sr_check_close("datasheet errors, station flags: median rms vs bridged truth (m)", med,
-                       0.0, LIM_FLAGS_MED, "regression guard (issue 15 target 5 mm: not met)");
+                       0.0, LIM_FLAGS_MED, "issue 15 target");
         sr_check_close("datasheet errors, station flags: worst rms vs bridged truth (m)", worst,
-                       0.0, LIM_FLAGS_WORST, "regression guard");
+                       0.0, LIM_FLAGS_WORST, "worst case, 1.6x the median target");
     }
-    /* survey distances 20 % long: the rebuild must say so. The length pulls
-     * the gyro bias (trail_rebuild.c length_bias), so the warning is on that
-     * pull, 2.5 sigma of the rests-and-closure bias: about a 15 % length
-     * error; a 10 % one is within 2 sigma of the bias evidence at the
-     * datasheet levels and not separable (docs/reconstruct.md) */
+    /* survey distances 20 % long: the rebuild must say so. The smoother
+     * explains the mismatch by the Ax scale error state; beyond 3 % (the
+     * datasheet bounds it at 1 %) it warns */
     scen bad = {130.0, RT_C0_MEAN, -0.01, 6.0 / 3.6, true, false, 41, 0.0, 0.20};
     result rb;
     if (run_case(&bad, SR_DRIFT_SURVEY, &rb) == 0)

@@ -53,6 +53,8 @@ typedef struct sr_trail_opts {
                                dz/dx = -tan(theta) along the rebuilt X
                                (default true); false: the doubly integrated
                                accelerations (the seed's step 6) */
+    bool smoother;          /* the whole-record error-state smoother (rts.h)
+                               instead of the bias closures above */
 } sr_trail_opts;
 
 /* Warning thresholds (issue 15): |x_scale - 1| and the closure left over */
