@@ -9,7 +9,9 @@
  *   bench_reconstruct_drift [nseeds] [station_step]
  * Environment knobs for the figures of docs/reconstruct.md: SR_BENCH_SLOPE
  * (--survey-slopes), SR_BENCH_NOLENGTH (--no-length), SR_BENCH_ZANGLE
- * (--z-from-angle), SR_BENCH_VERBOSE (rests, bias terms, x_scale per run). */
+ * (--z-from-angle), SR_BENCH_CLASSIC (--no-smoother: the constant-bias
+ * rebuild of the previous round), SR_BENCH_VERBOSE (rests, bias terms,
+ * x_scale per run). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -115,6 +117,8 @@ static int one(const char *what, const sr_profile *ground, uint64_t seed)
             o.length_closure = false;
         if (getenv("SR_BENCH_ZANGLE"))
             o.z_from_angle = true;
+        if (getenv("SR_BENCH_CLASSIC"))
+            o.smoother = false;
         if (sr_trail_rebuild(run, "bench", &ski, &sv, "survey", &o, &prof, NULL, &err)) {
             fprintf(stderr, "rebuild: %s\n", err.what);
             return -1;

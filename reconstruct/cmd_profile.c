@@ -50,6 +50,10 @@ static const sr_program prog = {
     "  --rest-end S     length of the final rest, s (default: found from the data)\n"
     "  --incl-sigma DEG protractor reading error, weighs the closure theta1 - theta0\n"
     "                   against the rests in the gyro bias (default 0.05)\n"
+    "  --no-smoother    the classic rebuild: one constant gyro bias from the rests, the\n"
+    "                   closure and the length, a ramp zero-velocity update (default: the\n"
+    "                   whole-record Kalman filter and RTS smoother, docs/reconstruct.md;\n"
+    "                   --theta1-correct, --survey-slopes and --no-zupt act on this path)\n"
     "  --no-length      do not use the segment length as evidence on the gyro bias\n"
     "  --survey-slopes  also fit the gyro bias to the survey's slopes (off: on the\n"
     "                   issue-15 bench it raised the median error)\n"
@@ -62,7 +66,7 @@ static const sr_program prog = {
 
 enum { O_GEOM = SR_OPT_FIRST_FREE, O_SURVEY, O_LIMITS, O_EVENTS, O_EVNAME, O_DRIFT, O_FIT,
        O_SPACING, O_ERD, O_T1C, O_AADELAY, O_NOBRIDGE, O_REST0, O_REST1, O_INCLSIG,
-       O_NOLENGTH, O_SLOPES, O_ZANGLE };
+       O_NOLENGTH, O_SLOPES, O_ZANGLE, O_NOSMOOTH };
 
 /* the command's options (GMT module shape: parse, check, run) */
 typedef struct profile_cmd {
@@ -142,6 +146,7 @@ static int profile_parse(int argc, char **argv, profile_cmd *p)
         {"rest-end", required_argument, 0, O_REST1},
         {"incl-sigma", required_argument, 0, O_INCLSIG},
         {"no-length", no_argument, 0, O_NOLENGTH},
+        {"no-smoother", no_argument, 0, O_NOSMOOTH},
         {"survey-slopes", no_argument, 0, O_SLOPES},
         {"z-from-angle", no_argument, 0, O_ZANGLE},
         {0, 0, 0, 0}};
@@ -165,6 +170,7 @@ static int profile_parse(int argc, char **argv, profile_cmd *p)
         case O_T1C: p->o.sd.theta1_correct = true; break;
         case O_NOBRIDGE: p->o.bridging = false; break;
         case O_NOLENGTH: p->o.length_closure = false; break;
+        case O_NOSMOOTH: p->o.smoother = false; break;
         case O_SLOPES: p->o.survey_slopes = true; break;
         case O_ZANGLE: p->o.z_from_angle = true; break;
         default:

@@ -177,19 +177,19 @@ static void kf_predict(kstate *k, double Phi[NS][NS], const sr_rts_opts *o, doub
             x[i] += Phi[i][j] * k->x[j];
     }
     memcpy(k->x, x, sizeof x);
+    /* Phi P Phi' (Phi is sparse: a third of it is non-zero) */
+    memset(T, 0, sizeof T);
     for (int i = 0; i < NS; i++)
-        for (int j = 0; j < NS; j++) {
-            T[i][j] = 0.0;
-            for (int m = 0; m < NS; m++)
-                T[i][j] += Phi[i][m] * k->P[m][j];
-        }
-    for (int i = 0; i < NS; i++)
-        for (int j = 0; j < NS; j++) {
-            double v = 0.0;
-            for (int m = 0; m < NS; m++)
-                v += T[i][m] * Phi[j][m];
-            k->P[i][j] = v;
-        }
+        for (int m = 0; m < NS; m++)
+            if (Phi[i][m] != 0.0)
+                for (int j = 0; j < NS; j++)
+                    T[i][j] += Phi[i][m] * k->P[m][j];
+    memset(k->P, 0, sizeof k->P);
+    for (int j = 0; j < NS; j++)
+        for (int m = 0; m < NS; m++)
+            if (Phi[j][m] != 0.0)
+                for (int i = 0; i < NS; i++)
+                    k->P[i][j] += T[i][m] * Phi[j][m];
     /* white acceleration noise: velocity dt, position dt^3/3, cross dt^2/2 */
     double qa = o->acc_density * o->acc_density;
     for (int a = 0; a < 2; a++) {

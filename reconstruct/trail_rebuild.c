@@ -362,25 +362,28 @@ static bool slope_bias(const track *tk, const sr_survey *sv, const sr_trail_opts
 }
 
 /* Warnings (stderr and drift.json): the X scale or the closure beyond what
- * a sound recording shows (issue 15: 3 %, 0.1 deg). */
+ * a sound recording shows (issue 15: 3 %, 0.1 deg); the gyro bias the
+ * length (and with the smoother the survey) pulled from the rests' and the
+ * protractor's estimate by more than SR_TRAIL_WARN_LENGTH sigma and
+ * SR_TRAIL_WARN_BIAS_ABS; the smoother's Ax scale error beyond 3 %
+ * (ax_scale, NAN: classic path). */
 static void add_warnings(sr_drift_report *rep, double mismatch, double len_shift,
-                         double sigma_b, bool smoother, const char *run_path)
+                         double sigma_b, double ax_scale, const char *run_path)
 {
-    if (smoother && fabs(len_shift) > SR_TRAIL_WARN_XSCALE && rep->nwarn < SR_DRIFT_MAX_WARN) {
-        /* the smoother explains a length that disagrees with the distance
-         * travelled by the Ax scale error: beyond 3 % (the datasheet's
-         * bound is 1 %) it is the length, the limits or the survey */
-        snprintf(rep->warn[rep->nwarn], sizeof rep->warn[0],
-                 "the segment length needs an Ax scale error of %.1f %% (datasheet bound 1 %%): "
-                 "wrong segment length, limits or survey distances?",
-                 100.0 * len_shift);
-        sr_log_warn("%s: %s", run_path, rep->warn[rep->nwarn++]);
-    } else if (!smoother && isfinite(sigma_b) &&
-               fabs(len_shift) > SR_TRAIL_WARN_LENGTH * sigma_b && rep->nwarn < SR_DRIFT_MAX_WARN) {
+    if (isfinite(sigma_b) && fabs(len_shift) > SR_TRAIL_WARN_LENGTH * sigma_b &&
+        fabs(len_shift) > SR_TRAIL_WARN_BIAS_ABS && rep->nwarn < SR_DRIFT_MAX_WARN) {
         snprintf(rep->warn[rep->nwarn], sizeof rep->warn[0],
                  "the segment length needs a gyro bias %.1f sigma from the rests' and the "
                  "protractor's (%.3g rad/s): wrong segment length, limits or survey distances?",
                  len_shift / sigma_b, len_shift);
+        sr_log_warn("%s: %s", run_path, rep->warn[rep->nwarn++]);
+    }
+    if (isfinite(ax_scale) && fabs(ax_scale) > SR_TRAIL_WARN_XSCALE &&
+        rep->nwarn < SR_DRIFT_MAX_WARN) {
+        snprintf(rep->warn[rep->nwarn], sizeof rep->warn[0],
+                 "the segment length needs an Ax scale error of %.1f %% (datasheet bound 1 %%): "
+                 "wrong segment length, limits or survey distances?",
+                 100.0 * ax_scale);
         sr_log_warn("%s: %s", run_path, rep->warn[rep->nwarn++]);
     }
     if (fabs(rep->x_scale - 1.0) > SR_TRAIL_WARN_XSCALE && rep->nwarn < SR_DRIFT_MAX_WARN) {
@@ -458,7 +461,7 @@ static sr_status smooth_track(const sr_channel *ch[3], const char *run_path,
                               const sr_imu_geometry *geom, const sr_survey *sv,
                               const sr_trail_opts *o, const sr_strapdown_opts *sd0, size_t i0,
                               size_t i1, sr_strapdown *s, track *tk, sr_rts_result *res0,
-                              sr_error *err)
+                              double *bias_shift, sr_error *err)
 {
     sr_strapdown_opts sd = *sd0;
     sd.zupt = false;
@@ -496,9 +499,9 @@ static sr_status smooth_track(const sr_channel *ch[3], const char *run_path,
         if (!st)
             st = sr_rts_correct(s, fx, fz, &ro, pass == 0 ? res0 : &res, err);
         /* the corrections as the classic path reports them: the bias shift
-         * (in gyro_bias_rests_closure_length_survey), the end velocity
-         * removed, the closure left over */
-        s->gyro_bias_sigma = s->gyro_bias - b0;
+         * (gyro_bias_rests_closure_length_survey, the length warning), the
+         * end velocity removed, the closure left over */
+        *bias_shift = s->gyro_bias - b0;
         s->zupt_vx = vx1, s->zupt_vz = vz1;
         if (isfinite(sd.theta1))
             s->theta1_mismatch = s->theta[n - 1] - sd.theta1;
@@ -531,9 +534,9 @@ static sr_status rebuild_track(const sr_channel *ch[3], const char *run_path,
     sr_status st;
     if (o->smoother) {
         sr_rts_result res;
-        st = smooth_track(ch, run_path, geom, sv, o, sd, i0, i1, s, tk, &res, err);
+        st = smooth_track(ch, run_path, geom, sv, o, sd, i0, i1, s, tk, &res, len_shift, err);
         if (!st) /* the Ax scale error the length asked for (add_warnings) */
-            *len_shift = res.ax_scale;
+            *beta_sum = res.ax_scale;
         return st;
     }
     if (o->length_closure &&
@@ -678,9 +681,9 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
                                &flx);
     double s_theta_bias = s.gyro_bias, mismatch = s.theta1_mismatch;
     double sigma_b = s.gyro_bias_sigma;
-    double innov = len_shift;
+    double ax_scale = beta_sum;
     if (o->smoother) /* rests, closure, the smoother's shift of the bias */
-        len_shift = s.gyro_bias_sigma, beta_sum = 0.0;
+        beta_sum = 0.0;
     char diag[5][96];
     snprintf(diag[0], sizeof diag[0], "%.6g,%.6g", s.ax_bias, s.az_bias);
     snprintf(diag[1], sizeof diag[1], "%.4f", s.theta1_mismatch * 180.0 / M_PI);
@@ -706,9 +709,9 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
         st = sr_drift_correct(x, z, k, flx, nfl, sv, survey_path, &dop, rep, err);
     }
     if (!st && o->smoother)
-        add_warnings(rep, mismatch, innov, sigma_b, true, run_path);
+        add_warnings(rep, mismatch, len_shift, sigma_b, ax_scale, run_path);
     else if (!st)
-        add_warnings(rep, mismatch, len_shift, sigma_b, false, run_path);
+        add_warnings(rep, mismatch, len_shift, sigma_b, NAN, run_path);
     free(flx);
     free(sl);
     if (st) {

@@ -2,7 +2,9 @@
  * forward model -> SIE file (Table 2.2 layout, 12-bit codes) -> ingest with
  * the manifest's channel map -> snowride-reconstruct's library call ->
  * profile against the ski-bridged truth, for the four segments of the seed
- * (§2.4.1). Also checks that the generator is deterministic. */
+ * (§2.4.1); prints also the rms against the ground, the endpoint mode and
+ * the classic rebuild (docs/reconstruct.md's table). Also checks that the
+ * generator is deterministic. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,11 +23,34 @@
 #define TOL_WL 0.010
 #define TOL_SL 0.005
 
+/* rms of profile file a minus profile file b (interpolated at a's points);
+ * NAN when either cannot be read */
+static double rms_file(const char *a, const char *b)
+{
+    sr_profile pa, pb;
+    sr_error err;
+    if (sr_profile_read(a, &pa, &err))
+        return NAN;
+    if (sr_profile_read(b, &pb, &err)) {
+        sr_profile_free(&pa);
+        return NAN;
+    }
+    double s = 0;
+    for (size_t i = 0; i < pa.n; i++) {
+        double d = pa.z[i] - sr_profile_z_at(&pb, pa.x0 + pa.dx * (double)i);
+        s += d * d;
+    }
+    double r = sqrt(s / (double)pa.n);
+    sr_profile_free(&pa);
+    sr_profile_free(&pb);
+    return r;
+}
+
 int main(void)
 {
     sr_test_begin("reconstruct_day");
     const char *tmp = sr_test_tmpdir();
-    char day[1024], path[2048], run[2048], out[2048], sv[2048], geo[2048];
+    char day[1024], path[2048], run[2048], out[2048], out2[2100], sv[2048], geo[2048];
     snprintf(day, sizeof day, "%s/day", tmp);
     sr_error err;
     sr_error_clear(&err);
@@ -92,28 +117,31 @@ int main(void)
         SR_CHECK(st == SR_OK, "rebuild %s: %s", seg, err.what);
         if (st)
             continue;
-        sr_profile prof, truth;
         char tp[2048];
         snprintf(tp, sizeof tp, "%s/truth/%s_ski.csv", day, seg);
-        if (sr_profile_read(out, &prof, &err) || sr_profile_read(tp, &truth, &err)) {
-            SR_CHECK(0, "read profiles: %s", err.what);
+        double rms = rms_file(out, tp);
+        if (!SR_CHECK(isfinite(rms), "read %s and %s", out, tp))
             continue;
+        /* for the docs' table: the endpoint mode and the classic rebuild
+         * (--no-smoother) of the same run, not asserted here */
+        double ep = NAN, cl = NAN;
+        for (int v = 0; v < 2; v++) {
+            sr_trail_opts o2 = o;
+            if (v == 0)
+                o2.drift = SR_DRIFT_ENDPOINTS;
+            else
+                o2.smoother = false;
+            snprintf(out2, sizeof out2, "%s/%s-%d.csv", tmp, seg, v);
+            if (sr_trail_rebuild_files(run, geo, sv, &o2, out2, false, false, NULL, &err) == SR_OK)
+                *(v ? &cl : &ep) = rms_file(out2, tp);
         }
-        double s = 0;
-        for (size_t i = 0; i < prof.n; i++) {
-            double d = prof.z[i] - sr_profile_z_at(&truth, prof.x0 + prof.dx * (double)i);
-            s += d * d;
-        }
-        double rms = sqrt(s / (double)prof.n);
         bool sl = rep.fit == SR_SURVEY_FIT_SPLINE;
         printf("%s (%s survey, %zu points, %zu station flags): rms %.2f mm vs the ski-bridged "
-               "truth, survey residual %.2f mm\n",
-               seg, sl ? "string-line" : "water-level", rep.n, rep.x_stations, rms * 1e3,
-               rep.rms_after * 1e3);
+               "truth, survey residual %.2f mm; endpoint mode %.1f mm, "
+               "classic rebuild %.2f mm vs the bridged truth\n",
+               seg, sl ? "string-line" : "water-level", rep.n, rep.x_stations, rms * 1e3, rep.rms_after * 1e3, ep * 1e3, cl * 1e3);
         sr_check_close("rms error vs truth (m)", rms, 0.0, sl ? TOL_SL : TOL_WL,
                        sl ? "string line every 0.1 m" : "water level every 10 m");
-        sr_profile_free(&prof);
-        sr_profile_free(&truth);
         sr_drift_report_free(&rep);
     }
     SR_CHECK(nrun == 4, "four profiling runs in the manifest (%d)", nrun);

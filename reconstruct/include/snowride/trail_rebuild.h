@@ -64,6 +64,9 @@ typedef struct sr_trail_opts {
  * errors of the rests-and-closure estimate (a wrong length would otherwise
  * be absorbed into the bias) */
 #define SR_TRAIL_WARN_LENGTH 2.5
+/* ... and by at least this much (rad/s): an exact protractor makes the
+ * closure's sigma vanish, not the meaning of a 1e-8 rad/s shift */
+#define SR_TRAIL_WARN_BIAS_ABS 1e-5
 /* Uncertainty of the rebuilt distance between the limits when the gyro bias
  * is right: the accelerometer's scale error (1 %, Table 2.2 datasheet level)
  * and its 12-bit steps */
