@@ -681,9 +681,9 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
                                &flx);
     double s_theta_bias = s.gyro_bias, mismatch = s.theta1_mismatch;
     double sigma_b = s.gyro_bias_sigma;
-    double ax_scale = beta_sum;
-    if (o->smoother) /* rests, closure, the smoother's shift of the bias */
-        beta_sum = 0.0;
+    /* smoother: beta_sum carried the Ax scale state (no slope fit there) */
+    double ax_scale = o->smoother ? beta_sum : NAN;
+    beta_sum = o->smoother ? 0.0 : beta_sum;
     char diag[5][96];
     snprintf(diag[0], sizeof diag[0], "%.6g,%.6g", s.ax_bias, s.az_bias);
     snprintf(diag[1], sizeof diag[1], "%.4f", s.theta1_mismatch * 180.0 / M_PI);
@@ -708,10 +708,8 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
         }
         st = sr_drift_correct(x, z, k, flx, nfl, sv, survey_path, &dop, rep, err);
     }
-    if (!st && o->smoother)
+    if (!st)
         add_warnings(rep, mismatch, len_shift, sigma_b, ax_scale, run_path);
-    else if (!st)
-        add_warnings(rep, mismatch, len_shift, sigma_b, NAN, run_path);
     free(flx);
     free(sl);
     if (st) {
