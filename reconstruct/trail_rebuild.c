@@ -522,17 +522,27 @@ static sr_status smooth_track(const sr_channel *ch[3], const char *run_path,
     return st;
 }
 
-/* Steps 2-6 with the gyro bias from all the evidence: the rests and the
- * closure (strapdown.c), the segment length (length_bias), optionally the
- * survey's slopes (slope_bias, iterated: the track moves with the bias). */
+/* Steps 2-6: by default the whole-record smoother (smooth_track) when the
+ * recording has both rests; otherwise (or with o->smoother false) the
+ * classic path, the gyro bias from the rests and the closure (strapdown.c),
+ * the segment length (length_bias), optionally the survey's slopes
+ * (slope_bias, iterated: the track moves with the bias). *smoothed: which. */
 static sr_status rebuild_track(const sr_channel *ch[3], const char *run_path,
                                const sr_imu_geometry *geom, const sr_survey *sv,
                                const sr_trail_opts *o, sr_strapdown_opts *sd, size_t i0,
                                size_t i1, sr_strapdown *s, track *tk, double *len_shift,
-                               double *beta_sum, sr_error *err)
+                               double *beta_sum, bool *smoothed, sr_error *err)
 {
     sr_status st;
-    if (o->smoother) {
+    bool rests = false;
+    if (o->smoother) { /* the smoother needs both rests (its ZUPTs); else classic */
+        if ((st = run_strapdown(ch, run_path, geom, sd, s, err)))
+            return st;
+        rests = s->rest_start > 0 && s->rest_end > 0;
+        sr_strapdown_free(s);
+    }
+    *smoothed = rests;
+    if (rests) {
         sr_rts_result res;
         st = smooth_track(ch, run_path, geom, sv, o, sd, i0, i1, s, tk, &res, len_shift, err);
         if (!st) /* the Ax scale error the length asked for (add_warnings) */
@@ -663,8 +673,9 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
     sr_strapdown s;
     track tk = {0};
     double len_shift = 0.0, beta_sum = 0.0;
+    bool smoothed = false;
     if ((st = rebuild_track(ch, run_path, geom, sv, o, &sd, i0, i1, &s, &tk, &len_shift,
-                            &beta_sum, err)))
+                            &beta_sum, &smoothed, err)))
         return st;
     size_t k = tk.k;
     double *x = tk.x, *z = tk.z, *sl = tk.sl;
@@ -682,8 +693,8 @@ sr_status sr_trail_rebuild(const sr_run *run, const char *run_path, const sr_imu
     double s_theta_bias = s.gyro_bias, mismatch = s.theta1_mismatch;
     double sigma_b = s.gyro_bias_sigma;
     /* smoother: beta_sum carried the Ax scale state (no slope fit there) */
-    double ax_scale = o->smoother ? beta_sum : NAN;
-    beta_sum = o->smoother ? 0.0 : beta_sum;
+    double ax_scale = smoothed ? beta_sum : NAN;
+    beta_sum = smoothed ? 0.0 : beta_sum;
     char diag[5][96];
     snprintf(diag[0], sizeof diag[0], "%.6g,%.6g", s.ax_bias, s.az_bias);
     snprintf(diag[1], sizeof diag[1], "%.4f", s.theta1_mismatch * 180.0 / M_PI);
