@@ -9,10 +9,15 @@
  * pivot; the profile is the running surface below it,
  * G = P - ref_height * e_z(theta), i.e. the trail as the ski bridges it
  * (seed §2.5.1: the bridging smooths bumps shorter than the ski).
- * The gyro bias is one constant from the rests and the protractor closure
- * (strapdown.h), then pulled by the segment length (the rebuilt distance
- * between the limits must be the surveyed one within 1 % + 0.2 m) and,
- * optionally, by the survey's slopes (issue 15; docs/reconstruct.md).
+ * By default (smoother) steps 2-6 are the whole-record error-state Kalman
+ * filter and RTS smoother of rts.h: rests, protractor, the ski's
+ * non-holonomic constraint, the segment length and the survey's heights
+ * used jointly (issue 15 item 2; docs/reconstruct.md). The classic path
+ * (smoother false, or a recording without both rests): the gyro bias is one
+ * constant from the rests and the protractor closure (strapdown.h), then
+ * pulled by the segment length (the rebuilt distance between the limits
+ * must be the surveyed one within 1 % + 0.2 m) and, optionally, by the
+ * survey's slopes.
  * Output: the profile at constant spacing from x = 0 (first limit) to the
  * segment length, and the drift report with its warnings. */
 #ifndef SNOWRIDE_TRAIL_REBUILD_H
@@ -54,7 +59,8 @@ typedef struct sr_trail_opts {
                                (default true); false: the doubly integrated
                                accelerations (the seed's step 6) */
     bool smoother;          /* the whole-record error-state smoother (rts.h)
-                               instead of the bias closures above */
+                               instead of the bias closures above (default
+                               true; needs both rests, else classic) */
 } sr_trail_opts;
 
 /* Warning thresholds (issue 15): |x_scale - 1| and the closure left over */
