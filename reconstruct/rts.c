@@ -217,7 +217,7 @@ static void store_free(rts_store *st)
 
 /* The measurements at step sample j (rts.h). */
 static void measure(kstate *k, const sr_strapdown *s, const double *om, size_t j, size_t j1,
-                    bool last, const sr_rts_opts *o, size_t *hnext, sr_rts_result *res)
+                    bool last, const sr_rts_opts *o, size_t *hnext)
 {
     size_t n = s->n;
     double fs = s->fs, h = o->ref_height;
@@ -278,7 +278,7 @@ static void prior(kstate *k, const sr_rts_opts *o)
 
 /* forward pass: filter, store */
 static bool forward(const sr_strapdown *s, const double *fx, const double *fz,
-                    const sr_rts_opts *o, rts_store *st, sr_rts_result *res)
+                    const sr_rts_opts *o, rts_store *st)
 {
     size_t step = o->step, n = s->n, K = (n - 1) / step + 1;
     st->K = K;
@@ -306,7 +306,7 @@ static bool forward(const sr_strapdown *s, const double *fx, const double *fz,
         memcpy(st->xp + q * NS, k.x, sizeof k.x);
         memcpy(st->Pp + q * NS * NS, k.P, sizeof k.P);
         size_t j1 = j + step < n ? j + step : n;
-        measure(&k, s, s->omega, j, j1, q == K - 1, o, &hnext, res);
+        measure(&k, s, s->omega, j, j1, q == K - 1, o, &hnext);
         memcpy(st->xf + q * NS, k.x, sizeof k.x);
         memcpy(st->Pf + q * NS * NS, k.P, sizeof k.P);
     }
@@ -385,7 +385,7 @@ sr_status sr_rts_correct(sr_strapdown *s, const double *fx, const double *fz,
                             o->step);
     rts_store st = {0};
     sr_status rc = SR_OK;
-    if (!forward(s, fx, fz, o, &st, res))
+    if (!forward(s, fx, fz, o, &st))
         rc = sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "out of memory (smoother)");
     else if (!backward(&st))
         rc = sr_error_set(err, SR_E_NUMERIC, NULL, -1, -1,
