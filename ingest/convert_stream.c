@@ -22,6 +22,7 @@
 #include "ingest_internal.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -106,6 +107,57 @@ static sr_status reread_chunk(void *user, size_t ch, const double *v, size_t n, 
     return SR_OK;
 }
 
+/* One reader of a threaded re-read: the channels of want, from its own
+ * handle on the sample files. */
+typedef struct half {
+    conv *k;
+    bool *want;
+    sr_status s;
+    sr_error err;
+} half;
+
+static void *half_run(void *p)
+{
+    half *h = p;
+    h->s = sr_run_stream_read(sr_run_stream_path(h->k->w), h->k->run, h->want, reread_chunk, h->k,
+                              &h->err);
+    return NULL;
+}
+
+/* A pass over the channels of w in two threads: the wanted channels are
+ * dealt alternately to two readers, each reading the sample files through
+ * its own handle and feeding only its channels' QA state (qa_stream keeps
+ * one state per channel, the flag switch is fed by the flag channel's
+ * reader), so each channel sees the same values in the same order as a
+ * single reader gives it: the same bytes out, whatever the scheduling. */
+static sr_status reread_two(conv *k, const bool *w, sr_error *err)
+{
+    size_t nch = k->run->nchannels, nw = 0;
+    half h[2] = {{.k = k}, {.k = k}};
+    h[0].want = calloc(nch + 1, sizeof *h[0].want);
+    h[1].want = calloc(nch + 1, sizeof *h[1].want);
+    sr_status s = h[0].want && h[1].want ? SR_OK
+                                         : sr_error_set(err, SR_E_NOMEM, k->input, -1, -1,
+                                                        "out of memory");
+    for (size_t i = 0; i < nch && s == SR_OK; i++)
+        if (w[i])
+            h[nw++ % 2].want[i] = true;
+    pthread_t th;
+    bool threaded = s == SR_OK && nw > 1 && pthread_create(&th, NULL, half_run, &h[1]) == 0;
+    if (s == SR_OK && !threaded) {
+        s = sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
+    } else if (threaded) {
+        half_run(&h[0]);
+        pthread_join(th, NULL);
+        s = h[0].s != SR_OK ? h[0].s : h[1].s;
+        if (s != SR_OK && err)
+            *err = h[0].s != SR_OK ? h[0].err : h[1].err;
+    }
+    free(h[0].want);
+    free(h[1].want);
+    return s;
+}
+
 static sr_status reread(void *user, qa_stream *q, const bool *want, sr_error *err)
 {
     (void)q;
@@ -116,7 +168,7 @@ static sr_status reread(void *user, qa_stream *q, const bool *want, sr_error *er
         return sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
     for (size_t i = 0; i < k->run->nchannels; i++)
         w[i] = want[i] || (k->pass == 1 && (long)i == k->flag);
-    sr_status s = sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
+    sr_status s = reread_two(k, w, err);
     free(w);
     if (s == SR_OK && k->pass == 1 && k->flag >= 0)
         ingest_switch_end(&k->sw);
