@@ -8,7 +8,8 @@
  *      skipped with --no-day;
  * it times, page cache warm, in this order:
  *   convert : the program, `snowride-ingest convert FILE -o RUNDIR -q`, as
- *             a child; peak memory = the child's getrusage ru_maxrss;
+ *             a child; peak memory = the child's getrusage ru_maxrss, CPU time
+ *             its ru_utime + ru_stime;
  *   decode  : sr_sie_open + sr_sie_decode_values_all in this process;
  *   I/O     : `cat FILE > /dev/null` plus `dd if=/dev/zero bs=1M` writing
  *             as many bytes as the run store holds into the same folder
@@ -124,8 +125,9 @@ static double decode(const char *path, long long *samples)
     return now() - t0;
 }
 
-/* run argv as a child; its wall time, exit code and peak RSS (KiB) */
-static double run_child(char *const argv[], int *rc, long *maxrss_kib)
+/* run argv as a child; its wall time, exit code, peak RSS (KiB) and CPU
+ * time (user + system, s: what a loaded machine does not inflate) */
+static double run_child(char *const argv[], int *rc, long *maxrss_kib, double *cpu)
 {
     double t0 = now();
     pid_t pid = fork();
@@ -138,6 +140,8 @@ static double run_child(char *const argv[], int *rc, long *maxrss_kib)
     wait4(pid, &st, 0, &ru);
     *rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
     *maxrss_kib = ru.ru_maxrss;
+    *cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+           (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
     return now() - t0;
 }
 
@@ -176,7 +180,8 @@ static int one(const char *what, const char *tmp, const char *prog, int nch, dou
     char *argv[] = {(char *)prog, "convert", path, "-o", out, "-q", "--force", NULL};
     int rc;
     long rss;
-    double tconv = run_child(argv, &rc, &rss);
+    double cpu;
+    double tconv = run_child(argv, &rc, &rss, &cpu);
     if (rc != 0) {
         fprintf(stderr, "convert exited %d\n", rc);
         return 3;
@@ -199,6 +204,7 @@ static int one(const char *what, const char *tmp, const char *prog, int nch, dou
     printf("  run store          : %.1f MB (%lld samples)\n", (double)store / 1e6, ns);
     printf("  convert (program)  : %8.2f s   peak memory %.1f MiB (target <= %.0f MiB: %s)\n",
            tconv, (double)rss / 1024.0, target_mib, rss / 1024.0 <= target_mib ? "met" : "NOT met");
+    printf("  convert CPU time   : %8.2f s   (user + system; > wall: the QA's two threads)\n", cpu);
     printf("  decode alone       : %8.2f s\n", tdec);
     printf("  I/O bound          : %8.2f s   (cat FILE + dd of the run store's bytes)\n", tio);
     printf("  convert / I/O bound: %8.2f x   (target <= 4: %s); convert / decode %.1f x\n",

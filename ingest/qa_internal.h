@@ -38,10 +38,13 @@ typedef struct qa_level {
     double lo, scale;      /* bin = floor((x - lo) * scale), clamped to [0, nb) */
     int nb, j;             /* bins; the one kept */
 } qa_level;
+typedef struct qa_bin {
+    double first;          /* the bin's value, NaN once its values differ */
+    uint64_t count;        /* (side by side with first: one cache line a value) */
+} qa_bin;
 typedef struct qa_hist {
     qa_level lev;
-    uint32_t *count;
-    double *first;         /* a bin's value, NaN once its values differ */
+    qa_bin *bin;
 } qa_hist;
 typedef struct qa_order {
     int64_t k, r;          /* global rank; rank inside the current set */

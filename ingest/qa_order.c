@@ -40,25 +40,23 @@ static inline int bin_of(const qa_level *l, double x)
 static bool hist_alloc(qa_hist *h, const qa_level *l)
 {
     h->lev = *l;
-    h->count = calloc((size_t)l->nb, sizeof *h->count);
-    h->first = malloc((size_t)l->nb * sizeof *h->first);
-    return h->count && h->first;
+    h->bin = calloc((size_t)l->nb, sizeof *h->bin);
+    return h->bin != NULL;
 }
 
 static void hist_free(qa_hist *h)
 {
-    free(h->count);
-    free(h->first);
-    h->count = NULL;
-    h->first = NULL;
+    free(h->bin);
+    h->bin = NULL;
 }
 
 static inline void hist_add(qa_hist *h, int b, double x)
 {
-    if (h->count[b]++ == 0)
-        h->first[b] = x;
-    else if (h->first[b] != x)
-        h->first[b] = NAN; /* values differ (only finite values come here) */
+    qa_bin *e = &h->bin[b];
+    if (e->count++ == 0)
+        e->first = x;
+    else if (e->first != x)
+        e->first = NAN; /* values differ (only finite values come here) */
 }
 
 static qa_level level_over(double lo, double hi, int nb)
@@ -125,7 +123,7 @@ bool qa_var_begin(qa_var *v)
 void qa_var_add(qa_var *v, double x)
 {
     int b1 = bin_of(&v->l1, x);
-    if (v->h1.count)
+    if (v->h1.bin)
         hist_add(&v->h1, b1, x);
     for (int i = 0; v->deep && i < v->nt; i++) {
         qa_order *o = v->t[i];
@@ -152,20 +150,20 @@ static void descend(qa_order *o, qa_hist *h)
 {
     int j = 0;
     int64_t acc = 0;
-    while (j < h->lev.nb - 1 && acc + (int64_t)h->count[j] <= o->r)
-        acc += h->count[j++];
+    while (j < h->lev.nb - 1 && acc + (int64_t)h->bin[j].count <= o->r)
+        acc += (int64_t)h->bin[j++].count;
     o->r -= acc;
-    if (h->count[j] > 0 && !isnan(h->first[j])) {
-        o->value = h->first[j];
+    if (h->bin[j].count > 0 && !isnan(h->bin[j].first)) {
+        o->value = h->bin[j].first;
         o->state = QA_ORDER_DONE;
     } else if (o->depth >= QA_ORDER_DEPTH) {
-        o->value = h->first[j]; /* never reached: see the top */
+        o->value = h->bin[j].first; /* never reached: see the top */
         o->state = QA_ORDER_DONE;
     } else {
         o->lev[o->depth] = h->lev;
         o->lev[o->depth].j = j;
         o->depth++;
-        o->state = h->count[j] <= QA_ORDER_CAP ? QA_ORDER_COLLECT : QA_ORDER_HIST;
+        o->state = h->bin[j].count <= QA_ORDER_CAP ? QA_ORDER_COLLECT : QA_ORDER_HIST;
     }
 }
 
