@@ -136,32 +136,46 @@ static void count_run(chan *h, int64_t len)
     h->runs_big[h->nbig++] = len;
 }
 
+/* (the running values in locals, stored back at the end: count_run's
+ * stores could alias the struct's fields and force reloads every sample) */
 static void feed_stats(chan *h, const double *v, size_t n)
 {
+    double lo = h->lo, hi = h->hi, smin = h->smin, smax = h->smax, prev = h->prev;
+    double run_val = h->run_val;
+    int64_t m_fin = h->m_fin, m_step = h->m_step, run_len = h->run_len;
     for (size_t i = 0; i < n; i++) {
         double x = v[i];
         if (isfinite(x)) {
-            h->m_fin++;
-            h->lo = x < h->lo ? x : h->lo;
-            h->hi = x > h->hi ? x : h->hi;
-            if (isfinite(h->prev)) {
-                double s = fabs(x - h->prev);
-                h->m_step++;
-                h->smin = s < h->smin ? s : h->smin;
-                h->smax = s > h->smax ? s : h->smax;
+            m_fin++;
+            lo = x < lo ? x : lo;
+            hi = x > hi ? x : hi;
+            if (isfinite(prev)) {
+                double s = fabs(x - prev);
+                m_step++;
+                smin = s < smin ? s : smin;
+                smax = s > smax ? s : smax;
             }
         }
-        h->prev = x;
+        prev = x;
         /* runs of identical values (NaN != NaN: each NaN a run of its own) */
-        if (h->run_len > 0 && x == h->run_val) {
-            h->run_len++;
+        if (run_len > 0 && x == run_val) {
+            run_len++;
         } else {
-            if (h->run_len > 0)
-                count_run(h, h->run_len);
-            h->run_val = x;
-            h->run_len = 1;
+            if (run_len > 0)
+                count_run(h, run_len);
+            run_val = x;
+            run_len = 1;
         }
     }
+    h->lo = lo;
+    h->hi = hi;
+    h->smin = smin;
+    h->smax = smax;
+    h->prev = prev;
+    h->run_val = run_val;
+    h->m_fin = m_fin;
+    h->m_step = m_step;
+    h->run_len = run_len;
     h->n += (int64_t)n;
 }
 
@@ -234,16 +248,18 @@ static bool orders_done(const chan *h)
 static void feed_order(chan *h, const double *v, size_t n)
 {
     bool want_x = qa_var_pending(&h->vx), want_s = qa_var_pending(&h->vs);
+    double prev = h->prev; /* (a local: qa_var_add could alias it) */
     for (size_t i = 0; i < n; i++) {
         double x = v[i];
         if (isfinite(x)) {
             if (want_x)
                 qa_var_add(&h->vx, x);
-            if (want_s && isfinite(h->prev))
-                qa_var_add(&h->vs, fabs(x - h->prev));
+            if (want_s && isfinite(prev))
+                qa_var_add(&h->vs, fabs(x - prev));
         }
-        h->prev = x;
+        prev = x;
     }
+    h->prev = prev;
 }
 
 static double ord_value(const chan *h, int k)
@@ -267,18 +283,26 @@ static void mono_free(mono *m)
 
 static double mono_front(const mono *m) { return m->q[m->head].val; }
 
+static inline size_t mono_at(const mono *m, size_t k)
+{
+    size_t i = m->head + k;
+    return i >= m->cap ? i - m->cap : i;
+}
+
 static void mono_push(mono *m, int64_t i, double x, int sign)
 {
     /* sign +1 keeps the maximum at the front, -1 the minimum */
-    while (m->len && sign * (m->q[(m->head + m->len - 1) % m->cap].val - x) <= 0)
+    /* (head < cap and len <= cap: one subtraction wraps an index) */
+    while (m->len && sign * (m->q[mono_at(m, m->len - 1)].val - x) <= 0)
         m->len--;
-    m->q[(m->head + m->len++) % m->cap] = (mono_item){i, x};
+    m->q[mono_at(m, m->len)] = (mono_item){i, x};
+    m->len++;
 }
 
 static void mono_pop_to(mono *m, int64_t i)
 {
     while (m->len && m->q[m->head].idx < i) {
-        m->head = (m->head + 1) % m->cap;
+        m->head = m->head + 1 == m->cap ? 0 : m->head + 1;
         m->len--;
     }
 }
@@ -442,7 +466,10 @@ static void spike_step(chan *h, int64_t j, double x, const sr_qa_thresholds *t)
 {
     if (j < 5)
         h->first5[j] = x;
-    memmove(h->last5, h->last5 + 1, 4 * sizeof *h->last5);
+    h->last5[0] = h->last5[1];
+    h->last5[1] = h->last5[2];
+    h->last5[2] = h->last5[3];
+    h->last5[3] = h->last5[4];
     h->last5[4] = x;
     if (j == 4) {
         spike_at(h, 0, h->first5[0], h->first5, t);
