@@ -10,7 +10,8 @@
  *    (core runstore.h; queues of 512 KiB per channel).
  * 2. The sample files are closed and read back in windows of 8192 frames
  *    for the QA's further passes (exact order statistics, then the checks,
- *    qa_stream.c) and the flag switch's events (events.c).
+ *    qa_stream.c) and the flag switch's events (events.c), by two threads
+ *    that share the channels out (reread_two: the same bytes).
  * 3. The GPS check compares the position with the speed sample by sample
  *    and reads those channels whole (10 Hz in the seed's loggers: 0.6 MB
  *    for two hours).
