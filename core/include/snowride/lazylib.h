@@ -11,7 +11,8 @@
  * The tables are declared from the library's own header with __typeof__, so
  * the prototypes are the library's, not copies. A header per library
  * (lazy_sndfile.h, lazy_matio.h, lazy_plplot.h, private to core) then maps
- * each name onto its table slot, so code calls sf_open(...) as usual. */
+ * each name onto its table slot, so code calls sf_open(...) as usual. cJSON,
+ * used everywhere, gets forwarding functions instead (lazy_cjson.c). */
 #ifndef SNOWRIDE_LAZYLIB_H
 #define SNOWRIDE_LAZYLIB_H
 
