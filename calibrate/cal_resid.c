@@ -30,6 +30,7 @@
 #include <string.h>
 
 #include "cal_internal.h"
+#include "snowride/grow.h"
 
 #define SPEED_NOISE 0.05        /* m/s */
 /* tau_b is the drive axle's torsional strain scaled to a torque (§2.3): the
@@ -75,14 +76,8 @@ static sr_cal_resid *add(builder *b, size_t run, sr_cal_group g, sr_cal_kind k,
                          const char *ch, double t_lo, double t_hi)
 {
     sr_cal_problem *c = b->c;
-    if (c->nres == b->cap) {
-        size_t cap = b->cap ? 2 * b->cap : 256;
-        sr_cal_resid *r = realloc(c->res, cap * sizeof *r);
-        if (!r)
-            return NULL;
-        c->res = r;
-        b->cap = cap;
-    }
+    if (!sr_grow(&c->res, &b->cap, c->nres, sizeof *c->res, 256))
+        return NULL;
     sr_cal_resid *r = &c->res[c->nres++];
     memset(r, 0, sizeof *r);
     r->run = run;

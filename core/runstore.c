@@ -2,6 +2,7 @@
  * reader of run.json plus one libsndfile file per sample rate
  * (ARCHITECTURE.md "Formats"; field-by-field in docs/formats.md). */
 #include "snowride/runstore.h"
+#include "snowride/grow.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -150,14 +151,8 @@ sr_status sr_run_remove_channel(sr_run *run, const char *name)
 
 sr_status sr_run_add_event(sr_run *run, const char *name, double t)
 {
-    if (run->nevents == run->cap_events) {
-        size_t cap = run->cap_events ? 2 * run->cap_events : 8;
-        sr_event *ne = realloc(run->events, cap * sizeof *ne);
-        if (!ne)
-            return SR_E_NOMEM;
-        run->events = ne;
-        run->cap_events = cap;
-    }
+    if (!sr_grow(&run->events, &run->cap_events, run->nevents, sizeof *run->events, 8))
+        return SR_E_NOMEM;
     copy_str(run->events[run->nevents].name, sizeof run->events[0].name, name);
     run->events[run->nevents].t = t;
     run->nevents++;

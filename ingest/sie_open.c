@@ -4,6 +4,7 @@
  * core and somat schemas 1.0). No data payload is read here, so `info` is
  * fast on any file size. */
 #include "sie_internal.h"
+#include "snowride/grow.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -61,14 +62,8 @@ const sr_sie_damage *sr_sie_damage_info(const sr_sie_file *f)
 
 static sr_status add_block(sr_sie_file *f, const sie_block *b)
 {
-    if (f->nblocks == f->capblocks) {
-        size_t cap = f->capblocks ? 2 * f->capblocks : 256;
-        sie_block *nb = realloc(f->blocks, cap * sizeof *nb);
-        if (!nb)
-            return SR_E_NOMEM;
-        f->blocks = nb;
-        f->capblocks = cap;
-    }
+    if (!sr_grow(&f->blocks, &f->capblocks, f->nblocks, sizeof *f->blocks, 256))
+        return SR_E_NOMEM;
     f->blocks[f->nblocks++] = *b;
     return SR_OK;
 }
