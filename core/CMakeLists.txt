@@ -1,7 +1,7 @@
 # libsnowride-core and the `snowride` dispatcher.
 set(core_sources status.c log.c cli.c fsutil.c datapath.c json.c units.c channels.c
     runstore.c runstore_export.c runstore_stream.c profile.c profile_read.c profile_erd.c profile_text.c integrate.c
-    resample.c filter.c stats.c cli_subcommand.c lazylib.c lazy_libs.c lazy_cjson.c jobarray.c proc.c grow.c)
+    resample.c filter.c stats.c cli_subcommand.c lazylib.c lazy_libs.c lazy_cjson.c jobarray.c proc.c grow.c text.c)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plot.c)
   list(APPEND core_sources plot.c)
 endif()

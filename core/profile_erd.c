@@ -19,6 +19,7 @@
 #include "profile_internal.h"
 #include "snowride/fsutil.h"
 #include "snowride/profile.h"
+#include "snowride/text.h"
 
 #define ERD_MAX_CH 16
 #define ERD_KEY 8
@@ -56,7 +57,7 @@ static sr_status erd_line2(const char *path, char *l, erd_header *h, sr_error *e
     double v[8] = {0};
     int n = 0;
     for (char *tok = strtok(l, ","); tok && n < 8; tok = strtok(NULL, ",")) {
-        char *t = sr_profile_trim_(tok);
+        char *t = sr_trim(tok);
         if (!*t)
             continue;
         if (sr_profile_parse_num_(t, &v[n], NULL))
@@ -86,20 +87,20 @@ static sr_status erd_keyword(const char *path, int64_t lineno, char *l, erd_head
     size_t kl = strlen(l) < ERD_KEY ? strlen(l) : ERD_KEY;
     memcpy(key, l, kl);
     key[kl] = '\0';
-    char *k = sr_profile_trim_(key), *val = l + kl;
+    char *k = sr_trim(key), *val = l + kl;
     if (!strcmp(k, "UNITSNAM")) {
         for (long c = 0; c < h->nch; c++) {
             char u[ERD_KEY + 1] = "";
             if (strlen(val) > (size_t)(c * ERD_KEY))
                 snprintf(u, sizeof u, "%.8s", val + c * ERD_KEY);
-            char *ut = sr_profile_trim_(u);
+            char *ut = sr_trim(u);
             h->unit[c] = *ut ? sr_profile_unit_factor_(ut) : 1.0;
             if (!(h->unit[c] > 0))
                 return sr_error_set(err, SR_E_FORMAT, path, -1, lineno,
                                     "ERD: unknown unit '%s' of channel %ld", ut, c + 1);
         }
     } else if (!strcmp(k, "XUNITS")) {
-        char *ut = sr_profile_trim_(val);
+        char *ut = sr_trim(val);
         h->xunit = *ut ? sr_profile_unit_factor_(ut) : 1.0;
         if (!(h->xunit > 0))
             return sr_error_set(err, SR_E_FORMAT, path, -1, lineno, "ERD: unknown XUNITS '%s'", ut);
@@ -122,7 +123,7 @@ static sr_status erd_keyword(const char *path, int64_t lineno, char *l, erd_head
         for (; k[i]; i++)
             lower[i] = (char)tolower((unsigned char)k[i]);
         lower[i] = '\0';
-        sr_profile_set_meta(p, lower, sr_profile_trim_(val));
+        sr_profile_set_meta(p, lower, sr_trim(val));
     }
     return SR_OK;
 }
@@ -208,7 +209,7 @@ sr_status sr_profile_read_erd_text_(const char *path, char *text, const sr_profi
             line[len - 1] = '\0';
         if (lineno == 2)
             s = erd_line2(path, line, &h, err);
-        else if (lineno > 2 && !strcmp(sr_profile_trim_(line), "END"))
+        else if (lineno > 2 && !strcmp(sr_trim(line), "END"))
             ended = true;
         else if (lineno > 2)
             s = erd_keyword(path, lineno, line, &h, p, err);

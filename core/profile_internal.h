@@ -5,7 +5,6 @@
 
 #include "snowride/profile.h"
 
-char *sr_profile_trim_(char *s);
 int sr_profile_cmp_double_(const void *a, const void *b);
 /* A finite number spanning the field; *unit (may be NULL) = one unit of the
  * last printed digit. 0 ok, -1 not a number. */

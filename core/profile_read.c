@@ -17,6 +17,7 @@
 #include "profile_internal.h"
 #include "snowride/fsutil.h"
 #include "snowride/profile.h"
+#include "snowride/text.h"
 
 #define MAX_FIELDS 8
 
@@ -53,7 +54,7 @@ static int split(char *l, char **f)
             char *c = strpbrk(p, sep);
             if (c)
                 *c = '\0';
-            f[n] = sr_profile_trim_(p);
+            f[n] = sr_trim(p);
             if (!c) {
                 n++;
                 break;
@@ -81,7 +82,7 @@ static void meta_line(char *l, sr_profile *p)
     if (!colon)
         return;
     *colon = '\0';
-    char *key = sr_profile_trim_(l + 1), *val = sr_profile_trim_(colon + 1);
+    char *key = sr_trim(l + 1), *val = sr_trim(colon + 1);
     if (*key && strlen(key) < sizeof p->meta_key[0])
         sr_profile_set_meta(p, key, val);
 }
@@ -208,7 +209,7 @@ typedef struct {
 /* One line of a text profile; SR_OK to go on. */
 static sr_status text_line(text_reader *t, char *line, sr_error *err)
 {
-    char *l = sr_profile_trim_(line), *f[MAX_FIELDS];
+    char *l = sr_trim(line), *f[MAX_FIELDS];
     if (!*l)
         return SR_OK;
     if (is_comment(l)) {

@@ -1,5 +1,5 @@
 /* profile_text.c — small text helpers shared by the profile readers
- * (profile_read.c, profile_erd.c): trimming, numbers with the unit of their
+ * (profile_read.c, profile_erd.c): numbers with the unit of their
  * last printed digit, length-unit names. */
 #include <ctype.h>
 #include <errno.h>
@@ -14,16 +14,6 @@ int sr_profile_cmp_double_(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
-}
-
-char *sr_profile_trim_(char *s)
-{
-    while (isspace((unsigned char)*s))
-        s++;
-    size_t n = strlen(s);
-    while (n && isspace((unsigned char)s[n - 1]))
-        s[--n] = '\0';
-    return s;
 }
 
 /* One finite number spanning the whole field; *unit = 10^(exp - decimals),

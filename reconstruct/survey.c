@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "snowride/fsutil.h"
+#include "snowride/text.h"
 
 #define DEG (M_PI / 180.0)
 
@@ -65,22 +66,12 @@ sr_status sr_survey_set(sr_survey *s, const double *x, const double *z, size_t n
     return SR_OK;
 }
 
-static char *trim(char *p)
-{
-    while (isspace((unsigned char)*p))
-        p++;
-    char *e = p + strlen(p);
-    while (e > p && isspace((unsigned char)e[-1]))
-        *--e = '\0';
-    return p;
-}
-
 static bool parse_num(const char *t, double *v)
 {
     char *end;
     errno = 0;
     *v = strtod(t, &end);
-    return end != t && *trim(end) == '\0' && errno == 0 && isfinite(*v);
+    return end != t && *sr_trim(end) == '\0' && errno == 0 && isfinite(*v);
 }
 
 /* Levenshtein distance of two short keys, case-insensitive (capped at 9). */
@@ -134,7 +125,7 @@ static sr_status header_line(sr_survey *s, char *p, const char *path, int64_t li
     if (!colon)
         return SR_OK;
     *colon = '\0';
-    char *key = trim(p), *val = trim(colon + 1);
+    char *key = sr_trim(p), *val = sr_trim(colon + 1);
     double v;
     /* ranges: a segment is metres to a kilometre or so; a point error is
      * positive and below a metre; an inclination within +-90 deg */
@@ -193,7 +184,7 @@ sr_status sr_survey_read(const char *path, sr_survey *s, sr_error *err)
         if (nl)
             *nl = '\0';
         line++;
-        char *t = trim(p);
+        char *t = sr_trim(p);
         p = nl ? nl + 1 : NULL;
         if (*t == '\0')
             continue;

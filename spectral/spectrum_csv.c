@@ -8,6 +8,7 @@
 #include <string.h>
 #include "snowride/fsutil.h"
 #include "snowride/spectrum_csv.h"
+#include "snowride/text.h"
 
 sr_status sr_spectrum_init(sr_spectrum *s, size_t n, const char *names, sr_error *err)
 {
@@ -82,16 +83,6 @@ double *sr_spectrum_column(const sr_spectrum *s, const char *name)
     return NULL;
 }
 
-static char *trim(char *t)
-{
-    while (isspace((unsigned char)*t))
-        t++;
-    size_t n = strlen(t);
-    while (n && isspace((unsigned char)t[n - 1]))
-        t[--n] = '\0';
-    return t;
-}
-
 sr_status sr_spectrum_read(const char *path, sr_spectrum *s, sr_error *err)
 {
     memset(s, 0, sizeof *s);
@@ -133,12 +124,12 @@ sr_status sr_spectrum_parse(const char *path, const char *data, size_t size, sr_
         if (nl)
             *nl = '\0';
         lineno++;
-        char *t = trim(line);
+        char *t = sr_trim(line);
         if (*t == '#') {
             char *colon = strchr(t, ':');
             if (colon && !have_names) {
                 *colon = '\0';
-                char *k = trim(t + 1), *v = trim(colon + 1);
+                char *k = sr_trim(t + 1), *v = sr_trim(colon + 1);
                 sr_spectrum_set_meta(&meta, k, "%s", v);
             }
         } else if (*t) {

@@ -9,22 +9,13 @@
 #include <string.h>
 
 #include "snowride/fsutil.h"
+#include "snowride/text.h"
 
 void sr_vcsv_free(sr_vcsv *t)
 {
     for (size_t c = 0; c < SR_VCSV_MAX_COLS; c++)
         free(t->col[c]);
     memset(t, 0, sizeof *t);
-}
-
-static char *trim(char *s)
-{
-    while (isspace((unsigned char)*s))
-        s++;
-    size_t n = strlen(s);
-    while (n && isspace((unsigned char)s[n - 1]))
-        s[--n] = '\0';
-    return s;
 }
 
 sr_status sr_vcsv_read(const char *path, sr_vcsv *out, sr_error *err)
@@ -41,7 +32,7 @@ sr_status sr_vcsv_read(const char *path, sr_vcsv *out, sr_error *err)
     char *save = NULL;
     for (char *line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
         lineno++;
-        char *l = trim(line);
+        char *l = sr_trim(line);
         if (!*l || *l == '#')
             continue;
         /* split on commas (tabs and semicolons too) */
@@ -65,10 +56,10 @@ sr_status sr_vcsv_read(const char *path, sr_vcsv *out, sr_error *err)
         double v[SR_VCSV_MAX_COLS];
         bool numeric = true;
         for (size_t i = 0; i < nf; i++) {
-            char *f = trim(fields[i]), *end = NULL;
+            char *f = sr_trim(fields[i]), *end = NULL;
             errno = 0;
             v[i] = strtod(f, &end);
-            if (end == f || *trim(end) != '\0')
+            if (end == f || *sr_trim(end) != '\0')
                 numeric = false;
             else if (!isfinite(v[i])) {
                 free(text);
@@ -81,7 +72,7 @@ sr_status sr_vcsv_read(const char *path, sr_vcsv *out, sr_error *err)
             if (!header_done && out->nrows == 0) {
                 out->ncols = nf;
                 for (size_t i = 0; i < nf; i++)
-                    snprintf(out->names[i], sizeof out->names[i], "%s", trim(fields[i]));
+                    snprintf(out->names[i], sizeof out->names[i], "%s", sr_trim(fields[i]));
                 header_done = true;
                 continue;
             }

@@ -11,3 +11,4 @@ snowride_unit_test(core_profile_formats test_profile_formats.c LIBS snowride-cor
 snowride_fuzz_target(profile_csv fuzz_profile_csv.c CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/profile LIBS snowride-core snowride-testlib)
 snowride_fuzz_target(run_json fuzz_run_json.c CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/runjson LIBS snowride-core)
 snowride_unit_test(core_grow test_grow.c LIBS snowride-core)
+snowride_unit_test(core_text test_text.c LIBS snowride-core)
