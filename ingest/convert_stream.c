@@ -36,6 +36,7 @@
 #define BUF_SAMPLES 65536
 
 typedef struct conv {
+    sr_sie_file *f;
     const char *input, *stage;
     bool at_root, multi;
     const sr_ingest_options *o;
@@ -53,6 +54,29 @@ typedef struct conv {
     int pass;                 /* re-read passes done */
     int64_t *fill;            /* GPS channels: samples loaded */
 } conv;
+
+static void calibrate(const void *cal, double *x, size_t n)
+{
+    ingest_calib_apply(cal, x, n);
+}
+
+/* The run's int16-coded channels (the eDAQ's integer channels) to the QA:
+ * their order statistics come from code counts (qa_codes.c). */
+static void code_maps(conv *k, const sr_run *run)
+{
+    for (size_t c = 0; c < run->nchannels; c++)
+        for (size_t i = 0; i < sr_sie_channel_count(k->f); i++) {
+            const sr_sie_channel_info *ci = sr_sie_channel_at(k->f, i);
+            double s, o;
+            bool has;
+            if (ci->test_id == run->test_id && ci->convertible &&
+                !strcmp(ci->name, run->channels[c].source) &&
+                sr_sie_channel_int16(k->f, i, &s, &o, &has)) {
+                qa_stream_code_map(k->qa, c, s, o, has, calibrate, &k->cal[c]);
+                break;
+            }
+        }
+}
 
 /* The layout, before any value: mapped, named, the writer and QA opened. */
 static sr_status conv_begin(void *user, sr_run *run, const int64_t *expected, sr_error *err)
@@ -76,6 +100,8 @@ static sr_status conv_begin(void *user, sr_run *run, const int64_t *expected, sr
         s = sr_run_stream_begin(run, expected, dir, true, &k->w, err);
     if (s == SR_OK)
         s = qa_stream_new(run, k->th, &k->qa, err);
+    if (s == SR_OK)
+        code_maps(k, run);
     return s;
 }
 
@@ -86,6 +112,7 @@ static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_e
     sr_status s = SR_OK;
     while (n > 0 && s == SR_OK) {
         size_t m = n < BUF_SAMPLES ? n : BUF_SAMPLES;
+        qa_stream_feed_raw(k->qa, ch, v, m);
         memcpy(k->buf, v, m * sizeof *v);
         ingest_calib_apply(&k->cal[ch], k->buf, m);
         qa_stream_feed(k->qa, ch, k->buf, m);
@@ -259,7 +286,7 @@ sr_status ingest_convert_stream(const char *input, const char *stage, bool at_ro
     sr_status s = ingest_open_sie(input, o->salvage, &f, err);
     if (s != SR_OK)
         return s;
-    conv k = {.input = input, .stage = stage, .at_root = at_root, .multi = multi, .o = o,
+    conv k = {.f = f, .input = input, .stage = stage, .at_root = at_root, .multi = multi, .o = o,
               .test_id = test_id, .m = m, .mrun = mrun, .th = th, .flag = -1};
     sr_sie_sink sink = {conv_begin, conv_put, &k};
     sr_run *run = NULL;

@@ -77,6 +77,30 @@ void qa_order_free(qa_order *o);
 void qa_percentile_ranks(int64_t m, double p, int64_t *lo, double *f);
 double qa_percentile_value(double a, double b, double f, bool have_b);
 
+/* ---- int16-coded channels: order statistics from code counts (qa_codes.c) ---- */
+typedef void (*qa_cal_fn)(const void *ctx, double *x, size_t n);
+typedef struct qa_codes qa_codes;
+/* Values decoded as (double)code * scale + offset (has false: (double)code),
+ * then calibrated in place by cal(ctx, ...) (NULL: none). NULL: no memory
+ * or an unusable form. */
+qa_codes *qa_codes_new(double scale, double offset, bool has, qa_cal_fn cal, const void *ctx);
+void qa_codes_free(qa_codes *k);
+bool qa_codes_ok(const qa_codes *k);
+/* The first pass: the decoded values (before calibration; NaN = gap fill). */
+void qa_codes_feed(qa_codes *k, const double *raw, size_t n);
+/* After the first pass (m_fin finite values, m_step finite steps): the
+ * values of ranks vr[i] (>= 0) into vv[i], exact; for the step ranks sr[j]
+ * (>= 0) the interval [*ilo, *ihi] that holds them when the steps keep the
+ * order of their code differences. False: take the general passes. */
+bool qa_codes_resolve(qa_codes *k, int64_t m_fin, int64_t m_step, const int64_t vr[4],
+                      double vv[4], const int64_t sr[2], double *ilo, double *ihi);
+/* The check pass: the calibrated values, for the steps inside the interval. */
+void qa_codes_steps(qa_codes *k, const double *x, size_t n);
+/* After it: the step of rank r, exact; false when r fell outside. */
+bool qa_codes_step_rank(const qa_codes *k, int64_t r, double *value);
+/* Distinct step values kept (tests lower it to reach the general path). */
+extern size_t qa_codes_hash_max;
+
 /* ---- the per-sample checks in passes over the data (qa_stream.c) ---- */
 typedef struct qa_stream qa_stream;
 /* The channels' metadata (quantity, rate, qa "range") must be final; the
@@ -85,6 +109,12 @@ typedef struct qa_stream qa_stream;
 sr_status qa_stream_new(const sr_run *run, const sr_qa_thresholds *t, qa_stream **out,
                         sr_error *err);
 void qa_stream_feed(qa_stream *q, size_t ch, const double *v, size_t n);
+/* Channel ch is int16-coded (qa_codes_new's arguments): its first pass
+ * also takes the decoded values, before calibration, through
+ * qa_stream_feed_raw, and its order statistics come from code counts. */
+void qa_stream_code_map(qa_stream *q, size_t ch, double scale, double offset, bool has,
+                        qa_cal_fn cal, const void *ctx);
+void qa_stream_feed_raw(qa_stream *q, size_t ch, const double *raw, size_t n);
 /* Ends a pass; true when another is needed, want[ch] = channel ch needs it. */
 bool qa_stream_next_pass(qa_stream *q, bool *want, sr_error *err, sr_status *status);
 /* Finite minimum and maximum of a channel (after the first pass). */

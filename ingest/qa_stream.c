@@ -65,10 +65,15 @@ typedef struct chan {
     double cv;                   /* clipping: the current run's value and start */
     int64_t cstart;
     int64_t fi;                  /* flatline: window start, phase, extremes */
-    bool extend;
-    double hi_w, lo_w;
+    bool extend, single;         /* single: the window is the one sample sv, not queued */
+    double hi_w, lo_w, sv;
     mono mx, mn;
     double first5[5], last5[5];  /* spike: the first and the latest five samples */
+    double thr_lo, thr_hi;       /* spike: |r| above thr_hi is one, not above thr_lo none */
+    bool ambiguous;              /* an |r| between the two (codes: take the general path) */
+    qa_codes *codes;             /* int16-coded: order statistics from code counts */
+    bool coded;                  /* the check pass also resolves the median |step| */
+    double med_lo, med_hi;       /* where that median lies (qa_codes_resolve) */
 } chan;
 
 enum { F_NONF, F_SAT, F_CLIP, F_FLAT, F_SPIKE };
@@ -307,6 +312,15 @@ static void mono_pop_to(mono *m, int64_t i)
     }
 }
 
+/* The spike scale from the median |step| (a floor for a noise-free,
+ * piecewise-constant signal, whose sigma is 0: its spread). */
+static double sigma_of(const chan *h, double med)
+{
+    double sigma = h->m_step ? MAD_TO_SIGMA * med : NAN;
+    double floor_sigma = 1e-3 * (h->spread > 0 ? h->spread : 1.0);
+    return sigma > floor_sigma ? sigma : floor_sigma;
+}
+
 /* After the order statistics: thresholds and the check states. */
 static sr_status check_setup(chan *h, const sr_qa_thresholds *t, sr_error *err)
 {
@@ -320,11 +334,8 @@ static sr_status check_setup(chan *h, const sr_qa_thresholds *t, sr_error *err)
     h->spread = p99 - p1;
     double med = qa_percentile_value(ord_value(h, O_STA), ord_value(h, O_STB), h->fs,
                                      h->ord[O_STB].k >= 0);
-    h->sigma = h->m_step ? MAD_TO_SIGMA * med : NAN;
-    /* a noise-free, piecewise-constant signal has sigma 0: floor at its spread */
-    double floor_sigma = 1e-3 * (h->spread > 0 ? h->spread : 1.0);
-    if (!(h->sigma > floor_sigma))
-        h->sigma = floor_sigma;
+    h->sigma = sigma_of(h, med);
+    h->thr_lo = h->thr_hi = t->spike_z * h->sigma;
     const cJSON *range = c->qa ? cJSON_GetObjectItem(c->qa, "range") : NULL;
     h->do_sat = !h->is_switch && cJSON_GetArraySize(range) == 2;
     if (h->do_sat) {
@@ -371,16 +382,24 @@ static void clip_run_end(chan *h, int64_t end)
 static void flat_step(chan *h, int64_t j, double x)
 {
     /* the common case of a live signal: a window of one sample that x
-     * leaves at once; the loop below would drop it and start over at x */
+     * leaves at once; the loop below would drop it and start over at x.
+     * That window is kept as its value sv (single), queued only when a
+     * sample stays within tol of it */
     if (!h->extend && j - h->fi == 1 && isfinite(x) && !(0 > h->tol)) {
-        double w = mono_front(&h->mx), a = x > w ? x : w, b = x < w ? x : w;
+        double w = h->single ? h->sv : mono_front(&h->mx), a = x > w ? x : w, b = x < w ? x : w;
         if (a - b > h->tol) {
             h->fi = j;
-            h->mx.head = h->mn.head = 0;
-            h->mx.len = h->mn.len = 1;
-            h->mx.q[0] = h->mn.q[0] = (mono_item){j, x};
+            h->sv = x;
+            h->single = true;
             return;
         }
+    }
+    if (h->single) {
+        h->mx.head = h->mn.head = 0;
+        h->mx.len = h->mn.len = 1;
+        h->mx.q[0].idx = h->mn.q[0].idx = h->fi;
+        h->mx.q[0].val = h->mn.q[0].val = h->sv;
+        h->single = false;
     }
     for (;;) {
         if (h->extend) {
@@ -455,14 +474,18 @@ static double median5(const double *x)
 /* spike at i: x[i] far from the 5-point running median (the window shrinks
  * to the first or last five samples at the ends) against the robust scale
  * of the first differences. */
-static void spike_at(chan *h, int64_t i, double xi, const double *w5, const sr_qa_thresholds *t)
+static void spike_at(chan *h, int64_t i, double xi, const double *w5)
 {
-    double r = xi - median5(w5);
-    if (isfinite(r) && fabs(r) > t->spike_z * h->sigma)
+    double r = fabs(xi - median5(w5));
+    if (!isfinite(r))
+        return;
+    if (r > h->thr_hi)
         qa_flag_mark(&h->fl[F_SPIKE], i, i);
+    else if (r > h->thr_lo)
+        h->ambiguous = true;
 }
 
-static void spike_step(chan *h, int64_t j, double x, const sr_qa_thresholds *t)
+static void spike_step(chan *h, int64_t j, double x)
 {
     if (j < 5)
         h->first5[j] = x;
@@ -472,11 +495,11 @@ static void spike_step(chan *h, int64_t j, double x, const sr_qa_thresholds *t)
     h->last5[3] = h->last5[4];
     h->last5[4] = x;
     if (j == 4) {
-        spike_at(h, 0, h->first5[0], h->first5, t);
-        spike_at(h, 1, h->first5[1], h->first5, t);
+        spike_at(h, 0, h->first5[0], h->first5);
+        spike_at(h, 1, h->first5[1], h->first5);
     }
     if (j >= 4 && j - 2 + 2 < h->n)
-        spike_at(h, j - 2, h->last5[2], h->last5, t);
+        spike_at(h, j - 2, h->last5[2], h->last5);
 }
 
 static bool in_gap(const cJSON *gaps, double t)
@@ -492,7 +515,6 @@ static bool in_gap(const cJSON *gaps, double t)
 
 static void feed_checks(qa_stream *q, chan *h, const double *v, size_t n)
 {
-    const sr_qa_thresholds *t = &q->t;
     const cJSON *gaps = h->gaps;
     for (size_t k = 0; k < n; k++) {
         int64_t j = h->pos + (int64_t)k;
@@ -510,12 +532,12 @@ static void feed_checks(qa_stream *q, chan *h, const double *v, size_t n)
         if (h->do_flat)
             flat_step(h, j, x);
         if (h->do_spike)
-            spike_step(h, j, x, t);
+            spike_step(h, j, x);
     }
 }
 
 /* The end of the check pass: open runs and windows close at n. */
-static void checks_end(chan *h, const sr_qa_thresholds *t)
+static void checks_end(chan *h)
 {
     if (h->do_clip)
         clip_run_end(h, h->n);
@@ -524,7 +546,7 @@ static void checks_end(chan *h, const sr_qa_thresholds *t)
     if (h->do_spike)
         for (int64_t i = h->n - 2 > 2 ? h->n - 2 : 2; i < h->n; i++)
             if (i + 2 >= h->n)
-                spike_at(h, i, h->last5[4 - (h->n - 1 - i)], h->last5, t);
+                spike_at(h, i, h->last5[4 - (h->n - 1 - i)], h->last5);
     mono_free(&h->mx);
     mono_free(&h->mn);
 }
@@ -537,16 +559,104 @@ void qa_stream_feed(qa_stream *q, size_t ch, const double *v, size_t n)
     switch (h->pass) {
     case P_STATS: feed_stats(h, v, n); break;
     case P_ORDER: feed_order(h, v, n); break;
-    case P_CHECK: feed_checks(q, h, v, n); break;
+    case P_CHECK:
+        feed_checks(q, h, v, n);
+        if (h->coded)
+            qa_codes_steps(h->codes, v, n);
+        break;
     default: break;
     }
     h->pos += (int64_t)n;
+}
+
+/* ---- int16-coded channels (qa_codes.c) ---- */
+
+static bool pending(const qa_order *o)
+{
+    return o->state != QA_ORDER_DONE;
+}
+
+/* After the first pass: p1/p99 from the code counts, and the interval of
+ * the median |step| the check pass resolves. False: the general passes. */
+static bool codes_begin(chan *h)
+{
+    static const int vi[4] = {O_P1A, O_P1B, O_P99A, O_P99B};
+    int64_t vr[4], sr[2] = {pending(&h->ord[O_STA]) ? h->ord[O_STA].k : -1,
+                            pending(&h->ord[O_STB]) ? h->ord[O_STB].k : -1};
+    double vv[4];
+    for (int i = 0; i < 4; i++)
+        vr[i] = pending(&h->ord[vi[i]]) ? h->ord[vi[i]].k : -1;
+    bool ok = qa_codes_resolve(h->codes, h->m_fin, h->m_step, vr, vv, sr, &h->med_lo, &h->med_hi);
+    for (int i = 0; ok && i < 4; i++)
+        if (vr[i] >= 0) {
+            h->ord[vi[i]].value = vv[i];
+            h->ord[vi[i]].state = QA_ORDER_DONE;
+        }
+    h->coded = ok && (sr[0] >= 0 || sr[1] >= 0);
+    if (!h->coded) {
+        qa_codes_free(h->codes);
+        h->codes = NULL;
+    }
+    return ok;
+}
+
+/* After the check pass: the exact median |step| and sigma; false when the
+ * check pass's decisions might differ from the exact threshold's. */
+static bool codes_end(chan *h, const sr_qa_thresholds *t)
+{
+    double a = 0, b = 0;
+    bool have_b = h->ord[O_STB].k >= 0;
+    bool ok = qa_codes_step_rank(h->codes, h->ord[O_STA].k, &a) &&
+              (!have_b || qa_codes_step_rank(h->codes, h->ord[O_STB].k, &b));
+    double sigma = ok ? sigma_of(h, qa_percentile_value(a, b, h->fs, have_b)) : NAN;
+    double thr = t->spike_z * sigma;
+    ok = ok && !h->ambiguous && thr >= h->thr_lo && thr <= h->thr_hi;
+    if (ok) {
+        h->sigma = sigma;
+        h->ord[O_STA].value = a;
+        h->ord[O_STB].value = b;
+    }
+    qa_codes_free(h->codes);
+    h->codes = NULL;
+    h->coded = false;
+    return ok;
+}
+
+/* The check states back to the start (the general passes follow). */
+static void checks_reset(chan *h)
+{
+    for (int k = 0; k < 5; k++)
+        qa_flag_drop(&h->fl[k]);
+    h->cv = 0;
+    h->cstart = -1;
+    h->fi = 0;
+    h->extend = h->single = false;
+    h->hi_w = h->lo_w = h->sv = 0;
+    h->ambiguous = false;
+    memset(h->first5, 0, sizeof h->first5);
+    memset(h->last5, 0, sizeof h->last5);
+}
+
+void qa_stream_code_map(qa_stream *q, size_t ch, double scale, double offset, bool has,
+                        qa_cal_fn cal, const void *ctx)
+{
+    chan *h = &q->ch[ch];
+    if (!h->is_switch && h->pass == P_STATS && h->n == 0 && !h->codes)
+        h->codes = qa_codes_new(scale, offset, has, cal, ctx);
+}
+
+void qa_stream_feed_raw(qa_stream *q, size_t ch, const double *raw, size_t n)
+{
+    chan *h = &q->ch[ch];
+    if (h->codes && h->pass == P_STATS)
+        qa_codes_feed(h->codes, raw, n);
 }
 
 /* One channel's pass ended: what it needs next. */
 static sr_status pass_end(qa_stream *q, chan *h, sr_error *err)
 {
     sr_status s = SR_OK;
+    bool coded = false;
     if (h->pass == P_STATS) {
         clip_min_run(h, &q->t);
         free(h->runs_small);
@@ -559,19 +669,32 @@ static sr_status pass_end(qa_stream *q, chan *h, sr_error *err)
         }
         order_setup(h);
         h->pass = P_ORDER;
+        coded = h->codes && codes_begin(h);
     } else if (h->pass == P_ORDER) {
         qa_var_end(&h->vx);
         qa_var_end(&h->vs);
     } else if (h->pass == P_CHECK) {
-        checks_end(h, &q->t);
-        h->pass = P_DONE;
-        return SR_OK;
+        checks_end(h);
+        if (!h->coded || codes_end(h, &q->t)) {
+            h->pass = P_DONE;
+            return SR_OK;
+        }
+        checks_reset(h); /* (rare: see codes_end) */
+        order_setup(h);
+        h->pass = P_ORDER;
     }
     /* switches have no checks that need the order statistics */
-    if (h->pass == P_ORDER && (orders_done(h) || h->is_switch)) {
+    if (h->pass == P_ORDER && (coded || orders_done(h) || h->is_switch)) {
         qa_var_free(&h->vx);
         qa_var_free(&h->vs);
         s = check_setup(h, &q->t, err);
+        if (h->coded) {
+            /* the spike thresholds of the median's two ends: a residual
+             * outside both is decided in the check pass, one between them
+             * sends the channel to the general passes (codes_end) */
+            h->thr_lo = q->t.spike_z * sigma_of(h, h->med_lo);
+            h->thr_hi = q->t.spike_z * sigma_of(h, h->med_hi);
+        }
         h->pass = P_CHECK;
     }
     if (s == SR_OK && h->pass == P_ORDER && (!qa_var_begin(&h->vx) || !qa_var_begin(&h->vs)))
@@ -666,6 +789,7 @@ void qa_stream_free(qa_stream *q)
         free(h->runs_big);
         qa_var_free(&h->vx);
         qa_var_free(&h->vs);
+        qa_codes_free(h->codes);
         mono_free(&h->mx);
         mono_free(&h->mn);
         for (int k = 0; k < 5; k++)

@@ -794,6 +794,11 @@ void sie_program_fast_scans(const sie_program *p, const unsigned char *d, size_t
     }
 }
 
+bool sie_program_fast_int16(const sie_program *p)
+{
+    return p->fast && p->f_val_type == RT_INT && p->f_val_bits == 16;
+}
+
 double sie_program_fast_index(const sie_program *p, const unsigned char *d)
 {
     size_t hb = (size_t)p->f_hdr_bytes;

@@ -159,6 +159,8 @@ bool sie_program_is_fast(const sie_program *p);
 /* Rows the fast path makes of a payload of len bytes, without reading it
  * (-1 when the program is not the fast layout). */
 int64_t sie_program_fast_rows(const sie_program *p, size_t len);
+/* True when the fast layout's values are 16-bit signed integers. */
+bool sie_program_fast_int16(const sie_program *p);
 /* Fast layout straight to scans: rows [from, from+count) of a payload as
  * (time, value) pairs with the dimensions' linear xforms applied (xf =
  * scale0, offset0, scale1, offset1; has[d] false = no xform), the same

@@ -106,6 +106,20 @@ static const sie_program *fused_program(const sr_sie_file *f, size_t i, double x
     return p;
 }
 
+bool sr_sie_channel_int16(const sr_sie_file *f, size_t i, double *scale, double *offset,
+                          bool *has)
+{
+    double xf[4];
+    bool h[2];
+    const sie_program *p = i < f->nch ? fused_program(f, i, xf, h) : NULL;
+    if (!p || !sie_program_fast_int16(p))
+        return false;
+    *scale = xf[2];
+    *offset = xf[3];
+    *has = h[1];
+    return true;
+}
+
 /* Every block of a fused channel (CRC checked as it is read, damage
  * handled as the general path does) handed to fn with its payload and
  * row count. */

@@ -129,6 +129,13 @@ typedef sr_status (*sr_sie_values_cb)(void *user, const sr_sie_values *chunk, sr
 sr_status sr_sie_decode_values_stream(sr_sie_file *f, size_t i, sr_sie_values_cb cb,
                                       void *user, sr_error *err);
 
+/* True when time history i's values are decoded as (double)code * scale +
+ * offset (has false: (double)code) from signed 16-bit codes, the eDAQ's
+ * integer channels: the QA of convert bins them by code (qa_stream.c) and
+ * checks every value against this form. */
+bool sr_sie_channel_int16(const sr_sie_file *f, size_t i, double *scale, double *offset,
+                          bool *has);
+
 /* One pass over every convertible time history of test test_id (channels
  * with sr_sie_channel_info.test_id == test_id, so -1 = those outside any
  * test): the eDAQ layout's blocks are read once, in file order, with large
