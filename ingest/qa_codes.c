@@ -34,6 +34,13 @@
 #define HASH_BITS 15
 #define HASH_MAX_LOAD 24576 /* 3/4 of 2^15 slots */
 #define KEY_EMPTY UINT64_MAX /* a NaN pattern: never a step value */
+#define CODE_CHUNK 4096
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define QA_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define QA_CLONES
+#endif
 
 struct qa_codes {
     double s, o, inv_s;
@@ -88,10 +95,12 @@ bool qa_codes_ok(const qa_codes *k)
     return k && k->ok;
 }
 
-/* The decoder's value of code c, computed as the decoder computes it. */
+/* The decoder's value of code c, computed as the decoder computes it
+ * (without a transform s = 1, o = 0: (double)c * 1 + 0 has the bits of
+ * (double)c, +0 included). */
 static inline double code_value(const qa_codes *k, int32_t c)
 {
-    return k->has ? (double)c * k->s + k->o : (double)c;
+    return (double)c * k->s + k->o;
 }
 
 static inline bool same_bits(double a, double b)
@@ -119,10 +128,65 @@ static inline int32_t code_of(const qa_codes *k, double x)
     return CODE_NONE;
 }
 
+#define ROUND_MAGIC 6755399441055744.0 /* 1.5 x 2^52: t + M has round(t) in its low bits */
+
+/* The codes of a window without gap fills, in a loop the compiler
+ * vectorises: false when any value is not its rounded code's value. */
+QA_CLONES
+static bool codes_exact(const double *raw, size_t n, double s, double o, double inv_s, int32_t *c)
+{
+    int64_t bad = 0;
+    for (size_t i = 0; i < n; i++) {
+        /* t + M holds round(t) in its low bits (|t| < 2^31; otherwise some
+         * integer e, which the checks below refuse) */
+        double u = (raw[i] - o) * inv_s + ROUND_MAGIC;
+        int64_t ub, xb, rb;
+        memcpy(&ub, &u, sizeof ub);
+        int32_t e = (int32_t)(uint32_t)(uint64_t)ub;
+        double x = (double)e * s + o;
+        memcpy(&xb, &x, sizeof xb);
+        memcpy(&rb, &raw[i], sizeof rb);
+        /* e is the code when its value has raw's bits, e is an int16 and
+         * raw no NaN (a gap fill; the sample-by-sample loop takes it) */
+        bad |= (xb != rb) | ((uint32_t)(e + 32768) > 65535u) |
+               ((rb & 0x7ff0000000000000LL) == 0x7ff0000000000000LL);
+        c[i] = e;
+    }
+    return !bad;
+}
+
+static void codes_any(qa_codes *k, const double *raw, size_t n);
+
 void qa_codes_feed(qa_codes *k, const double *raw, size_t n)
 {
     if (!k->ok)
         return;
+    int32_t cb[CODE_CHUNK];
+    while (n > CODE_CHUNK) { /* (convert hands 64 Ki values at most) */
+        qa_codes_feed(k, raw, CODE_CHUNK);
+        raw += CODE_CHUNK;
+        n -= CODE_CHUNK;
+    }
+    if (codes_exact(raw, n, k->s, k->o, k->inv_s, cb)) {
+        uint32_t *hist = k->hist, *dhist = k->dhist;
+        int32_t prev = k->prev;
+        for (size_t i = 0; i < n; i++) {
+            int32_t c = cb[i];
+            hist[c + 32768]++;
+            if (prev != CODE_NONE)
+                dhist[c > prev ? c - prev : prev - c]++;
+            prev = c;
+        }
+        k->prev = prev;
+        return;
+    }
+    codes_any(k, raw, n);
+}
+
+/* A window with gap fills (or a value that is no code's: then the general
+ * passes), sample by sample. */
+static void codes_any(qa_codes *k, const double *raw, size_t n)
+{
     uint32_t *hist = k->hist, *dhist = k->dhist;
     int32_t prev = k->prev;
     for (size_t i = 0; i < n; i++) {
@@ -299,12 +363,41 @@ static void hash_add(qa_codes *k, double v)
     k->cnt[i]++;
 }
 
+/* The steps of a window without NaN below lo, counted in a loop the
+ * compiler vectorises. */
+QA_CLONES
+static int64_t count_below(const double *x, size_t n, double lo)
+{
+    int64_t below = 0;
+    for (size_t i = 1; i < n; i++)
+        below += fabs(x[i] - x[i - 1]) < lo;
+    return below;
+}
+
 void qa_codes_steps(qa_codes *k, const double *x, size_t n)
 {
-    if (!k->ok || k->overflow || !k->key)
+    if (!k->ok || k->overflow || !k->key || n == 0)
         return;
     double prev = k->prevx, lo = k->ilo, hi = k->ihi;
     int64_t below = k->below, inside = k->inside;
+    if (qa_all_finite(x, n)) {
+        double s = fabs(x[0] - prev); /* (NaN when prev is: no step) */
+        below += s < lo;
+        if (s >= lo && s <= hi) {
+            inside++;
+            hash_add(k, s);
+        }
+        below += count_below(x, n, lo);
+        for (size_t i = 1; i < n; i++) {
+            s = fabs(x[i] - x[i - 1]);
+            if (s >= lo && s <= hi) {
+                inside++;
+                hash_add(k, s);
+            }
+        }
+        prev = x[n - 1];
+        n = 0;
+    }
     for (size_t i = 0; i < n; i++) {
         double v = x[i];
         if (isfinite(v) && isfinite(prev)) {

@@ -101,6 +101,23 @@ bool qa_codes_step_rank(const qa_codes *k, int64_t r, double *value);
 /* Distinct step values kept (tests lower it to reach the general path). */
 extern size_t qa_codes_hash_max;
 
+/* ---- loops over a window of samples, vectorised (qa_block.c) ---- */
+bool qa_all_finite(const double *v, size_t n);
+/* r[i] = |e[i+2] - median of e[i..i+4]| for i < m; e holds m + 4 finite values. */
+void qa_spike_residuals(const double *e, size_t m, double *r);
+/* The running minimum and maximum of v (of its steps |v[i] - v[i-1]|)
+ * folded into *lo, *hi; of equal values another may be kept (only zeros of
+ * two signs show it). */
+void qa_range(const double *v, size_t n, double *lo, double *hi);
+void qa_step_range(const double *v, size_t n, double *lo, double *hi);
+/* The first i in [from, n) with !(|v[i] - v[i-1]| > t), v[-1] = prev; with
+ * v[i] == v[i-1] (from >= 1); with v[i] equal to a or b; else n. */
+size_t qa_first_step_within(const double *v, size_t from, size_t n, double prev, double t);
+size_t qa_first_repeat(const double *v, size_t from, size_t n);
+size_t qa_first_equal(const double *v, size_t from, size_t n, double a, double b);
+/* The first i in [from, m) with r[i] > t, else m. */
+size_t qa_first_above(const double *r, size_t from, size_t m, double t);
+
 /* ---- the per-sample checks in passes over the data (qa_stream.c) ---- */
 typedef struct qa_stream qa_stream;
 /* The channels' metadata (quantity, rate, qa "range") must be final; the

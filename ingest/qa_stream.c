@@ -69,6 +69,8 @@ typedef struct chan {
     double hi_w, lo_w, sv;
     mono mx, mn;
     double first5[5], last5[5];  /* spike: the first and the latest five samples */
+    double *ext;                 /* spike: a window and its residuals (2 x scap) */
+    size_t scap;
     double thr_lo, thr_hi;       /* spike: |r| above thr_hi is one, not above thr_lo none */
     bool ambiguous;              /* an |r| between the two (codes: take the general path) */
     qa_codes *codes;             /* int16-coded: order statistics from code counts */
@@ -141,10 +143,78 @@ static void count_run(chan *h, int64_t len)
     h->runs_big[h->nbig++] = len;
 }
 
+/* Runs of identical values in a window without NaN (a live signal's
+ * every sample is a run of one: those counted in bulk, qa_block.c). */
+static void runs_finite(chan *h, const double *v, size_t n)
+{
+    double run_val = h->run_val;
+    int64_t run_len = h->run_len;
+    uint64_t ones = 0;
+    size_t k = 0;
+    while (k < n) {
+        if (run_len > 0 && v[k] == run_val) {
+            run_len++;
+            k++;
+            continue;
+        }
+        if (run_len == 1)
+            ones++;
+        else if (run_len > 0)
+            count_run(h, run_len);
+        /* v[k] opens a run; each later sample that differs from the one
+         * before closes a run of one */
+        size_t i = qa_first_repeat(v, k + 1, n);
+        ones += i - (k + 1);
+        run_val = v[i - 1];
+        run_len = 1;
+        k = i;
+    }
+    h->runs_small[1] += ones;
+    h->nruns += (int64_t)ones;
+    h->run_val = run_val;
+    h->run_len = run_len;
+}
+
+/* feed_stats over a window of finite values (qa_block.c's loops). */
+static void stats_finite(chan *h, const double *v, size_t n)
+{
+    double lo = h->lo, hi = h->hi;
+    qa_range(v, n, &lo, &hi);
+    if (lo == 0 || hi == 0) { /* a zero's sign as the in-order scan keeps it */
+        lo = h->lo;
+        hi = h->hi;
+        for (size_t k = 0; k < n; k++) {
+            lo = v[k] < lo ? v[k] : lo;
+            hi = v[k] > hi ? v[k] : hi;
+        }
+    }
+    double smin = h->smin, smax = h->smax;
+    if (isfinite(h->prev)) {
+        double s = fabs(v[0] - h->prev);
+        smin = s < smin ? s : smin;
+        smax = s > smax ? s : smax;
+        h->m_step++;
+    }
+    qa_step_range(v, n, &smin, &smax);
+    h->lo = lo;
+    h->hi = hi;
+    h->smin = smin;
+    h->smax = smax;
+    h->m_step += (int64_t)n - 1;
+    h->m_fin += (int64_t)n;
+    runs_finite(h, v, n);
+    h->prev = v[n - 1];
+    h->n += (int64_t)n;
+}
+
 /* (the running values in locals, stored back at the end: count_run's
  * stores could alias the struct's fields and force reloads every sample) */
 static void feed_stats(chan *h, const double *v, size_t n)
 {
+    if (n > 0 && qa_all_finite(v, n)) {
+        stats_finite(h, v, n);
+        return;
+    }
     double lo = h->lo, hi = h->hi, smin = h->smin, smax = h->smax, prev = h->prev;
     double run_val = h->run_val;
     int64_t m_fin = h->m_fin, m_step = h->m_step, run_len = h->run_len;
@@ -513,9 +583,125 @@ static bool in_gap(const cJSON *gaps, double t)
     return false;
 }
 
+/* ---- the checks over a window of finite samples (qa_block.c) ---- */
+
+static void sat_finite(chan *h, const double *v, size_t n)
+{
+    double top = h->rmax - h->stol, bottom = h->low_end ? h->rmin + h->stol : -INFINITY;
+    for (size_t k = 0; k < n; k++)
+        if (v[k] >= top || v[k] <= bottom)
+            qa_flag_mark(&h->fl[F_SAT], h->pos + (int64_t)k, h->pos + (int64_t)k);
+}
+
+/* (a run that ends matters only at the channel's maximum or minimum: a
+ * window without either ends at most the run carried in on a clip) */
+static void clip_finite(chan *h, const double *v, size_t n)
+{
+    if (qa_first_equal(v, 0, n, h->hi, h->lo) == n) {
+        size_t k = 0;
+        while (h->cstart >= 0 && k < n && v[k] == h->cv)
+            k++;
+        if (k == n)
+            return;
+        clip_run_end(h, h->pos + (int64_t)k);
+        size_t last = n - 1;
+        while (last > k && v[last - 1] == v[n - 1])
+            last--;
+        h->cv = v[n - 1];
+        h->cstart = h->pos + (int64_t)last;
+        return;
+    }
+    double cv = h->cv, hi = h->hi, lo = h->lo;
+    int64_t cstart = h->cstart;
+    for (size_t k = 0; k < n; k++) {
+        double x = v[k];
+        if (cstart >= 0 && x == cv)
+            continue;
+        int64_t j = h->pos + (int64_t)k;
+        if (cstart >= 0 && (cv == hi || cv == lo)) {
+            h->cv = cv;
+            h->cstart = cstart;
+            clip_run_end(h, j);
+        }
+        cv = x;
+        cstart = j;
+    }
+    h->cv = cv;
+    h->cstart = cstart;
+}
+
+/* flat_step's common case in bulk: while each sample leaves the one-sample
+ * window of the one before (|step| > tol, the same comparison), the window
+ * just moves on; the first sample that stays goes through flat_step. */
+static void flat_finite(chan *h, const double *v, size_t n)
+{
+    size_t k = 0;
+    while (k < n) {
+        if (h->single && !(0 > h->tol) && h->pos + (int64_t)k - h->fi == 1) {
+            size_t i = qa_first_step_within(v, k, n, h->sv, h->tol);
+            if (i > k) {
+                h->fi = h->pos + (int64_t)i - 1;
+                h->sv = v[i - 1];
+            }
+            if ((k = i) == n)
+                break;
+        }
+        flat_step(h, h->pos + (int64_t)k, v[k]);
+        k++;
+    }
+}
+
+/* spike_step over the window: the residuals at once, then the few above
+ * the lower threshold one by one */
+static void spike_finite(chan *h, const double *v, size_t n)
+{
+    size_t k0 = 0;
+    for (; k0 < n && h->pos + (int64_t)k0 < 5; k0++) /* the first five: first5 */
+        spike_step(h, h->pos + (int64_t)k0, v[k0]);
+    size_t m = n - k0;
+    if (m > 0 && m + 4 > h->scap) {
+        free(h->ext);
+        h->scap = m + 4 > 8196 ? m + 4 : 8196;
+        if (!(h->ext = malloc(2 * h->scap * sizeof *h->ext)))
+            h->scap = 0;
+    }
+    if (m == 0 || !h->ext) {
+        for (; k0 < n; k0++) /* (no memory for the window: one by one) */
+            spike_step(h, h->pos + (int64_t)k0, v[k0]);
+        return;
+    }
+    double *e = h->ext, *r = h->ext + h->scap;
+    /* e: the four samples before the window's sample k0, then the window */
+    memcpy(e, h->last5 + 1, 4 * sizeof *e);
+    memcpy(e + 4, v + k0, m * sizeof *e);
+    qa_spike_residuals(e, m, r);
+    int64_t c0 = h->pos + (int64_t)k0 - 2; /* the sample r[0] is about */
+    for (size_t i = qa_first_above(r, 0, m, h->thr_lo); i < m;
+         i = qa_first_above(r, i + 1, m, h->thr_lo)) {
+        if (!isfinite(r[i]))
+            continue;
+        if (r[i] > h->thr_hi)
+            qa_flag_mark(&h->fl[F_SPIKE], c0 + (int64_t)i, c0 + (int64_t)i);
+        else
+            h->ambiguous = true;
+    }
+    memcpy(h->last5, e + m - 1, 5 * sizeof *e);
+}
+
 static void feed_checks(qa_stream *q, chan *h, const double *v, size_t n)
 {
     const cJSON *gaps = h->gaps;
+    if (qa_all_finite(v, n)) {
+        if (h->do_sat)
+            sat_finite(h, v, n);
+        if (h->do_clip)
+            clip_finite(h, v, n);
+        if (h->do_flat)
+            flat_finite(h, v, n);
+        if (h->do_spike)
+            spike_finite(h, v, n);
+        return;
+    }
     for (size_t k = 0; k < n; k++) {
         int64_t j = h->pos + (int64_t)k;
         double x = v[k];
@@ -790,6 +976,7 @@ void qa_stream_free(qa_stream *q)
         qa_var_free(&h->vx);
         qa_var_free(&h->vs);
         qa_codes_free(h->codes);
+        free(h->ext);
         mono_free(&h->mx);
         mono_free(&h->mn);
         for (int k = 0; k < 5; k++)

@@ -1,0 +1,168 @@
+/* qa_block.c — branch-free loops over a window of samples for the QA's
+ * checks (qa_stream.c): the compiler vectorises them, so the check pass
+ * costs a few instructions per sample where the state machines took a
+ * function call and a dozen branches (issue 18: convert within 4x the I/O
+ * bound). Each computes exactly what the per-sample code computes (the same
+ * IEEE operations on the same operands; x86's minpd/maxpd are the
+ * comparisons written below), so the flags do not move. */
+#include "qa_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+/* gcc on x86-64: also compiled for AVX2 (4 doubles per instruction; the
+ * loader picks it when the CPU has it; same arithmetic, no fused
+ * multiply-add: -std=c11 keeps -ffp-contract=off) */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define QA_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define QA_CLONES
+#endif
+
+#define EXP_MASK 0x7ff0000000000000ULL /* all ones: an infinity or a NaN */
+
+QA_CLONES
+bool qa_all_finite(const double *v, size_t n)
+{
+    uint64_t bad = 0;
+    for (size_t i = 0; i < n; i++) {
+        uint64_t b;
+        memcpy(&b, &v[i], sizeof b);
+        bad |= (b & EXP_MASK) == EXP_MASK;
+    }
+    return !bad;
+}
+
+static inline double min2(double a, double b) { return b < a ? b : a; }
+static inline double max2(double a, double b) { return b > a ? b : a; }
+
+/* r[i] = |e[i+2] - median(e[i..i+4])| for i < m (e holds m + 4 finite
+ * values): qa_stream.c median5's network (of e[i..i+3], the smallest and
+ * the largest lie on opposite sides of the median of all five, so it is the
+ * median of e[i+4] and their middle two). */
+QA_CLONES
+void qa_spike_residuals(const double *e, size_t m, double *r)
+{
+    for (size_t i = 0; i < m; i++) {
+        double x0 = e[i], x1 = e[i + 1], x2 = e[i + 2], x3 = e[i + 3], x4 = e[i + 4];
+        double f = max2(min2(x0, x1), min2(x2, x3));
+        double g = min2(max2(x0, x1), max2(x2, x3));
+        double lo = min2(f, g), hi = max2(f, g);
+        double med = x4 < lo ? lo : x4 > hi ? hi : x4;
+        r[i] = fabs(x2 - med);
+    }
+}
+
+/* The first index i >= from with r[i] > t, or m. */
+size_t qa_first_above(const double *r, size_t from, size_t m, double t)
+{
+    size_t i = from;
+    /* (four at a time: one branch per four samples in the common case) */
+    for (; i + 4 <= m; i += 4)
+        if ((r[i] > t) | (r[i + 1] > t) | (r[i + 2] > t) | (r[i + 3] > t))
+            break;
+    for (; i < m; i++)
+        if (r[i] > t)
+            return i;
+    return m;
+}
+
+/* The running minimum and maximum after v (x < lo ? x : lo, in order),
+ * in four lanes merged at the end: the same values except that of equal
+ * values the lanes may keep another one; only zeros of two signs differ
+ * so, and the caller redoes a window whose result is a zero in order. */
+QA_CLONES
+void qa_range(const double *v, size_t n, double *lo, double *hi)
+{
+    double l[4] = {*lo, *lo, *lo, *lo}, u[4] = {*hi, *hi, *hi, *hi};
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4)
+        for (int k = 0; k < 4; k++) {
+            double x = v[i + (size_t)k];
+            l[k] = x < l[k] ? x : l[k];
+            u[k] = x > u[k] ? x : u[k];
+        }
+    for (; i < n; i++) {
+        l[0] = v[i] < l[0] ? v[i] : l[0];
+        u[0] = v[i] > u[0] ? v[i] : u[0];
+    }
+    double a = l[0], b = u[0];
+    for (int k = 1; k < 4; k++) {
+        a = l[k] < a ? l[k] : a;
+        b = u[k] > b ? u[k] : b;
+    }
+    *lo = a;
+    *hi = b;
+}
+
+/* The same for the steps |v[i] - v[i-1]|, i >= 1 (never -0: fabs). */
+QA_CLONES
+void qa_step_range(const double *v, size_t n, double *lo, double *hi)
+{
+    double l[4] = {*lo, *lo, *lo, *lo}, u[4] = {*hi, *hi, *hi, *hi};
+    size_t i = 1;
+    for (; i + 4 <= n; i += 4)
+        for (int k = 0; k < 4; k++) {
+            double s = fabs(v[i + (size_t)k] - v[i + (size_t)k - 1]);
+            l[k] = s < l[k] ? s : l[k];
+            u[k] = s > u[k] ? s : u[k];
+        }
+    for (; i < n; i++) {
+        double s = fabs(v[i] - v[i - 1]);
+        l[0] = s < l[0] ? s : l[0];
+        u[0] = s > u[0] ? s : u[0];
+    }
+    double a = l[0], b = u[0];
+    for (int k = 1; k < 4; k++) {
+        a = l[k] < a ? l[k] : a;
+        b = u[k] > b ? u[k] : b;
+    }
+    *lo = a;
+    *hi = b;
+}
+
+/* The first i in [from, n) with !(|v[i] - v[i-1]| > t) (v[-1] = prev), or n. */
+size_t qa_first_step_within(const double *v, size_t from, size_t n, double prev, double t)
+{
+    size_t i = from;
+    if (i == 0 && n > 0) {
+        if (!(fabs(v[0] - prev) > t))
+            return 0;
+        i = 1;
+    }
+    for (; i + 4 <= n; i += 4)
+        if (!(fabs(v[i] - v[i - 1]) > t) | !(fabs(v[i + 1] - v[i]) > t) |
+            !(fabs(v[i + 2] - v[i + 1]) > t) | !(fabs(v[i + 3] - v[i + 2]) > t))
+            break;
+    for (; i < n; i++)
+        if (!(fabs(v[i] - v[i - 1]) > t))
+            return i;
+    return n;
+}
+
+/* The first i in [from, n), from >= 1, with v[i] == v[i-1], or n. */
+size_t qa_first_repeat(const double *v, size_t from, size_t n)
+{
+    size_t i = from;
+    for (; i + 4 <= n; i += 4)
+        if ((v[i] == v[i - 1]) | (v[i + 1] == v[i]) | (v[i + 2] == v[i + 1]) | (v[i + 3] == v[i + 2]))
+            break;
+    for (; i < n; i++)
+        if (v[i] == v[i - 1])
+            return i;
+    return n;
+}
+
+/* The first i in [from, n) with v[i] == a or v[i] == b, or n. */
+size_t qa_first_equal(const double *v, size_t from, size_t n, double a, double b)
+{
+    size_t i = from;
+    for (; i + 4 <= n; i += 4)
+        if ((v[i] == a) | (v[i] == b) | (v[i + 1] == a) | (v[i + 1] == b) | (v[i + 2] == a) |
+            (v[i + 2] == b) | (v[i + 3] == a) | (v[i + 3] == b))
+            break;
+    for (; i < n; i++)
+        if (v[i] == a || v[i] == b)
+            return i;
+    return n;
+}
