@@ -9,6 +9,7 @@ target_include_directories(test_ingest_sie_decoder PRIVATE ${CMAKE_SOURCE_DIR}/i
 snowride_unit_test(ingest_qa test_qa.c LIBS snowride-ingest)
 snowride_unit_test(ingest_qa_flatline test_qa_flatline.c LIBS snowride-ingest)
 snowride_unit_test(ingest_qa_order test_qa_order.c LIBS snowride-ingest)
+snowride_unit_test(ingest_qa_codes test_qa_codes.c LIBS snowride-ingest)
 snowride_unit_test(ingest_bad_input test_bad_input.c LIBS snowride-ingest)
 add_dependencies(test_ingest_bad_input prog-ingest)
 snowride_unit_test(ingest_textlog test_textlog.c LIBS snowride-ingest)
