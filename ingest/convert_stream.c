@@ -5,9 +5,11 @@
  *    one block per channel in memory); before the first value the run's
  *    layout is mapped, calibrated and named (the manifest, the flag channel),
  *    so every value is calibrated as it arrives (ingest_calib_apply, the
- *    steps of the whole path in the same order: the same bits), counted by
- *    the QA's first pass and appended to the streaming run-store writer
- *    (core runstore.h; queues of 512 KiB per channel).
+ *    steps of the whole path in the same order: the same bits), appended to
+ *    the streaming run-store writer (core runstore.h; queues of 512 KiB per
+ *    channel) and counted by the QA's first pass in a second thread
+ *    (convert_pipe.c); int16-coded channels are counted by code there
+ *    (qa_codes.c), which spares them the order-statistics passes.
  * 2. The sample files are closed and read back in windows of 8192 frames
  *    for the QA's further passes (exact order statistics, then the checks,
  *    qa_stream.c) and the flag switch's events (events.c), by two threads
@@ -17,7 +19,8 @@
  *    for two hours).
  * 4. run.json and qa.json are written and the store committed, inside the
  *    caller's staging folder (all outputs of a convert appear together).
- * Memory: about 64 KiB x 8 B of queue + 300 KiB of QA state per channel,
+ * Memory: about 64 KiB x 8 B of queue + 300 KiB of QA state (int16 codes:
+ * 512 KiB while decoding) per channel and 4 MiB of slots,
  * independent of the recording's length (bench/ingest_convert.c measures
  * it). --split, --csv and --mat take the whole path (ingest.c). */
 #include "ingest_internal.h"
@@ -31,9 +34,10 @@
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
 #include "snowride/sie.h"
+#include "convert_pipe.h"
 #include "qa_internal.h"
 
-#define BUF_SAMPLES 65536
+#define BUF_SAMPLES CONV_PIPE_WINDOW
 
 typedef struct conv {
     sr_sie_file *f;
@@ -46,6 +50,7 @@ typedef struct conv {
     sr_run *run;              /* the layout (no data), owned by the reader */
     ingest_calib *cal;
     qa_stream *qa;
+    conv_pipe *pipe;          /* the QA's first pass beside the decode, or NULL */
     sr_run_stream *w;
     double *buf;
     long flag;
@@ -100,8 +105,10 @@ static sr_status conv_begin(void *user, sr_run *run, const int64_t *expected, sr
         s = sr_run_stream_begin(run, expected, dir, true, &k->w, err);
     if (s == SR_OK)
         s = qa_stream_new(run, k->th, &k->qa, err);
-    if (s == SR_OK)
+    if (s == SR_OK) {
         code_maps(k, run);
+        k->pipe = conv_pipe_start(k->qa);
+    }
     return s;
 }
 
@@ -112,11 +119,20 @@ static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_e
     sr_status s = SR_OK;
     while (n > 0 && s == SR_OK) {
         size_t m = n < BUF_SAMPLES ? n : BUF_SAMPLES;
-        qa_stream_feed_raw(k->qa, ch, v, m);
-        memcpy(k->buf, v, m * sizeof *v);
-        ingest_calib_apply(&k->cal[ch], k->buf, m);
-        qa_stream_feed(k->qa, ch, k->buf, m);
-        s = sr_run_stream_append(k->w, ch, k->buf, m, err);
+        double *raw = NULL, *cal = k->buf;
+        if (k->pipe) {
+            conv_pipe_slot(k->pipe, &raw, &cal);
+            memcpy(raw, v, m * sizeof *v);
+        } else {
+            qa_stream_feed_raw(k->qa, ch, v, m);
+        }
+        memcpy(cal, v, m * sizeof *v);
+        ingest_calib_apply(&k->cal[ch], cal, m);
+        if (k->pipe)
+            conv_pipe_push(k->pipe, ch, m); /* (the worker only reads cal) */
+        else
+            qa_stream_feed(k->qa, ch, cal, m);
+        s = sr_run_stream_append(k->w, ch, cal, m, err);
         v += m;
         n -= m;
     }
@@ -291,6 +307,8 @@ sr_status ingest_convert_stream(const char *input, const char *stage, bool at_ro
     sr_sie_sink sink = {conv_begin, conv_put, &k};
     sr_run *run = NULL;
     s = sr_sie_file_stream(f, test_id, &sink, &run, err);
+    conv_pipe_stop(k.pipe); /* the QA's first pass complete */
+    k.pipe = NULL;
     sr_sie_close(f);
     if (s == SR_OK && !k.w)
         s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,
