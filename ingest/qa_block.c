@@ -166,3 +166,22 @@ size_t qa_first_equal(const double *v, size_t from, size_t n, double a, double b
             return i;
     return n;
 }
+
+/* The first i in [from, n), from >= 1, with lo <= |v[i] - v[i-1]| <= hi, or n. */
+size_t qa_first_step_in(const double *v, size_t from, size_t n, double lo, double hi)
+{
+    size_t i = from;
+    for (; i + 4 <= n; i += 4) {
+        double a = fabs(v[i] - v[i - 1]), b = fabs(v[i + 1] - v[i]);
+        double c = fabs(v[i + 2] - v[i + 1]), d = fabs(v[i + 3] - v[i + 2]);
+        if (((a >= lo) & (a <= hi)) | ((b >= lo) & (b <= hi)) | ((c >= lo) & (c <= hi)) |
+            ((d >= lo) & (d <= hi)))
+            break;
+    }
+    for (; i < n; i++) {
+        double a = fabs(v[i] - v[i - 1]);
+        if (a >= lo && a <= hi)
+            return i;
+    }
+    return n;
+}

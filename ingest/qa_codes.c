@@ -388,12 +388,10 @@ void qa_codes_steps(qa_codes *k, const double *x, size_t n)
             hash_add(k, s);
         }
         below += count_below(x, n, lo);
-        for (size_t i = 1; i < n; i++) {
-            s = fabs(x[i] - x[i - 1]);
-            if (s >= lo && s <= hi) {
-                inside++;
-                hash_add(k, s);
-            }
+        for (size_t i = qa_first_step_in(x, 1, n, lo, hi); i < n;
+             i = qa_first_step_in(x, i + 1, n, lo, hi)) {
+            inside++;
+            hash_add(k, fabs(x[i] - x[i - 1]));
         }
         prev = x[n - 1];
         n = 0;

@@ -115,6 +115,8 @@ void qa_step_range(const double *v, size_t n, double *lo, double *hi);
 size_t qa_first_step_within(const double *v, size_t from, size_t n, double prev, double t);
 size_t qa_first_repeat(const double *v, size_t from, size_t n);
 size_t qa_first_equal(const double *v, size_t from, size_t n, double a, double b);
+/* The first i in [from, n), from >= 1, with lo <= |v[i] - v[i-1]| <= hi, else n. */
+size_t qa_first_step_in(const double *v, size_t from, size_t n, double lo, double hi);
 /* The first i in [from, m) with r[i] > t, else m. */
 size_t qa_first_above(const double *r, size_t from, size_t m, double t);
 

@@ -212,6 +212,40 @@ static sr_status place_held(acc *a, double knext, sr_error *err)
     return SR_OK;
 }
 
+/* The sample positions (t - t0) * rate of a chunk's values into kd, each
+ * as chunk_time gives its time, in loops the compiler vectorises; false
+ * when one is not finite or beyond 2^53. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+static bool held_positions(const acc *a, const sr_sie_values *c, double *kd)
+{
+    double t0 = a->t0, rate = a->rate;
+    size_t n = c->n;
+    int64_t bad = 0;
+    if (c->t) {
+        const double *t = c->t;
+        for (size_t i = 0; i < n; i++) {
+            kd[i] = (t[i] - t0) * rate;
+            bad |= !(fabs(kd[i]) < SIE_MAX_INDEX);
+        }
+    } else {
+        /* (an int32 index where it fits: (double) of it vectorises, the
+         * same value as (double) of the size_t) */
+        double i0 = c->index0, sc = c->time_scale, of = c->time_offset;
+        int32_t m = n < INT32_MAX ? (int32_t)n : 0;
+        for (int32_t i = 0; i < m; i++) {
+            kd[i] = ((i0 + (double)i) * sc + of - t0) * rate;
+            bad |= !(fabs(kd[i]) < SIE_MAX_INDEX);
+        }
+        for (size_t i = (size_t)m; i < n; i++) {
+            kd[i] = ((i0 + (double)i) * sc + of - t0) * rate;
+            bad |= !(fabs(kd[i]) < SIE_MAX_INDEX);
+        }
+    }
+    return !bad;
+}
+
 static sr_status acc_cb(void *user, const sr_sie_values *c, sr_error *err)
 {
     acc *a = user;
@@ -245,15 +279,12 @@ static sr_status acc_cb(void *user, const sr_sie_values *c, sr_error *err)
     }
     if (a->hn == 0)
         a->hoff = c->block_off;
-    for (size_t i = 0; i < n; i++) {
-        double kd = (chunk_time(c, i) - a->t0) * a->rate;
-        if (!(fabs(kd) < SIE_MAX_INDEX))
-            return sr_error_set(err, SR_E_FORMAT, a->path, c->block_off, -1,
-                                "channel %s: sample time is not finite or beyond 2^53 samples",
-                                a->name);
-        a->hk[a->hn] = kd;
-        a->hv[a->hn++] = c->v[i];
-    }
+    if (!held_positions(a, c, a->hk + a->hn))
+        return sr_error_set(err, SR_E_FORMAT, a->path, c->block_off, -1,
+                            "channel %s: sample time is not finite or beyond 2^53 samples",
+                            a->name);
+    memcpy(a->hv + a->hn, c->v, n * sizeof *c->v);
+    a->hn += n;
     return SR_OK;
 }
 
