@@ -6,22 +6,30 @@
  *   A: >= 200 MB, 4 channels at 2 kHz (the file of ingest_throughput.c);
  *   B: a test day, 2 h x 32 channels x 2.5 kHz = 576 M samples (1.15 GB),
  *      skipped with --no-day;
- * it times, page cache warm, in this order:
+ * it times, page cache warm (the file read once; nothing dropped), three
+ * rounds of, in this order,
  *   convert : the program, `snowride-ingest convert FILE -o RUNDIR -q`, as
  *             a child; peak memory = the child's getrusage ru_maxrss, CPU time
- *             its ru_utime + ru_stime;
- *   decode  : sr_sie_open + sr_sie_decode_values_all in this process;
+ *             its ru_utime + ru_stime; the store removed after;
  *   I/O     : `cat FILE > /dev/null` plus `dd if=/dev/zero bs=1M` writing
  *             as many bytes as the run store holds into the same folder
- *             (then fsync-free, as convert; the file is removed).
- * Prints the three times, convert / I/O bound (target <= 4) and the peak
- * memory against the target 64 MiB + 1 MiB per channel. Everything it
- * wrote is deleted. Usage: bench_ingest_convert [MB] [--no-day]
+ *             (removed after); CPU time of cat and dd (RUSAGE_CHILDREN);
+ * with the share of the file in the page cache (mincore) before each, then
+ *   decode  : sr_sie_open + sr_sie_decode_values_all in this process.
+ * Neither convert nor dd fsyncs (convert does with SNOWRIDE_FSYNC=1 only):
+ * both leave their writes to the page cache. The bound moves with the
+ * cache's state (0.27-1.16 s on the reference VM for the 208 MB file), so
+ * each round is printed and the ratio is of the medians, beside the ratio
+ * of the CPU times. Prints the peak memory against the target 64 MiB +
+ * 1 MiB per channel and the load average. Everything it wrote is deleted.
+ * Usage: bench_ingest_convert [MB] [--no-day]
  * [--day-s SECONDS] (the day's length, default 7200 s). */
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -29,8 +37,11 @@
 #include <unistd.h>
 
 #include "snowride/fsutil.h"
+#include "snowride/proc.h"
 #include "snowride/sie.h"
 #include "snowride/sie_write.h"
+
+#define RUNS 3 /* rounds of convert + I/O bound: medians printed */
 
 static double now(void)
 {
@@ -145,6 +156,15 @@ static double run_child(char *const argv[], int *rc, long *maxrss_kib, double *c
     return now() - t0;
 }
 
+/* CPU seconds of the waited-for children so far (cat and dd under sh). */
+static double children_cpu(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_CHILDREN, &ru);
+    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+           (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
 static long long dir_bytes(const char *dir)
 {
     char cmd[1200];
@@ -159,6 +179,114 @@ static long long dir_bytes(const char *dir)
     return b;
 }
 
+/* Share of the file's pages in the page cache (mincore), in %. */
+static double cached_pct(const char *path)
+{
+    int fd = open(path, O_RDONLY);
+    struct stat sb;
+    if (fd < 0 || fstat(fd, &sb) != 0 || sb.st_size == 0) {
+        if (fd >= 0)
+            close(fd);
+        return NAN;
+    }
+    void *m = mmap(NULL, (size_t)sb.st_size, PROT_READ, MAP_SHARED, fd, 0);
+    close(fd);
+    if (m == MAP_FAILED)
+        return NAN;
+    long pg = sysconf(_SC_PAGESIZE);
+    size_t np = ((size_t)sb.st_size + (size_t)pg - 1) / (size_t)pg, in = 0;
+    unsigned char *vec = malloc(np);
+    if (vec && mincore(m, (size_t)sb.st_size, vec) == 0)
+        for (size_t i = 0; i < np; i++)
+            in += vec[i] & 1;
+    free(vec);
+    munmap(m, (size_t)sb.st_size);
+    return 100.0 * (double)in / (double)np;
+}
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(const double *x, int n)
+{
+    double s[RUNS];
+    memcpy(s, x, (size_t)n * sizeof *s);
+    qsort(s, (size_t)n, sizeof *s, cmp_d);
+    return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+}
+
+typedef struct timing {
+    double conv[RUNS], conv_cpu[RUNS], io[RUNS], io_cpu[RUNS], cached[RUNS];
+    long rss;
+    long long store;
+} timing;
+
+/* RUNS rounds, each the convert then the I/O bound, in the same cache
+ * state (the file read once before; nothing dropped): the convert as a
+ * child (`convert FILE -o RUNDIR -q --force`, its store removed after), the
+ * bound as `cat FILE > /dev/null` + `dd if=/dev/zero bs=1M` of the store's
+ * bytes into the same folder (removed after). Neither fsyncs (convert
+ * does only with SNOWRIDE_FSYNC=1), so both leave their writes to the page
+ * cache alike. */
+static int rounds(const char *path, const char *out, const char *tmp, const char *prog, timing *tm)
+{
+    char cmd[2400];
+    char *argv[] = {(char *)prog, "convert", (char *)path, "-o", (char *)out, "-q", "--force", NULL};
+    for (int r = 0; r < RUNS; r++) {
+        int rc;
+        long rss;
+        tm->cached[r] = cached_pct(path);
+        tm->conv[r] = run_child(argv, &rc, &rss, &tm->conv_cpu[r]);
+        if (rc != 0) {
+            fprintf(stderr, "convert exited %d\n", rc);
+            return 3;
+        }
+        tm->rss = rss > tm->rss ? rss : tm->rss;
+        tm->store = dir_bytes(out);
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+        if (system(cmd) != 0)
+            return 3;
+        double c0 = children_cpu(), t0 = now();
+        snprintf(cmd, sizeof cmd,
+                 "cat '%s' >/dev/null && dd if=/dev/zero of='%s/io_bound.bin' bs=1M count=%lld "
+                 "status=none",
+                 path, tmp, (tm->store + (1 << 20) - 1) >> 20);
+        if (system(cmd) != 0)
+            return 3;
+        tm->io[r] = now() - t0;
+        tm->io_cpu[r] = children_cpu() - c0;
+        snprintf(cmd, sizeof cmd, "rm -f '%s/io_bound.bin'", tmp);
+        if (system(cmd) != 0)
+            return 3;
+    }
+    return 0;
+}
+
+static void report(const timing *tm, int nch, long long ns, double tdec)
+{
+    double target_mib = 64.0 + nch;
+    printf("  run store          : %.1f MB (%lld samples)\n", (double)tm->store / 1e6, ns);
+    for (int r = 0; r < RUNS; r++)
+        printf("  round %d            : convert %6.2f s (CPU %5.2f s), I/O bound %5.2f s (CPU %4.2f "
+               "s), file %3.0f %% cached\n",
+               r + 1, tm->conv[r], tm->conv_cpu[r], tm->io[r], tm->io_cpu[r], tm->cached[r]);
+    double mc = median(tm->conv, RUNS), mio = median(tm->io, RUNS);
+    double mcc = median(tm->conv_cpu, RUNS), mioc = median(tm->io_cpu, RUNS);
+    printf("  convert (program)  : %8.2f s   median of %d; peak memory %.1f MiB (target <= %.0f MiB: "
+           "%s)\n",
+           mc, RUNS, (double)tm->rss / 1024.0, target_mib,
+           tm->rss / 1024.0 <= target_mib ? "met" : "NOT met");
+    printf("  convert CPU time   : %8.2f s   median (user + system, both threads)\n", mcc);
+    printf("  decode alone       : %8.2f s\n", tdec);
+    printf("  I/O bound          : %8.2f s   median (cat FILE + dd of the run store's bytes; CPU "
+           "%.2f s)\n", mio, mioc);
+    printf("  convert / I/O bound: %8.2f x   (target <= 4: %s); CPU %.2f x; convert / decode %.1f x\n",
+           mc / mio, mc / mio <= 4 ? "met" : "NOT met", mcc / mioc, mc / tdec);
+}
+
 static int one(const char *what, const char *tmp, const char *prog, int nch, double rate,
                long long per_ch)
 {
@@ -171,44 +299,19 @@ static int one(const char *what, const char *tmp, const char *prog, int nch, dou
     tw = now() - tw;
     struct stat sb;
     stat(path, &sb);
-    double bytes = (double)sb.st_size;
     printf("\n[%s] %d int16 channels x %lld samples at %g Hz (%.0f s): %.1f MB, written in "
-           "%.1f s\n", what, nch, per_ch, rate, (double)per_ch / rate, bytes / 1e6, tw);
+           "%.1f s; load average %.2f\n", what, nch, per_ch, rate, (double)per_ch / rate,
+           (double)sb.st_size / 1e6, tw, sr_load_average());
     snprintf(cmd, sizeof cmd, "cat '%s' >/dev/null", path);
     if (system(cmd) != 0) /* page cache warm for everyone */
         return 3;
-    char *argv[] = {(char *)prog, "convert", path, "-o", out, "-q", "--force", NULL};
-    int rc;
-    long rss;
-    double cpu;
-    double tconv = run_child(argv, &rc, &rss, &cpu);
-    if (rc != 0) {
-        fprintf(stderr, "convert exited %d\n", rc);
-        return 3;
-    }
-    long long store = dir_bytes(out);
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
-    if (system(cmd) != 0)
+    timing tm = {.rss = 0};
+    if (rounds(path, out, tmp, prog, &tm))
         return 3;
     long long ns;
     double tdec = decode(path, &ns);
-    double tio = now();
-    snprintf(cmd, sizeof cmd,
-             "cat '%s' >/dev/null && dd if=/dev/zero of='%s/io_bound.bin' bs=1M count=%lld "
-             "status=none && rm -f '%s/io_bound.bin'",
-             path, tmp, (store + (1 << 20) - 1) >> 20, tmp);
-    if (system(cmd) != 0)
-        return 3;
-    tio = now() - tio;
-    double target_mib = 64.0 + nch;
-    printf("  run store          : %.1f MB (%lld samples)\n", (double)store / 1e6, ns);
-    printf("  convert (program)  : %8.2f s   peak memory %.1f MiB (target <= %.0f MiB: %s)\n",
-           tconv, (double)rss / 1024.0, target_mib, rss / 1024.0 <= target_mib ? "met" : "NOT met");
-    printf("  convert CPU time   : %8.2f s   (user + system; > wall: the QA's two threads)\n", cpu);
-    printf("  decode alone       : %8.2f s\n", tdec);
-    printf("  I/O bound          : %8.2f s   (cat FILE + dd of the run store's bytes)\n", tio);
-    printf("  convert / I/O bound: %8.2f x   (target <= 4: %s); convert / decode %.1f x\n",
-           tconv / tio, tconv / tio <= 4 ? "met" : "NOT met", tconv / tdec);
+    report(&tm, nch, ns, tdec);
+    printf("  load average after : %.2f\n", sr_load_average());
     unlink(path);
     return 0;
 }
@@ -238,7 +341,7 @@ int main(int argc, char **argv)
         perror("mkdtemp");
         return 3;
     }
-    printf("bench_ingest_convert: program %s; times are wall clock, one run each\n", prog);
+    printf("bench_ingest_convert: program %s; wall times, %d rounds each, medians\n", prog, RUNS);
     int rc = one("A", tmp, prog, 4, 2000.0, (long long)(mb * 1e6 / 2 / 4));
     if (rc == 0 && day)
         rc = one("day", tmp, prog, 32, 2500.0, (long long)(day_s * 2500));
