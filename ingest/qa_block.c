@@ -53,19 +53,6 @@ void qa_spike_residuals(const double *e, size_t m, double *r)
     }
 }
 
-/* The first index i >= from with r[i] > t, or m. */
-size_t qa_first_above(const double *r, size_t from, size_t m, double t)
-{
-    size_t i = from;
-    /* (four at a time: one branch per four samples in the common case) */
-    for (; i + 4 <= m; i += 4)
-        if ((r[i] > t) | (r[i + 1] > t) | (r[i + 2] > t) | (r[i + 3] > t))
-            break;
-    for (; i < m; i++)
-        if (r[i] > t)
-            return i;
-    return m;
-}
 
 /* The running minimum and maximum after v (x < lo ? x : lo, in order),
  * in four lanes merged at the end: the same values except that of equal
@@ -121,67 +108,113 @@ void qa_step_range(const double *v, size_t n, double *lo, double *hi)
     *hi = b;
 }
 
-/* The first i in [from, n) with !(|v[i] - v[i-1]| > t) (v[-1] = prev), or n. */
+
+
+
+
+/* ---- the first sample that meets a condition ----
+ * Each condition is written as a loop that fills a byte mask (vectorised),
+ * over blocks that grow from 64 to 4096 samples (a hit near the start costs
+ * little, a long stretch without one a few instructions a sample), and the
+ * mask is searched with memchr. */
+
+typedef struct scan {
+    const double *v;
+    double a, b;
+} scan;
+typedef void (*mask_fn)(const scan *c, size_t from, size_t to, unsigned char *m);
+
+#define MASK_MAX 4096
+
+static size_t first_hit(const scan *c, mask_fn fn, size_t from, size_t n)
+{
+    unsigned char m[MASK_MAX];
+    size_t blk = 64;
+    while (from < n) {
+        size_t to = n - from < blk ? n : from + blk;
+        fn(c, from, to, m);
+        const unsigned char *p = memchr(m, 1, to - from);
+        if (p)
+            return from + (size_t)(p - m);
+        from = to;
+        blk = blk < MASK_MAX ? 2 * blk : MASK_MAX;
+    }
+    return n;
+}
+
+QA_CLONES
+static void mask_above(const scan *c, size_t from, size_t to, unsigned char *m)
+{
+    const double *v = c->v + from;
+    double t = c->a;
+    for (size_t i = 0; i < to - from; i++)
+        m[i] = v[i] > t;
+}
+
+/* (from >= 1 for the step masks: v[from - 1] is read) */
+QA_CLONES
+static void mask_step_within(const scan *c, size_t from, size_t to, unsigned char *m)
+{
+    const double *v = c->v + from;
+    double t = c->a;
+    for (size_t i = 0; i < to - from; i++)
+        m[i] = !(fabs(v[i] - v[i - 1]) > t);
+}
+
+QA_CLONES
+static void mask_repeat(const scan *c, size_t from, size_t to, unsigned char *m)
+{
+    const double *v = c->v + from;
+    for (size_t i = 0; i < to - from; i++)
+        m[i] = v[i] == v[i - 1];
+}
+
+QA_CLONES
+static void mask_equal(const scan *c, size_t from, size_t to, unsigned char *m)
+{
+    const double *v = c->v + from;
+    double a = c->a, b = c->b;
+    for (size_t i = 0; i < to - from; i++)
+        m[i] = (v[i] == a) | (v[i] == b);
+}
+
+QA_CLONES
+static void mask_step_in(const scan *c, size_t from, size_t to, unsigned char *m)
+{
+    const double *v = c->v + from;
+    double lo = c->a, hi = c->b;
+    for (size_t i = 0; i < to - from; i++) {
+        double d = fabs(v[i] - v[i - 1]);
+        m[i] = (d >= lo) & (d <= hi);
+    }
+}
+
+size_t qa_first_above(const double *r, size_t from, size_t m, double t)
+{
+    return first_hit(&(scan){r, t, 0}, mask_above, from, m);
+}
+
 size_t qa_first_step_within(const double *v, size_t from, size_t n, double prev, double t)
 {
-    size_t i = from;
-    if (i == 0 && n > 0) {
+    if (from == 0 && n > 0) {
         if (!(fabs(v[0] - prev) > t))
             return 0;
-        i = 1;
+        from = 1;
     }
-    for (; i + 4 <= n; i += 4)
-        if (!(fabs(v[i] - v[i - 1]) > t) | !(fabs(v[i + 1] - v[i]) > t) |
-            !(fabs(v[i + 2] - v[i + 1]) > t) | !(fabs(v[i + 3] - v[i + 2]) > t))
-            break;
-    for (; i < n; i++)
-        if (!(fabs(v[i] - v[i - 1]) > t))
-            return i;
-    return n;
+    return first_hit(&(scan){v, t, 0}, mask_step_within, from, n);
 }
 
-/* The first i in [from, n), from >= 1, with v[i] == v[i-1], or n. */
 size_t qa_first_repeat(const double *v, size_t from, size_t n)
 {
-    size_t i = from;
-    for (; i + 4 <= n; i += 4)
-        if ((v[i] == v[i - 1]) | (v[i + 1] == v[i]) | (v[i + 2] == v[i + 1]) | (v[i + 3] == v[i + 2]))
-            break;
-    for (; i < n; i++)
-        if (v[i] == v[i - 1])
-            return i;
-    return n;
+    return first_hit(&(scan){v, 0, 0}, mask_repeat, from, n);
 }
 
-/* The first i in [from, n) with v[i] == a or v[i] == b, or n. */
 size_t qa_first_equal(const double *v, size_t from, size_t n, double a, double b)
 {
-    size_t i = from;
-    for (; i + 4 <= n; i += 4)
-        if ((v[i] == a) | (v[i] == b) | (v[i + 1] == a) | (v[i + 1] == b) | (v[i + 2] == a) |
-            (v[i + 2] == b) | (v[i + 3] == a) | (v[i + 3] == b))
-            break;
-    for (; i < n; i++)
-        if (v[i] == a || v[i] == b)
-            return i;
-    return n;
+    return first_hit(&(scan){v, a, b}, mask_equal, from, n);
 }
 
-/* The first i in [from, n), from >= 1, with lo <= |v[i] - v[i-1]| <= hi, or n. */
 size_t qa_first_step_in(const double *v, size_t from, size_t n, double lo, double hi)
 {
-    size_t i = from;
-    for (; i + 4 <= n; i += 4) {
-        double a = fabs(v[i] - v[i - 1]), b = fabs(v[i + 1] - v[i]);
-        double c = fabs(v[i + 2] - v[i + 1]), d = fabs(v[i + 3] - v[i + 2]);
-        if (((a >= lo) & (a <= hi)) | ((b >= lo) & (b <= hi)) | ((c >= lo) & (c <= hi)) |
-            ((d >= lo) & (d <= hi)))
-            break;
-    }
-    for (; i < n; i++) {
-        double a = fabs(v[i] - v[i - 1]);
-        if (a >= lo && a <= hi)
-            return i;
-    }
-    return n;
+    return first_hit(&(scan){v, lo, hi}, mask_step_in, from, n);
 }
