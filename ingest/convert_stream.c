@@ -126,8 +126,7 @@ static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_e
         } else {
             qa_stream_feed_raw(k->qa, ch, v, m);
         }
-        memcpy(cal, v, m * sizeof *v);
-        ingest_calib_apply(&k->cal[ch], cal, m);
+        ingest_calib_apply_to(&k->cal[ch], v, cal, m);
         if (k->pipe)
             conv_pipe_push(k->pipe, ch, m); /* (the worker only reads cal) */
         else

@@ -39,6 +39,8 @@ typedef struct ingest_calib {
     double si_scale, si_offset;
 } ingest_calib;
 void ingest_calib_apply(const ingest_calib *k, double *x, size_t n);
+/* The same from in to out (may be in: the same operations, the same bits). */
+void ingest_calib_apply_to(const ingest_calib *k, const double *in, double *out, size_t n);
 /* sr_ingest_apply_manifest, also giving each channel's steps (cal: one per
  * channel, may be NULL); channels without data (a streaming layout) get
  * their metadata and steps only. */

@@ -51,21 +51,29 @@ static bool is_geographic(const char *name)
     return strcasestr(name, "latitude") || strcasestr(name, "longitude");
 }
 
-void ingest_calib_apply(const ingest_calib *k, double *x, size_t n)
+void ingest_calib_apply_to(const ingest_calib *k, const double *in, double *out, size_t n)
 {
-    if (!k || !(k->raw || k->linear || k->si))
+    if (!k || !(k->raw || k->linear || k->si)) {
+        if (out != in)
+            memcpy(out, in, n * sizeof *in);
         return;
+    }
     /* the steps in their order, each as it was written for whole channels */
     for (size_t i = 0; i < n; i++) {
-        double v = x[i];
+        double v = in[i];
         if (k->raw)
             v = ((v * k->a_scale + k->a_offset) - k->b_offset) / k->b_scale;
         if (k->linear)
             v = k->slope * v + k->offset;
         if (k->si)
             v = v * k->si_scale + k->si_offset;
-        x[i] = v;
+        out[i] = v;
     }
+}
+
+void ingest_calib_apply(const ingest_calib *k, double *x, size_t n)
+{
+    ingest_calib_apply_to(k, x, x, n);
 }
 
 /* Convert one channel to SI (the step goes to k); returns the status for

@@ -151,6 +151,17 @@ static sr_status place_held(acc *a, double knext, sr_error *err);
  * NAN at the end of the channel. Streaming: then hand it on. */
 static sr_status flush_held(acc *a, double knext, sr_error *err)
 {
+    size_t n = a->hn;
+    /* streaming, nothing pending, and the block continues the grid exactly
+     * (place_held's fast case): handed on from the held block, no copy */
+    if (a->sink && n > 0 && a->n == a->base && llround(a->hk[0]) == a->n &&
+        fabs(a->hk[n - 1] - (double)(a->n + (int64_t)n - 1)) < 0.5) {
+        a->hn = 0;
+        sr_status s = a->sink->put(a->sink->user, a->out, a->hv, n, err);
+        a->n += (int64_t)n;
+        a->base = a->n;
+        return s;
+    }
     sr_status s = place_held(a, knext, err);
     return s == SR_OK ? acc_emit(a, err) : s;
 }
