@@ -54,63 +54,56 @@ void qa_spike_residuals(const double *e, size_t m, double *r)
 }
 
 
+/* Four lanes' minima and maxima folded, in lane order, into *lo and *hi. */
+static inline void fold_lanes(const double l[4], const double u[4], double *lo, double *hi)
+{
+    double a = l[0], b = u[0];
+    for (int k = 1; k < 4; k++) {
+        a = l[k] < a ? l[k] : a;
+        b = u[k] > b ? u[k] : b;
+    }
+    *lo = a;
+    *hi = b;
+}
+
 /* The running minimum and maximum after v (x < lo ? x : lo, in order),
  * in four lanes merged at the end: the same values except that of equal
  * values the lanes may keep another one; only zeros of two signs differ
- * so, and the caller redoes a window whose result is a zero in order. */
+ * so, and the caller redoes a window whose result is a zero in order.
+ * steps: of |v[i] - v[i-1]|, i >= 1, instead (never -0: fabs). */
+static inline double element(const double *v, size_t i, bool steps)
+{
+    return steps ? fabs(v[i] - v[i - 1]) : v[i];
+}
+
 QA_CLONES
-void qa_range(const double *v, size_t n, double *lo, double *hi)
+static void range_lanes(const double *v, size_t n, bool steps, double *lo, double *hi)
 {
     double l[4] = {*lo, *lo, *lo, *lo}, u[4] = {*hi, *hi, *hi, *hi};
-    size_t i = 0;
+    size_t i = steps ? 1 : 0;
     for (; i + 4 <= n; i += 4)
         for (int k = 0; k < 4; k++) {
-            double x = v[i + (size_t)k];
+            double x = element(v, i + (size_t)k, steps);
             l[k] = x < l[k] ? x : l[k];
             u[k] = x > u[k] ? x : u[k];
         }
     for (; i < n; i++) {
-        l[0] = v[i] < l[0] ? v[i] : l[0];
-        u[0] = v[i] > u[0] ? v[i] : u[0];
+        double x = element(v, i, steps);
+        l[0] = x < l[0] ? x : l[0];
+        u[0] = x > u[0] ? x : u[0];
     }
-    double a = l[0], b = u[0];
-    for (int k = 1; k < 4; k++) {
-        a = l[k] < a ? l[k] : a;
-        b = u[k] > b ? u[k] : b;
-    }
-    *lo = a;
-    *hi = b;
+    fold_lanes(l, u, lo, hi);
 }
 
-/* The same for the steps |v[i] - v[i-1]|, i >= 1 (never -0: fabs). */
-QA_CLONES
+void qa_range(const double *v, size_t n, double *lo, double *hi)
+{
+    range_lanes(v, n, false, lo, hi);
+}
+
 void qa_step_range(const double *v, size_t n, double *lo, double *hi)
 {
-    double l[4] = {*lo, *lo, *lo, *lo}, u[4] = {*hi, *hi, *hi, *hi};
-    size_t i = 1;
-    for (; i + 4 <= n; i += 4)
-        for (int k = 0; k < 4; k++) {
-            double s = fabs(v[i + (size_t)k] - v[i + (size_t)k - 1]);
-            l[k] = s < l[k] ? s : l[k];
-            u[k] = s > u[k] ? s : u[k];
-        }
-    for (; i < n; i++) {
-        double s = fabs(v[i] - v[i - 1]);
-        l[0] = s < l[0] ? s : l[0];
-        u[0] = s > u[0] ? s : u[0];
-    }
-    double a = l[0], b = u[0];
-    for (int k = 1; k < 4; k++) {
-        a = l[k] < a ? l[k] : a;
-        b = u[k] > b ? u[k] : b;
-    }
-    *lo = a;
-    *hi = b;
+    range_lanes(v, n, true, lo, hi);
 }
-
-
-
-
 
 /* ---- the first sample that meets a condition ----
  * Each condition is written as a loop that fills a byte mask (vectorised),

@@ -90,11 +90,6 @@ void qa_codes_free(qa_codes *k)
     free(k);
 }
 
-bool qa_codes_ok(const qa_codes *k)
-{
-    return k && k->ok;
-}
-
 /* The decoder's value of code c, computed as the decoder computes it
  * (without a transform s = 1, o = 0: (double)c * 1 + 0 has the bits of
  * (double)c, +0 included). */

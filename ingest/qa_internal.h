@@ -85,7 +85,6 @@ typedef struct qa_codes qa_codes;
  * or an unusable form. */
 qa_codes *qa_codes_new(double scale, double offset, bool has, qa_cal_fn cal, const void *ctx);
 void qa_codes_free(qa_codes *k);
-bool qa_codes_ok(const qa_codes *k);
 /* The first pass: the decoded values (before calibration; NaN = gap fill). */
 void qa_codes_feed(qa_codes *k, const double *raw, size_t n);
 /* After the first pass (m_fin finite values, m_step finite steps): the
