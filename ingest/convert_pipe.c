@@ -3,7 +3,9 @@
  *
  * The decoding thread calibrates each window into a slot and writes it to
  * the run store; the worker takes the slots in the order they were filled
- * and feeds them to the QA (qa_stream_feed_raw, then qa_stream_feed). One
+ * and feeds them to the QA (qa_stream_feed_raw, then qa_stream_feed); in
+ * the QA's passes over the written store, the reader hands it half the
+ * channels' windows the same way (calibrated values only). One
  * worker and first-in first-out: every channel's QA state sees the same
  * windows in the same order as without the thread, so the outputs are the
  * same bytes; the QA is only touched by the worker until conv_pipe_stop has
@@ -18,6 +20,7 @@
 typedef struct slot {
     double *raw, *cal;
     size_t ch, n;
+    bool has_raw;
 } slot;
 
 struct conv_pipe {
@@ -41,7 +44,8 @@ static void *pipe_run(void *arg)
             break;
         slot *s = &p->s[p->head];
         pthread_mutex_unlock(&p->mu);
-        qa_stream_feed_raw(p->qa, s->ch, s->raw, s->n);
+        if (s->has_raw)
+            qa_stream_feed_raw(p->qa, s->ch, s->raw, s->n);
         qa_stream_feed(p->qa, s->ch, s->cal, s->n);
         pthread_mutex_lock(&p->mu);
         p->head = (p->head + 1) % PIPE_SLOTS;
@@ -100,12 +104,13 @@ void conv_pipe_slot(conv_pipe *p, double **raw, double **cal)
     *cal = s->cal;
 }
 
-void conv_pipe_push(conv_pipe *p, size_t ch, size_t n)
+void conv_pipe_push(conv_pipe *p, size_t ch, size_t n, bool has_raw)
 {
     pthread_mutex_lock(&p->mu);
     slot *s = &p->s[(p->head + p->count) % PIPE_SLOTS];
     s->ch = ch;
     s->n = n;
+    s->has_raw = has_raw;
     p->count++;
     pthread_cond_signal(&p->filled);
     pthread_mutex_unlock(&p->mu);

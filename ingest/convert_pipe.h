@@ -15,8 +15,9 @@ conv_pipe *conv_pipe_start(qa_stream *q);
  * the worker when all are queued): the decoded values go to raw, the
  * calibrated to cal. */
 void conv_pipe_slot(conv_pipe *p, double **raw, double **cal);
-/* The slot just filled, n values of channel ch, to the worker. */
-void conv_pipe_push(conv_pipe *p, size_t ch, size_t n);
+/* The slot just filled, n values of channel ch, to the worker (has_raw
+ * false: cal only, no qa_stream_feed_raw). */
+void conv_pipe_push(conv_pipe *p, size_t ch, size_t n, bool has_raw);
 /* Waits until every slot is fed, ends the worker, frees p (NULL: nothing). */
 void conv_pipe_stop(conv_pipe *p);
 

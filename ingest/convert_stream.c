@@ -12,8 +12,9 @@
  *    (qa_codes.c), which spares them the order-statistics passes.
  * 2. The sample files are closed and read back in windows of 8192 frames
  *    for the QA's further passes (exact order statistics, then the checks,
- *    qa_stream.c) and the flag switch's events (events.c), by two threads
- *    that share the channels out (reread_two: the same bytes).
+ *    qa_stream.c) and the flag switch's events (events.c), each frame read
+ *    once, the channels shared out between the reader and a worker thread
+ *    (reread_two: the same bytes).
  * 3. The GPS check compares the position with the speed sample by sample
  *    and reads those channels whole (10 Hz in the seed's loggers: 0.6 MB
  *    for two hours).
@@ -26,7 +27,6 @@
 #include "ingest_internal.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -50,7 +50,8 @@ typedef struct conv {
     sr_run *run;              /* the layout (no data), owned by the reader */
     ingest_calib *cal;
     qa_stream *qa;
-    conv_pipe *pipe;          /* the QA's first pass beside the decode, or NULL */
+    conv_pipe *pipe;          /* a QA worker beside the decode or the reader, or NULL */
+    bool *side;               /* re-read: channel i to the worker */
     sr_run_stream *w;
     double *buf;
     long flag;
@@ -128,7 +129,7 @@ static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_e
         }
         ingest_calib_apply_to(&k->cal[ch], v, cal, m);
         if (k->pipe)
-            conv_pipe_push(k->pipe, ch, m); /* (the worker only reads cal) */
+            conv_pipe_push(k->pipe, ch, m, true); /* (the worker only reads) */
         else
             qa_stream_feed(k->qa, ch, cal, m);
         s = sr_run_stream_append(k->w, ch, cal, m, err);
@@ -138,66 +139,50 @@ static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_e
     return s;
 }
 
-/* A window read back from the written store: to the QA's pass, and in the
- * first pass to the flag switch. */
+/* A window read back from the written store: to the QA's pass (the
+ * worker's channels through its slots), and in the first pass to the flag
+ * switch (the flag channel stays with the reader). */
 static sr_status reread_chunk(void *user, size_t ch, const double *v, size_t n, sr_error *err)
 {
     (void)err;
     conv *k = user;
+    if (k->pipe && k->side[ch]) {
+        for (size_t m; n > 0; v += m, n -= m) {
+            m = n < BUF_SAMPLES ? n : BUF_SAMPLES;
+            double *raw, *cal;
+            conv_pipe_slot(k->pipe, &raw, &cal);
+            memcpy(cal, v, m * sizeof *v);
+            conv_pipe_push(k->pipe, ch, m, false);
+        }
+        return SR_OK;
+    }
     qa_stream_feed(k->qa, ch, v, n);
     if (k->pass == 1 && (long)ch == k->flag)
         ingest_switch_feed(&k->sw, v, n);
     return SR_OK;
 }
 
-/* One reader of a threaded re-read: the channels of want, from its own
- * handle on the sample files. */
-typedef struct half {
-    conv *k;
-    bool *want;
-    sr_status s;
-    sr_error err;
-} half;
-
-static void *half_run(void *p)
-{
-    half *h = p;
-    h->s = sr_run_stream_read(sr_run_stream_path(h->k->w), h->k->run, h->want, reread_chunk, h->k,
-                              &h->err);
-    return NULL;
-}
-
-/* A pass over the channels of w in two threads: the wanted channels are
- * dealt alternately to two readers, each reading the sample files through
- * its own handle and feeding only its channels' QA state (qa_stream keeps
- * one state per channel, the flag switch is fed by the flag channel's
- * reader), so each channel sees the same values in the same order as a
- * single reader gives it: the same bytes out, whatever the scheduling. */
+/* A pass over the channels of w: one reader of the sample files (each
+ * frame read once), the wanted channels dealt alternately to it and to a
+ * worker thread (convert_pipe.c; the flag channel to the reader), each
+ * feeding only its channels' QA state in the order read, so every channel
+ * sees the same values in the same order as a single thread gives it: the
+ * same bytes, whatever the scheduling. */
 static sr_status reread_two(conv *k, const bool *w, sr_error *err)
 {
     size_t nch = k->run->nchannels, nw = 0;
-    half h[2] = {{.k = k}, {.k = k}};
-    h[0].want = calloc(nch + 1, sizeof *h[0].want);
-    h[1].want = calloc(nch + 1, sizeof *h[1].want);
-    sr_status s = h[0].want && h[1].want ? SR_OK
-                                         : sr_error_set(err, SR_E_NOMEM, k->input, -1, -1,
-                                                        "out of memory");
-    for (size_t i = 0; i < nch && s == SR_OK; i++)
-        if (w[i])
-            h[nw++ % 2].want[i] = true;
-    pthread_t th;
-    bool threaded = s == SR_OK && nw > 1 && pthread_create(&th, NULL, half_run, &h[1]) == 0;
-    if (s == SR_OK && !threaded) {
-        s = sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
-    } else if (threaded) {
-        half_run(&h[0]);
-        pthread_join(th, NULL);
-        s = h[0].s != SR_OK ? h[0].s : h[1].s;
-        if (s != SR_OK && err)
-            *err = h[0].s != SR_OK ? h[0].err : h[1].err;
-    }
-    free(h[0].want);
-    free(h[1].want);
+    k->side = calloc(nch + 1, sizeof *k->side);
+    if (!k->side)
+        return sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
+    for (size_t i = 0; i < nch; i++)
+        if (w[i] && (long)i != k->flag)
+            k->side[i] = nw++ % 2 == 1;
+    k->pipe = nw > 1 ? conv_pipe_start(k->qa) : NULL;
+    sr_status s = sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
+    conv_pipe_stop(k->pipe);
+    k->pipe = NULL;
+    free(k->side);
+    k->side = NULL;
     return s;
 }
 
