@@ -5,25 +5,28 @@
  *    one block per channel in memory); before the first value the run's
  *    layout is mapped, calibrated and named (the manifest, the flag channel),
  *    so every value is calibrated as it arrives (ingest_calib_apply, the
- *    steps of the whole path in the same order: the same bits), counted by
- *    the QA's first pass and appended to the streaming run-store writer
- *    (core runstore.h; queues of 512 KiB per channel).
+ *    steps of the whole path in the same order: the same bits), appended to
+ *    the streaming run-store writer (core runstore.h; queues of 512 KiB per
+ *    channel) and counted by the QA's first pass in a second thread
+ *    (convert_pipe.c); int16-coded channels are counted by code there
+ *    (qa_codes.c), which spares them the order-statistics passes.
  * 2. The sample files are closed and read back in windows of 8192 frames
  *    for the QA's further passes (exact order statistics, then the checks,
- *    qa_stream.c) and the flag switch's events (events.c), by two threads
- *    that share the channels out (reread_two: the same bytes).
+ *    qa_stream.c) and the flag switch's events (events.c), each frame read
+ *    once, the channels shared out between the reader and a worker thread
+ *    (reread_two: the same bytes).
  * 3. The GPS check compares the position with the speed sample by sample
  *    and reads those channels whole (10 Hz in the seed's loggers: 0.6 MB
  *    for two hours).
  * 4. run.json and qa.json are written and the store committed, inside the
  *    caller's staging folder (all outputs of a convert appear together).
- * Memory: about 64 KiB x 8 B of queue + 300 KiB of QA state per channel,
+ * Memory: about 64 KiB x 8 B of queue + 300 KiB of QA state (int16 codes:
+ * 512 KiB while decoding) per channel and 4 MiB of slots,
  * independent of the recording's length (bench/ingest_convert.c measures
  * it). --split, --csv and --mat take the whole path (ingest.c). */
 #include "ingest_internal.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,11 +34,13 @@
 #include "snowride/fsutil.h"
 #include "snowride/json.h"
 #include "snowride/sie.h"
+#include "convert_pipe.h"
 #include "qa_internal.h"
 
-#define BUF_SAMPLES 65536
+#define BUF_SAMPLES CONV_PIPE_WINDOW
 
 typedef struct conv {
+    sr_sie_file *f;
     const char *input, *stage;
     bool at_root, multi;
     const sr_ingest_options *o;
@@ -45,6 +50,8 @@ typedef struct conv {
     sr_run *run;              /* the layout (no data), owned by the reader */
     ingest_calib *cal;
     qa_stream *qa;
+    conv_pipe *pipe;          /* a QA worker beside the decode or the reader, or NULL */
+    bool *side;               /* re-read: channel i to the worker */
     sr_run_stream *w;
     double *buf;
     long flag;
@@ -53,6 +60,29 @@ typedef struct conv {
     int pass;                 /* re-read passes done */
     int64_t *fill;            /* GPS channels: samples loaded */
 } conv;
+
+static void calibrate(const void *cal, double *x, size_t n)
+{
+    ingest_calib_apply(cal, x, n);
+}
+
+/* The run's int16-coded channels (the eDAQ's integer channels) to the QA:
+ * their order statistics come from code counts (qa_codes.c). */
+static void code_maps(conv *k, const sr_run *run)
+{
+    for (size_t c = 0; c < run->nchannels; c++)
+        for (size_t i = 0; i < sr_sie_channel_count(k->f); i++) {
+            const sr_sie_channel_info *ci = sr_sie_channel_at(k->f, i);
+            double s, o;
+            bool has;
+            if (ci->test_id == run->test_id && ci->convertible &&
+                !strcmp(ci->name, run->channels[c].source) &&
+                sr_sie_channel_int16(k->f, i, &s, &o, &has)) {
+                qa_stream_code_map(k->qa, c, s, o, has, calibrate, &k->cal[c]);
+                break;
+            }
+        }
+}
 
 /* The layout, before any value: mapped, named, the writer and QA opened. */
 static sr_status conv_begin(void *user, sr_run *run, const int64_t *expected, sr_error *err)
@@ -76,6 +106,10 @@ static sr_status conv_begin(void *user, sr_run *run, const int64_t *expected, sr
         s = sr_run_stream_begin(run, expected, dir, true, &k->w, err);
     if (s == SR_OK)
         s = qa_stream_new(run, k->th, &k->qa, err);
+    if (s == SR_OK) {
+        code_maps(k, run);
+        k->pipe = conv_pipe_start(k->qa);
+    }
     return s;
 }
 
@@ -86,76 +120,69 @@ static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_e
     sr_status s = SR_OK;
     while (n > 0 && s == SR_OK) {
         size_t m = n < BUF_SAMPLES ? n : BUF_SAMPLES;
-        memcpy(k->buf, v, m * sizeof *v);
-        ingest_calib_apply(&k->cal[ch], k->buf, m);
-        qa_stream_feed(k->qa, ch, k->buf, m);
-        s = sr_run_stream_append(k->w, ch, k->buf, m, err);
+        double *raw = NULL, *cal = k->buf;
+        if (k->pipe) {
+            conv_pipe_slot(k->pipe, &raw, &cal);
+            memcpy(raw, v, m * sizeof *v);
+        } else {
+            qa_stream_feed_raw(k->qa, ch, v, m);
+        }
+        ingest_calib_apply_to(&k->cal[ch], v, cal, m);
+        if (k->pipe)
+            conv_pipe_push(k->pipe, ch, m, true); /* (the worker only reads) */
+        else
+            qa_stream_feed(k->qa, ch, cal, m);
+        s = sr_run_stream_append(k->w, ch, cal, m, err);
         v += m;
         n -= m;
     }
     return s;
 }
 
-/* A window read back from the written store: to the QA's pass, and in the
- * first pass to the flag switch. */
+/* A window read back from the written store: to the QA's pass (the
+ * worker's channels through its slots), and in the first pass to the flag
+ * switch (the flag channel stays with the reader). */
 static sr_status reread_chunk(void *user, size_t ch, const double *v, size_t n, sr_error *err)
 {
     (void)err;
     conv *k = user;
+    if (k->pipe && k->side[ch]) {
+        for (size_t m; n > 0; v += m, n -= m) {
+            m = n < BUF_SAMPLES ? n : BUF_SAMPLES;
+            double *raw, *cal;
+            conv_pipe_slot(k->pipe, &raw, &cal);
+            memcpy(cal, v, m * sizeof *v);
+            conv_pipe_push(k->pipe, ch, m, false);
+        }
+        return SR_OK;
+    }
     qa_stream_feed(k->qa, ch, v, n);
     if (k->pass == 1 && (long)ch == k->flag)
         ingest_switch_feed(&k->sw, v, n);
     return SR_OK;
 }
 
-/* One reader of a threaded re-read: the channels of want, from its own
- * handle on the sample files. */
-typedef struct half {
-    conv *k;
-    bool *want;
-    sr_status s;
-    sr_error err;
-} half;
-
-static void *half_run(void *p)
-{
-    half *h = p;
-    h->s = sr_run_stream_read(sr_run_stream_path(h->k->w), h->k->run, h->want, reread_chunk, h->k,
-                              &h->err);
-    return NULL;
-}
-
-/* A pass over the channels of w in two threads: the wanted channels are
- * dealt alternately to two readers, each reading the sample files through
- * its own handle and feeding only its channels' QA state (qa_stream keeps
- * one state per channel, the flag switch is fed by the flag channel's
- * reader), so each channel sees the same values in the same order as a
- * single reader gives it: the same bytes out, whatever the scheduling. */
+/* A pass over the channels of w: one reader of the sample files (each
+ * frame read once), the wanted channels dealt alternately to it and to a
+ * worker thread (convert_pipe.c; the flag channel to the reader), each
+ * feeding only its channels' QA state in the order read, so every channel
+ * sees the same values in the same order as a single thread gives it: the
+ * same bytes, whatever the scheduling. */
 static sr_status reread_two(conv *k, const bool *w, sr_error *err)
 {
     size_t nch = k->run->nchannels, nw = 0;
-    half h[2] = {{.k = k}, {.k = k}};
-    h[0].want = calloc(nch + 1, sizeof *h[0].want);
-    h[1].want = calloc(nch + 1, sizeof *h[1].want);
-    sr_status s = h[0].want && h[1].want ? SR_OK
-                                         : sr_error_set(err, SR_E_NOMEM, k->input, -1, -1,
-                                                        "out of memory");
-    for (size_t i = 0; i < nch && s == SR_OK; i++)
-        if (w[i])
-            h[nw++ % 2].want[i] = true;
-    pthread_t th;
-    bool threaded = s == SR_OK && nw > 1 && pthread_create(&th, NULL, half_run, &h[1]) == 0;
-    if (s == SR_OK && !threaded) {
-        s = sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
-    } else if (threaded) {
-        half_run(&h[0]);
-        pthread_join(th, NULL);
-        s = h[0].s != SR_OK ? h[0].s : h[1].s;
-        if (s != SR_OK && err)
-            *err = h[0].s != SR_OK ? h[0].err : h[1].err;
-    }
-    free(h[0].want);
-    free(h[1].want);
+    k->side = calloc(nch + 1, sizeof *k->side);
+    if (!k->side)
+        return sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
+    for (size_t i = 0; i < nch; i++)
+        if (w[i] && (long)i != k->flag)
+            k->side[i] = nw++ % 2 == 1;
+    k->pipe = nw > 1 ? conv_pipe_start(k->qa) : NULL;
+    sr_status s = sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
+    conv_pipe_stop(k->pipe);
+    k->pipe = NULL;
+    free(k->side);
+    k->side = NULL;
     return s;
 }
 
@@ -259,11 +286,13 @@ sr_status ingest_convert_stream(const char *input, const char *stage, bool at_ro
     sr_status s = ingest_open_sie(input, o->salvage, &f, err);
     if (s != SR_OK)
         return s;
-    conv k = {.input = input, .stage = stage, .at_root = at_root, .multi = multi, .o = o,
+    conv k = {.f = f, .input = input, .stage = stage, .at_root = at_root, .multi = multi, .o = o,
               .test_id = test_id, .m = m, .mrun = mrun, .th = th, .flag = -1};
     sr_sie_sink sink = {conv_begin, conv_put, &k};
     sr_run *run = NULL;
     s = sr_sie_file_stream(f, test_id, &sink, &run, err);
+    conv_pipe_stop(k.pipe); /* the QA's first pass complete */
+    k.pipe = NULL;
     sr_sie_close(f);
     if (s == SR_OK && !k.w)
         s = sr_error_set(err, SR_E_NOTFOUND, input, -1, -1,

@@ -65,10 +65,17 @@ typedef struct chan {
     double cv;                   /* clipping: the current run's value and start */
     int64_t cstart;
     int64_t fi;                  /* flatline: window start, phase, extremes */
-    bool extend;
-    double hi_w, lo_w;
+    bool extend, single;         /* single: the window is the one sample sv, not queued */
+    double hi_w, lo_w, sv;
     mono mx, mn;
     double first5[5], last5[5];  /* spike: the first and the latest five samples */
+    double *ext;                 /* spike: a window and its residuals (2 x scap) */
+    size_t scap;
+    double thr_lo, thr_hi;       /* spike: |r| above thr_hi is one, not above thr_lo none */
+    bool ambiguous;              /* an |r| between the two (codes: take the general path) */
+    qa_codes *codes;             /* int16-coded: order statistics from code counts */
+    bool coded;                  /* the check pass also resolves the median |step| */
+    double med_lo, med_hi;       /* where that median lies (qa_codes_resolve) */
 } chan;
 
 enum { F_NONF, F_SAT, F_CLIP, F_FLAT, F_SPIKE };
@@ -136,10 +143,78 @@ static void count_run(chan *h, int64_t len)
     h->runs_big[h->nbig++] = len;
 }
 
+/* Runs of identical values in a window without NaN (a live signal's
+ * every sample is a run of one: those counted in bulk, qa_block.c). */
+static void runs_finite(chan *h, const double *v, size_t n)
+{
+    double run_val = h->run_val;
+    int64_t run_len = h->run_len;
+    uint64_t ones = 0;
+    size_t k = 0;
+    while (k < n) {
+        if (run_len > 0 && v[k] == run_val) {
+            run_len++;
+            k++;
+            continue;
+        }
+        if (run_len == 1)
+            ones++;
+        else if (run_len > 0)
+            count_run(h, run_len);
+        /* v[k] opens a run; each later sample that differs from the one
+         * before closes a run of one */
+        size_t i = qa_first_repeat(v, k + 1, n);
+        ones += i - (k + 1);
+        run_val = v[i - 1];
+        run_len = 1;
+        k = i;
+    }
+    h->runs_small[1] += ones;
+    h->nruns += (int64_t)ones;
+    h->run_val = run_val;
+    h->run_len = run_len;
+}
+
+/* feed_stats over a window of finite values (qa_block.c's loops). */
+static void stats_finite(chan *h, const double *v, size_t n)
+{
+    double lo = h->lo, hi = h->hi;
+    qa_range(v, n, &lo, &hi);
+    if (lo == 0 || hi == 0) { /* a zero's sign as the in-order scan keeps it */
+        lo = h->lo;
+        hi = h->hi;
+        for (size_t k = 0; k < n; k++) {
+            lo = v[k] < lo ? v[k] : lo;
+            hi = v[k] > hi ? v[k] : hi;
+        }
+    }
+    double smin = h->smin, smax = h->smax;
+    if (isfinite(h->prev)) {
+        double s = fabs(v[0] - h->prev);
+        smin = s < smin ? s : smin;
+        smax = s > smax ? s : smax;
+        h->m_step++;
+    }
+    qa_step_range(v, n, &smin, &smax);
+    h->lo = lo;
+    h->hi = hi;
+    h->smin = smin;
+    h->smax = smax;
+    h->m_step += (int64_t)n - 1;
+    h->m_fin += (int64_t)n;
+    runs_finite(h, v, n);
+    h->prev = v[n - 1];
+    h->n += (int64_t)n;
+}
+
 /* (the running values in locals, stored back at the end: count_run's
  * stores could alias the struct's fields and force reloads every sample) */
 static void feed_stats(chan *h, const double *v, size_t n)
 {
+    if (n > 0 && qa_all_finite(v, n)) {
+        stats_finite(h, v, n);
+        return;
+    }
     double lo = h->lo, hi = h->hi, smin = h->smin, smax = h->smax, prev = h->prev;
     double run_val = h->run_val;
     int64_t m_fin = h->m_fin, m_step = h->m_step, run_len = h->run_len;
@@ -307,6 +382,15 @@ static void mono_pop_to(mono *m, int64_t i)
     }
 }
 
+/* The spike scale from the median |step| (a floor for a noise-free,
+ * piecewise-constant signal, whose sigma is 0: its spread). */
+static double sigma_of(const chan *h, double med)
+{
+    double sigma = h->m_step ? MAD_TO_SIGMA * med : NAN;
+    double floor_sigma = 1e-3 * (h->spread > 0 ? h->spread : 1.0);
+    return sigma > floor_sigma ? sigma : floor_sigma;
+}
+
 /* After the order statistics: thresholds and the check states. */
 static sr_status check_setup(chan *h, const sr_qa_thresholds *t, sr_error *err)
 {
@@ -320,11 +404,8 @@ static sr_status check_setup(chan *h, const sr_qa_thresholds *t, sr_error *err)
     h->spread = p99 - p1;
     double med = qa_percentile_value(ord_value(h, O_STA), ord_value(h, O_STB), h->fs,
                                      h->ord[O_STB].k >= 0);
-    h->sigma = h->m_step ? MAD_TO_SIGMA * med : NAN;
-    /* a noise-free, piecewise-constant signal has sigma 0: floor at its spread */
-    double floor_sigma = 1e-3 * (h->spread > 0 ? h->spread : 1.0);
-    if (!(h->sigma > floor_sigma))
-        h->sigma = floor_sigma;
+    h->sigma = sigma_of(h, med);
+    h->thr_lo = h->thr_hi = t->spike_z * h->sigma;
     const cJSON *range = c->qa ? cJSON_GetObjectItem(c->qa, "range") : NULL;
     h->do_sat = !h->is_switch && cJSON_GetArraySize(range) == 2;
     if (h->do_sat) {
@@ -371,16 +452,24 @@ static void clip_run_end(chan *h, int64_t end)
 static void flat_step(chan *h, int64_t j, double x)
 {
     /* the common case of a live signal: a window of one sample that x
-     * leaves at once; the loop below would drop it and start over at x */
+     * leaves at once; the loop below would drop it and start over at x.
+     * That window is kept as its value sv (single), queued only when a
+     * sample stays within tol of it */
     if (!h->extend && j - h->fi == 1 && isfinite(x) && !(0 > h->tol)) {
-        double w = mono_front(&h->mx), a = x > w ? x : w, b = x < w ? x : w;
+        double w = h->single ? h->sv : mono_front(&h->mx), a = x > w ? x : w, b = x < w ? x : w;
         if (a - b > h->tol) {
             h->fi = j;
-            h->mx.head = h->mn.head = 0;
-            h->mx.len = h->mn.len = 1;
-            h->mx.q[0] = h->mn.q[0] = (mono_item){j, x};
+            h->sv = x;
+            h->single = true;
             return;
         }
+    }
+    if (h->single) {
+        h->mx.head = h->mn.head = 0;
+        h->mx.len = h->mn.len = 1;
+        h->mx.q[0].idx = h->mn.q[0].idx = h->fi;
+        h->mx.q[0].val = h->mn.q[0].val = h->sv;
+        h->single = false;
     }
     for (;;) {
         if (h->extend) {
@@ -455,14 +544,18 @@ static double median5(const double *x)
 /* spike at i: x[i] far from the 5-point running median (the window shrinks
  * to the first or last five samples at the ends) against the robust scale
  * of the first differences. */
-static void spike_at(chan *h, int64_t i, double xi, const double *w5, const sr_qa_thresholds *t)
+static void spike_at(chan *h, int64_t i, double xi, const double *w5)
 {
-    double r = xi - median5(w5);
-    if (isfinite(r) && fabs(r) > t->spike_z * h->sigma)
+    double r = fabs(xi - median5(w5));
+    if (!isfinite(r))
+        return;
+    if (r > h->thr_hi)
         qa_flag_mark(&h->fl[F_SPIKE], i, i);
+    else if (r > h->thr_lo)
+        h->ambiguous = true;
 }
 
-static void spike_step(chan *h, int64_t j, double x, const sr_qa_thresholds *t)
+static void spike_step(chan *h, int64_t j, double x)
 {
     if (j < 5)
         h->first5[j] = x;
@@ -472,11 +565,11 @@ static void spike_step(chan *h, int64_t j, double x, const sr_qa_thresholds *t)
     h->last5[3] = h->last5[4];
     h->last5[4] = x;
     if (j == 4) {
-        spike_at(h, 0, h->first5[0], h->first5, t);
-        spike_at(h, 1, h->first5[1], h->first5, t);
+        spike_at(h, 0, h->first5[0], h->first5);
+        spike_at(h, 1, h->first5[1], h->first5);
     }
     if (j >= 4 && j - 2 + 2 < h->n)
-        spike_at(h, j - 2, h->last5[2], h->last5, t);
+        spike_at(h, j - 2, h->last5[2], h->last5);
 }
 
 static bool in_gap(const cJSON *gaps, double t)
@@ -490,10 +583,125 @@ static bool in_gap(const cJSON *gaps, double t)
     return false;
 }
 
+/* ---- the checks over a window of finite samples (qa_block.c) ---- */
+
+static void sat_finite(chan *h, const double *v, size_t n)
+{
+    double top = h->rmax - h->stol, bottom = h->low_end ? h->rmin + h->stol : -INFINITY;
+    for (size_t k = 0; k < n; k++)
+        if (v[k] >= top || v[k] <= bottom)
+            qa_flag_mark(&h->fl[F_SAT], h->pos + (int64_t)k, h->pos + (int64_t)k);
+}
+
+/* (a run that ends matters only at the channel's maximum or minimum: a
+ * window without either ends at most the run carried in on a clip) */
+static void clip_finite(chan *h, const double *v, size_t n)
+{
+    if (qa_first_equal(v, 0, n, h->hi, h->lo) == n) {
+        size_t k = 0;
+        while (h->cstart >= 0 && k < n && v[k] == h->cv)
+            k++;
+        if (k == n)
+            return;
+        clip_run_end(h, h->pos + (int64_t)k);
+        size_t last = n - 1;
+        while (last > k && v[last - 1] == v[n - 1])
+            last--;
+        h->cv = v[n - 1];
+        h->cstart = h->pos + (int64_t)last;
+        return;
+    }
+    double cv = h->cv, hi = h->hi, lo = h->lo;
+    int64_t cstart = h->cstart;
+    for (size_t k = 0; k < n; k++) {
+        double x = v[k];
+        if (cstart >= 0 && x == cv)
+            continue;
+        int64_t j = h->pos + (int64_t)k;
+        if (cstart >= 0 && (cv == hi || cv == lo)) {
+            h->cv = cv;
+            h->cstart = cstart;
+            clip_run_end(h, j);
+        }
+        cv = x;
+        cstart = j;
+    }
+    h->cv = cv;
+    h->cstart = cstart;
+}
+
+/* flat_step's common case in bulk: while each sample leaves the one-sample
+ * window of the one before (|step| > tol, the same comparison), the window
+ * just moves on; the first sample that stays goes through flat_step. */
+static void flat_finite(chan *h, const double *v, size_t n)
+{
+    size_t k = 0;
+    while (k < n) {
+        if (h->single && !(0 > h->tol) && h->pos + (int64_t)k - h->fi == 1) {
+            size_t i = qa_first_step_within(v, k, n, h->sv, h->tol);
+            if (i > k) {
+                h->fi = h->pos + (int64_t)i - 1;
+                h->sv = v[i - 1];
+            }
+            if ((k = i) == n)
+                break;
+        }
+        flat_step(h, h->pos + (int64_t)k, v[k]);
+        k++;
+    }
+}
+
+/* spike_step over the window: the residuals at once, then the few above
+ * the lower threshold one by one */
+static void spike_finite(chan *h, const double *v, size_t n)
+{
+    size_t k0 = 0;
+    for (; k0 < n && h->pos + (int64_t)k0 < 5; k0++) /* the first five: first5 */
+        spike_step(h, h->pos + (int64_t)k0, v[k0]);
+    size_t m = n - k0;
+    if (m > 0 && m + 4 > h->scap) {
+        free(h->ext);
+        h->scap = m + 4 > 8196 ? m + 4 : 8196;
+        if (!(h->ext = malloc(2 * h->scap * sizeof *h->ext)))
+            h->scap = 0;
+    }
+    if (m == 0 || !h->ext) {
+        for (; k0 < n; k0++) /* (no memory for the window: one by one) */
+            spike_step(h, h->pos + (int64_t)k0, v[k0]);
+        return;
+    }
+    double *e = h->ext, *r = h->ext + h->scap;
+    /* e: the four samples before the window's sample k0, then the window */
+    memcpy(e, h->last5 + 1, 4 * sizeof *e);
+    memcpy(e + 4, v + k0, m * sizeof *e);
+    qa_spike_residuals(e, m, r);
+    int64_t c0 = h->pos + (int64_t)k0 - 2; /* the sample r[0] is about */
+    for (size_t i = qa_first_above(r, 0, m, h->thr_lo); i < m;
+         i = qa_first_above(r, i + 1, m, h->thr_lo)) {
+        if (!isfinite(r[i]))
+            continue;
+        if (r[i] > h->thr_hi)
+            qa_flag_mark(&h->fl[F_SPIKE], c0 + (int64_t)i, c0 + (int64_t)i);
+        else
+            h->ambiguous = true;
+    }
+    memcpy(h->last5, e + m - 1, 5 * sizeof *e);
+}
+
 static void feed_checks(qa_stream *q, chan *h, const double *v, size_t n)
 {
-    const sr_qa_thresholds *t = &q->t;
     const cJSON *gaps = h->gaps;
+    if (qa_all_finite(v, n)) {
+        if (h->do_sat)
+            sat_finite(h, v, n);
+        if (h->do_clip)
+            clip_finite(h, v, n);
+        if (h->do_flat)
+            flat_finite(h, v, n);
+        if (h->do_spike)
+            spike_finite(h, v, n);
+        return;
+    }
     for (size_t k = 0; k < n; k++) {
         int64_t j = h->pos + (int64_t)k;
         double x = v[k];
@@ -510,12 +718,12 @@ static void feed_checks(qa_stream *q, chan *h, const double *v, size_t n)
         if (h->do_flat)
             flat_step(h, j, x);
         if (h->do_spike)
-            spike_step(h, j, x, t);
+            spike_step(h, j, x);
     }
 }
 
 /* The end of the check pass: open runs and windows close at n. */
-static void checks_end(chan *h, const sr_qa_thresholds *t)
+static void checks_end(chan *h)
 {
     if (h->do_clip)
         clip_run_end(h, h->n);
@@ -524,7 +732,7 @@ static void checks_end(chan *h, const sr_qa_thresholds *t)
     if (h->do_spike)
         for (int64_t i = h->n - 2 > 2 ? h->n - 2 : 2; i < h->n; i++)
             if (i + 2 >= h->n)
-                spike_at(h, i, h->last5[4 - (h->n - 1 - i)], h->last5, t);
+                spike_at(h, i, h->last5[4 - (h->n - 1 - i)], h->last5);
     mono_free(&h->mx);
     mono_free(&h->mn);
 }
@@ -537,16 +745,104 @@ void qa_stream_feed(qa_stream *q, size_t ch, const double *v, size_t n)
     switch (h->pass) {
     case P_STATS: feed_stats(h, v, n); break;
     case P_ORDER: feed_order(h, v, n); break;
-    case P_CHECK: feed_checks(q, h, v, n); break;
+    case P_CHECK:
+        feed_checks(q, h, v, n);
+        if (h->coded)
+            qa_codes_steps(h->codes, v, n);
+        break;
     default: break;
     }
     h->pos += (int64_t)n;
+}
+
+/* ---- int16-coded channels (qa_codes.c) ---- */
+
+static bool pending(const qa_order *o)
+{
+    return o->state != QA_ORDER_DONE;
+}
+
+/* After the first pass: p1/p99 from the code counts, and the interval of
+ * the median |step| the check pass resolves. False: the general passes. */
+static bool codes_begin(chan *h)
+{
+    static const int vi[4] = {O_P1A, O_P1B, O_P99A, O_P99B};
+    int64_t vr[4], sr[2] = {pending(&h->ord[O_STA]) ? h->ord[O_STA].k : -1,
+                            pending(&h->ord[O_STB]) ? h->ord[O_STB].k : -1};
+    double vv[4];
+    for (int i = 0; i < 4; i++)
+        vr[i] = pending(&h->ord[vi[i]]) ? h->ord[vi[i]].k : -1;
+    bool ok = qa_codes_resolve(h->codes, h->m_fin, h->m_step, vr, vv, sr, &h->med_lo, &h->med_hi);
+    for (int i = 0; ok && i < 4; i++)
+        if (vr[i] >= 0) {
+            h->ord[vi[i]].value = vv[i];
+            h->ord[vi[i]].state = QA_ORDER_DONE;
+        }
+    h->coded = ok && (sr[0] >= 0 || sr[1] >= 0);
+    if (!h->coded) {
+        qa_codes_free(h->codes);
+        h->codes = NULL;
+    }
+    return ok;
+}
+
+/* After the check pass: the exact median |step| and sigma; false when the
+ * check pass's decisions might differ from the exact threshold's. */
+static bool codes_end(chan *h, const sr_qa_thresholds *t)
+{
+    double a = 0, b = 0;
+    bool have_b = h->ord[O_STB].k >= 0;
+    bool ok = qa_codes_step_rank(h->codes, h->ord[O_STA].k, &a) &&
+              (!have_b || qa_codes_step_rank(h->codes, h->ord[O_STB].k, &b));
+    double sigma = ok ? sigma_of(h, qa_percentile_value(a, b, h->fs, have_b)) : NAN;
+    double thr = t->spike_z * sigma;
+    ok = ok && !h->ambiguous && thr >= h->thr_lo && thr <= h->thr_hi;
+    if (ok) {
+        h->sigma = sigma;
+        h->ord[O_STA].value = a;
+        h->ord[O_STB].value = b;
+    }
+    qa_codes_free(h->codes);
+    h->codes = NULL;
+    h->coded = false;
+    return ok;
+}
+
+/* The check states back to the start (the general passes follow). */
+static void checks_reset(chan *h)
+{
+    for (int k = 0; k < 5; k++)
+        qa_flag_drop(&h->fl[k]);
+    h->cv = 0;
+    h->cstart = -1;
+    h->fi = 0;
+    h->extend = h->single = false;
+    h->hi_w = h->lo_w = h->sv = 0;
+    h->ambiguous = false;
+    memset(h->first5, 0, sizeof h->first5);
+    memset(h->last5, 0, sizeof h->last5);
+}
+
+void qa_stream_code_map(qa_stream *q, size_t ch, double scale, double offset, bool has,
+                        qa_cal_fn cal, const void *ctx)
+{
+    chan *h = &q->ch[ch];
+    if (!h->is_switch && h->pass == P_STATS && h->n == 0 && !h->codes)
+        h->codes = qa_codes_new(scale, offset, has, cal, ctx);
+}
+
+void qa_stream_feed_raw(qa_stream *q, size_t ch, const double *raw, size_t n)
+{
+    chan *h = &q->ch[ch];
+    if (h->codes && h->pass == P_STATS)
+        qa_codes_feed(h->codes, raw, n);
 }
 
 /* One channel's pass ended: what it needs next. */
 static sr_status pass_end(qa_stream *q, chan *h, sr_error *err)
 {
     sr_status s = SR_OK;
+    bool coded = false;
     if (h->pass == P_STATS) {
         clip_min_run(h, &q->t);
         free(h->runs_small);
@@ -559,19 +855,32 @@ static sr_status pass_end(qa_stream *q, chan *h, sr_error *err)
         }
         order_setup(h);
         h->pass = P_ORDER;
+        coded = h->codes && codes_begin(h);
     } else if (h->pass == P_ORDER) {
         qa_var_end(&h->vx);
         qa_var_end(&h->vs);
     } else if (h->pass == P_CHECK) {
-        checks_end(h, &q->t);
-        h->pass = P_DONE;
-        return SR_OK;
+        checks_end(h);
+        if (!h->coded || codes_end(h, &q->t)) {
+            h->pass = P_DONE;
+            return SR_OK;
+        }
+        checks_reset(h); /* (rare: see codes_end) */
+        order_setup(h);
+        h->pass = P_ORDER;
     }
     /* switches have no checks that need the order statistics */
-    if (h->pass == P_ORDER && (orders_done(h) || h->is_switch)) {
+    if (h->pass == P_ORDER && (coded || orders_done(h) || h->is_switch)) {
         qa_var_free(&h->vx);
         qa_var_free(&h->vs);
         s = check_setup(h, &q->t, err);
+        if (h->coded) {
+            /* the spike thresholds of the median's two ends: a residual
+             * outside both is decided in the check pass, one between them
+             * sends the channel to the general passes (codes_end) */
+            h->thr_lo = q->t.spike_z * sigma_of(h, h->med_lo);
+            h->thr_hi = q->t.spike_z * sigma_of(h, h->med_hi);
+        }
         h->pass = P_CHECK;
     }
     if (s == SR_OK && h->pass == P_ORDER && (!qa_var_begin(&h->vx) || !qa_var_begin(&h->vs)))
@@ -666,6 +975,8 @@ void qa_stream_free(qa_stream *q)
         free(h->runs_big);
         qa_var_free(&h->vx);
         qa_var_free(&h->vs);
+        qa_codes_free(h->codes);
+        free(h->ext);
         mono_free(&h->mx);
         mono_free(&h->mn);
         for (int k = 0; k < 5; k++)
