@@ -13,7 +13,9 @@
  * compared sample by sample (bench/sim_calrun_compare.py): the speed work
  * must leave the simulation bit-identical or within round-off.
  *
- *   bench_sim_calrun OUT [DUMP] [REPEATS] */
+ * A fourth argument RUN simulates that run alone (for a profiler).
+ *
+ *   bench_sim_calrun OUT [DUMP|-] [REPEATS] [RUN] */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,7 +76,7 @@ static int time_run(const sr_cal_problem *c, size_t k, int rep, FILE *dump, doub
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        fprintf(stderr, "usage: bench_sim_calrun OUT [DUMP|-] [REPEATS]\n");
+        fprintf(stderr, "usage: bench_sim_calrun OUT [DUMP|-] [REPEATS] [RUN]\n");
         return 2;
     }
     gsl_set_error_handler_off();
@@ -96,8 +98,12 @@ int main(int argc, char **argv)
     double load0 = sr_load_average(), sum_cpu = 0, sum_t = 0, sum_rhs = 0;
     printf("machine load average %.2f; %zu runs, rtol %g, %d repeats each (median CPU)\n", load0, c->nruns,
            c->opts.rtol, rep);
+    size_t nsim = 0;
     for (size_t k = 0; k < c->nruns; k++) {
         double cpu, steps, rhs, simt;
+        if (argc > 4 && strcmp(argv[4], c->runs[k].id))
+            continue;
+        nsim++;
         if (time_run(c, k, rep, dump, &cpu, &steps, &rhs, &simt))
             return 1;
         printf("  %-12s simulated %6.2f s  %6.0f steps  %7.0f RHS  CPU %7.2f ms  (%.2f ms per simulated s, "
@@ -107,7 +113,7 @@ int main(int argc, char **argv)
         sum_t += simt;
         sum_rhs += rhs;
     }
-    double per = 1e3 * sum_cpu / (double)c->nruns;
+    double per = 1e3 * sum_cpu / (double)(nsim ? nsim : 1);
     printf("CPU per calibration simulation %.2f ms (%.2f ms per simulated s, %.2f us per RHS); "
            "the issue's figure %.0f ms: ratio %.2f\n",
            per, 1e3 * sum_cpu / sum_t, 1e6 * sum_cpu / sum_rhs, LEAD_MS_PER_SIM, LEAD_MS_PER_SIM / per);

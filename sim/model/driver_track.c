@@ -9,6 +9,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "sim_internal.h" /* before numerics.h: complex.h defines I */
+#include "bracket_hint.h"
 #include "snowride/numerics.h"
 #include "snowride/sim.h"
 
@@ -28,6 +30,12 @@ void sr_drive_track_init(sr_drive *d, const double *t, const double *x, const do
 
 void sr_drive_track_ref(const sr_drive *d, double t, double *x, double *v)
 {
+    size_t hint = 0;
+    sr_drive_track_ref_hint(d, t, x, v, &hint);
+}
+
+void sr_drive_track_ref_hint(const sr_drive *d, double t, double *x, double *v, size_t *hint)
+{
     const double *tt = d->track_t, *xx = d->track_x, *vv = d->track_v;
     size_t n = d->track_n;
     double x0 = xx[0];
@@ -41,7 +49,7 @@ void sr_drive_track_ref(const sr_drive *d, double t, double *x, double *v)
         *v = 0.0; /* after it: hold the last position */
         return;
     }
-    size_t lo = sr_bracket(tt, n, t); /* t[0] < t < t[n-1] here */
+    size_t lo = sr_bracket_hint(tt, n, t, hint); /* t[0] < t < t[n-1] here */
     double h = tt[lo + 1] - tt[lo], w = (t - tt[lo]) / h;
     *x = xx[lo] + w * (xx[lo + 1] - xx[lo]) - x0;
     *v = vv ? vv[lo] + w * (vv[lo + 1] - vv[lo]) : (xx[lo + 1] - xx[lo]) / h;

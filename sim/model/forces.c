@@ -3,11 +3,13 @@
  * reference) and the potential energy of the conservative ones. */
 #include <math.h>
 #include <string.h>
-#include "sim_internal.h"
+#include "sim_internal.h" /* before bracket_hint.h: complex.h defines I */
+#include "bracket_hint.h"
 #include "track.h"
 
-/* ---- ground (profile + motion hook) ---- */
-double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt)
+/* ---- ground (profile + motion hook) ----
+ * Inline here for the contact loop (every point, every RHS call). */
+static inline double ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt)
 {
     double z = 0.0, zx = 0.0, zt = 0.0;
     const sr_profile *p = s->cfg.ground.profile;
@@ -47,6 +49,11 @@ double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzd
     return z;
 }
 
+double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt)
+{
+    return ground_eval(s, part, x, t, dzdx, dzdt);
+}
+
 /* ---- drive line (issue 17 item 4) ----
  * The engine cannot turn the axle faster than its speed limit through the
  * CVT's high ratio and the chaincase: a positive (drive) torque falls
@@ -66,7 +73,7 @@ static double drive_line_limit(const sr_vparams *p, double tau, double phibd)
 }
 
 /* ---- driver input (§3.2.4, §4.3.4, §5.2) ---- */
-double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k)
+double sr_drive_torque(sr_sim *s, double t, const sr_kstate *k)
 {
     const sr_drive *d = &s->cfg.drive;
     double tau = 0.0;
@@ -89,14 +96,7 @@ double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k)
         } else if (t >= d->table_t[n - 1]) {
             tau = d->table_tau[n - 1];
         } else {
-            size_t lo = 0, hi = n - 1;
-            while (hi - lo > 1) {
-                size_t mid = (lo + hi) / 2;
-                if (d->table_t[mid] <= t)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
+            size_t lo = sr_bracket_hint(d->table_t, n, t, &s->drive_hint), hi = lo + 1;
             double w = (t - d->table_t[lo]) / (d->table_t[hi] - d->table_t[lo]);
             tau = d->table_tau[lo] + w * (d->table_tau[hi] - d->table_tau[lo]);
         }
@@ -104,7 +104,7 @@ double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k)
     }
     case SR_DRIVE_TRACK: { /* driver_track.c */
         double xr, vr;
-        sr_drive_track_ref(d, t, &xr, &vr);
+        sr_drive_track_ref_hint(d, t, &xr, &vr, &s->drive_hint);
         tau = d->tau_ff + d->kp * (s->X0_pd + xr - k->q[SR_Q_X]) + d->kd * (vr - k->qd[SR_Q_X]);
         break;
     }
@@ -271,7 +271,7 @@ static void track_forces(sr_sim *s, const sr_kstate *k, double F_lon, double Df,
     sr_ppt pt[4];
     double c[4][2];
     for (int i = 0; i < 4; i++) {
-        sr_point_eval(k, &d->corner[i], &pt[i]);
+        sr_point_eval_force(k, &d->corner[i], &pt[i]);
         c[i][0] = pt[i].r[0];
         c[i][1] = pt[i].r[1];
     }
@@ -337,7 +337,7 @@ static inline void gravity_forces(const sr_sim *s, const sr_kstate *k, double *Q
     const sr_derived *d = &s->v.d;
     sr_ppt pt;
     for (int b = 0; b < (s->gravity_in_mass ? 0 : SR_NBODY); b++) {
-        sr_point_eval(k, &d->body[b].at, &pt);
+        sr_point_eval_force(k, &d->body[b].at, &pt);
         double F[2] = {0.0, -d->body[b].m * p->gravity};
         sr_point_force(&pt, F, Q);
     }
@@ -388,7 +388,7 @@ static inline void rig_forces(sr_sim *s, const sr_kstate *k, double *Q)
     const sr_pdef *cells[4] = {&d->cell_ski, &d->cell_ski2, &d->cell_front, &d->cell_rear};
     sr_ppt pt;
     for (int i = 0; i < 4; i++) {
-        sr_point_eval(k, cells[i], &pt);
+        sr_point_eval_force(k, cells[i], &pt);
         double F[2] = {0.0, -s->rig_k * pt.r[1]};
         s->rig_F[i] = F[1];
         sr_point_force(&pt, F, Q);
@@ -412,14 +412,15 @@ static inline void snow_contact(sr_sim *s, double t, const sr_kstate *k, bool da
     cs->Fski = cs->Frail = cs->pen_max = 0;
     for (size_t i = 0; i < (s->rig ? 0 : d->ncontact); i++) {
         const sr_contact *ct = &d->contact[i];
-        sr_point_eval(k, &ct->at, &pt);
+        sr_point_pos(k, &ct->at, &pt); /* the gap first: points off the snow stop here */
         double zx, zt;
-        double zg = sr_ground_eval(s, ct->part, pt.r[0], t, &zx, &zt);
+        double zg = ground_eval(s, ct->part, pt.r[0], t, &zx, &zt);
         double g = zg - pt.r[1];
         if (g <= 0)
             continue;
         if (g > cs->pen_max)
             cs->pen_max = g;
+        sr_point_jac(k, &ct->at, &pt);
         double gd = zx * pt.v[0] + zt - pt.v[1];
         double Fn = ct->k * sr_powe(g, e);
         if (damp)
@@ -457,13 +458,13 @@ static inline void rail_belt_forces(sr_sim *s, const sr_kstate *k, double Flon, 
     mid.c[1] = p->front_z - p->front_r - p->track_thickness - p->track_lug - p->rail_cm_z;
     if (!(s->cfg.off & SR_OFF_TRACK)) {
         if (Df != 0.0) {
-            sr_point_eval(k, &mid, &pt);
+            sr_point_eval_force(k, &mid, &pt);
             double F[2] = {-Df * rx[0], -Df * rx[1]};
             sr_point_force(&pt, F, Q);
         }
         track_forces(s, k, Flon, Df, phibdd, Q, o);
     } else {
-        sr_point_eval(k, &mid, &pt);
+        sr_point_eval_force(k, &mid, &pt);
         double F[2] = {Flon * rx[0], Flon * rx[1]};
         sr_point_force(&pt, F, Q);
         if (o)
@@ -475,7 +476,7 @@ static inline void rail_belt_forces(sr_sim *s, const sr_kstate *k, double Flon, 
 static inline void aero_drag(const sr_vparams *p, const sr_derived *d, const sr_kstate *k, double *Q)
 {
     sr_ppt pt;
-    sr_point_eval(k, &d->aero_pt, &pt);
+    sr_point_eval_force(k, &d->aero_pt, &pt);
     double F[2] = {-0.5 * p->air_density * p->aero_cda * fabs(pt.v[0]) * pt.v[0], 0.0};
     sr_point_force(&pt, F, Q);
 }

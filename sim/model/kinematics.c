@@ -49,73 +49,6 @@ void sr_kstate_set(sr_kstate *k, const double *y)
     k->srot[SR_Q_PHI_R] = sin(tr);
 }
 
-static inline void rot(double c, double s, const double v[2], double out[2])
-{
-    out[0] = v[0] * c + v[1] * s;
-    out[1] = -v[0] * s + v[1] * c;
-}
-
-void sr_point_eval(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
-{
-    double p[2] = {d->p0[0], d->p0[1]};
-    double qs = 0, qsd = 0;
-    if (d->slide >= 0) {
-        qs = k->q[d->slide];
-        qsd = k->qd[d->slide];
-        p[0] += qs * d->e[0];
-        p[1] += qs * d->e[1];
-    }
-    double Rp[2], Rpp[2], pperp[2] = {p[1], -p[0]};
-    rot(k->cphi, k->sphi, p, Rp);
-    rot(k->cphi, k->sphi, pperp, Rpp);
-    double phid = k->qd[SR_Q_PHI_C];
-    o->slide = d->slide;
-    o->rot = d->rot;
-    o->r[0] = k->q[SR_Q_X] + Rp[0];
-    o->r[1] = k->q[SR_Q_Z] + Rp[1];
-    o->d_phi[0] = Rpp[0];
-    o->d_phi[1] = Rpp[1];
-    o->acc_vp[0] = -Rp[0] * phid * phid;
-    o->acc_vp[1] = -Rp[1] * phid * phid;
-    if (d->slide >= 0) {
-        double eperp[2] = {d->e[1], -d->e[0]}, Re[2], Rep[2];
-        rot(k->cphi, k->sphi, d->e, Re);
-        rot(k->cphi, k->sphi, eperp, Rep);
-        o->d_slide[0] = Re[0];
-        o->d_slide[1] = Re[1];
-        o->acc_vp[0] += 2.0 * Rep[0] * qsd * phid;
-        o->acc_vp[1] += 2.0 * Rep[1] * qsd * phid;
-    } else {
-        o->d_slide[0] = o->d_slide[1] = 0;
-    }
-    o->d_rot[0] = o->d_rot[1] = 0;
-    if (d->rot >= 0) {
-        double cc = k->crot[d->rot], ss = k->srot[d->rot];
-        double Rc[2], Rcp[2], cperp[2] = {d->c[1], -d->c[0]};
-        rot(cc, ss, d->c, Rc);
-        rot(cc, ss, cperp, Rcp);
-        double w = phid + k->qd[d->rot];
-        o->r[0] += Rc[0];
-        o->r[1] += Rc[1];
-        o->d_phi[0] += Rcp[0];
-        o->d_phi[1] += Rcp[1];
-        o->d_rot[0] = Rcp[0];
-        o->d_rot[1] = Rcp[1];
-        o->acc_vp[0] -= Rc[0] * w * w;
-        o->acc_vp[1] -= Rc[1] * w * w;
-    }
-    o->v[0] = k->qd[SR_Q_X] + o->d_phi[0] * phid;
-    o->v[1] = k->qd[SR_Q_Z] + o->d_phi[1] * phid;
-    if (d->slide >= 0) {
-        o->v[0] += o->d_slide[0] * qsd;
-        o->v[1] += o->d_slide[1] * qsd;
-    }
-    if (d->rot >= 0) {
-        o->v[0] += o->d_rot[0] * k->qd[d->rot];
-        o->v[1] += o->d_rot[1] * k->qd[d->rot];
-    }
-}
-
 void sr_mass_matrix(const sr_vehicle *v, const sr_kstate *k, double *M, double *h, double *Qg)
 {
     memset(M, 0, sizeof(double) * SR_SIM_NQ * SR_SIM_NQ);
@@ -138,9 +71,15 @@ void sr_mass_matrix(const sr_vehicle *v, const sr_kstate *k, double *M, double *
         if (Qg)
             for (int a = 0; a < nc; a++)
                 Qg[col[a]] -= m * v->p.gravity * J[a][1];
+        /* each pair once, written to both halves (the products commute
+         * exactly, so both halves are what the full loop wrote) */
         for (int a = 0; a < nc; a++) {
-            for (int c = 0; c < nc; c++)
-                M[col[a] * SR_SIM_NQ + col[c]] += m * (J[a][0] * J[c][0] + J[a][1] * J[c][1]);
+            for (int c = a; c < nc; c++) {
+                double mac = m * (J[a][0] * J[c][0] + J[a][1] * J[c][1]);
+                M[col[a] * SR_SIM_NQ + col[c]] += mac;
+                if (c != a)
+                    M[col[c] * SR_SIM_NQ + col[a]] += mac;
+            }
             h[col[a]] += m * (J[a][0] * pt.acc_vp[0] + J[a][1] * pt.acc_vp[1]);
         }
         /* rotation: omega = phic_dot (+ q_rot dot) */
@@ -161,13 +100,13 @@ void sr_mass_matrix(const sr_vehicle *v, const sr_kstate *k, double *M, double *
     M[SR_Q_PHI_B * SR_SIM_NQ + SR_Q_PHI_B] += Id;
 }
 
-bool sr_chol_solve(double *A, double *b, int n)
+/* L L^T with the reciprocals of the diagonal kept, so that the
+ * substitutions multiply instead of divide (n <= SR_SIM_NQ). Inline so that
+ * the RHS's call with n = SR_SIM_NQ gets loops of known length (unrolled
+ * by the compiler, the same operations in the same order). */
+static inline bool chol_solve_n(double *A, double *b, const int n)
 {
-    /* L L^T with the reciprocals of the diagonal kept, so that the
-     * substitutions multiply instead of divide (n <= SR_SIM_NQ) */
     double inv[SR_SIM_NQ];
-    if (n > SR_SIM_NQ)
-        return false;
     for (int j = 0; j < n; j++) {
         double s = A[j * n + j];
         for (int k = 0; k < j; k++)
@@ -197,4 +136,13 @@ bool sr_chol_solve(double *A, double *b, int n)
         b[i] = t * inv[i];
     }
     return true;
+}
+
+bool sr_chol_solve(double *A, double *b, int n)
+{
+    if (n == SR_SIM_NQ)
+        return chol_solve_n(A, b, SR_SIM_NQ);
+    if (n > SR_SIM_NQ)
+        return false;
+    return chol_solve_n(A, b, n);
 }

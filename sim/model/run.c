@@ -329,6 +329,7 @@ sr_status sr_sim_run(sr_sim *s, const double *y0, sr_run *out, sr_sim_stats *sta
     gsl_odeiv2_evolve_reset(s->evolve);
     gsl_odeiv2_step_reset(s->step);
     s->h = cfg->h0 > 0 ? cfg->h0 : 1e-4;
+    sr_sim_memo(s, true); /* the step ends' repeated RHS (sim_internal.h) */
 
     /* sample buffers, grown as needed (outside the RHS) */
     double T_est = cfg->distance > 0 ? 2.0 * cfg->distance / fmax(cfg->v0, 1.0) + 1.0 : cfg->duration;
@@ -402,6 +403,7 @@ sr_status sr_sim_run(sr_sim *s, const double *y0, sr_run *out, sr_sim_stats *sta
         if (!st)
             st = ride_check(cfg, X0, t, y, &t_fast, err);
     }
+    sr_sim_memo(s, false);
     s->pen_max_run = fmax(s->pen_max_run, pen_run);
     if (!st)
         st = adopt_channels(out, cfg->rate, buf, n, err);

@@ -201,7 +201,45 @@ void sr_sim_free(sr_sim *s)
 const sr_vehicle *sr_sim_vehicle(const sr_sim *s) { return &s->v; }
 const sr_sim_config *sr_sim_get_config(const sr_sim *s) { return &s->cfg; }
 
+static sr_status rhs_solve(sr_sim *s, double t, const double *y, double *f, sr_forces_out *o);
+
+/* The RHS, through the run's memo (sim_internal.h): the stored result when
+ * (t, y) repeats the last evaluation of the stepper bit for bit. An output
+ * sample (o set) lies inside a step: it reads the memo but does not replace
+ * the step end. */
 static sr_status rhs_eval(sr_sim *s, double t, const double *y, double *f, sr_forces_out *o)
+{
+    if (!s->memo_on)
+        return rhs_solve(s, t, y, f, o);
+    if (s->memo_ok && t == s->memo_t && !memcmp(y, s->memo_y, sizeof s->memo_y)) {
+        memcpy(f, s->memo_f, sizeof s->memo_f);
+        if (o)
+            *o = s->memo_fo;
+        return SR_OK;
+    }
+    if (o)
+        return rhs_solve(s, t, y, f, o);
+    /* the force channels too, so that a sample at a step end hits */
+    sr_forces_out fo;
+    memset(&fo, 0, sizeof fo);
+    sr_status st = rhs_solve(s, t, y, f, &fo);
+    s->memo_ok = st == SR_OK;
+    if (s->memo_ok) {
+        s->memo_t = t;
+        memcpy(s->memo_y, y, sizeof s->memo_y);
+        memcpy(s->memo_f, f, sizeof s->memo_f);
+        s->memo_fo = fo;
+    }
+    return st;
+}
+
+void sr_sim_memo(sr_sim *s, bool on)
+{
+    s->memo_on = on;
+    s->memo_ok = false;
+}
+
+static sr_status rhs_solve(sr_sim *s, double t, const double *y, double *f, sr_forces_out *o)
 {
     s->nrhs++;
     sr_kstate k;

@@ -179,10 +179,109 @@ typedef struct sr_ppt {
     double d_phi[2];          /* column phi_c */
     double d_slide[2];        /* column slide */
     double d_rot[2];          /* column rot */
-    double acc_vp[2];         /* Jdot qdot */
+    double acc_vp[2];         /* Jdot qdot (sr_point_eval only) */
     int slide, rot;
+    double Rp[2], Rc[2];      /* R(phi_c) p and R(phi_c + q_rot) c (sr_point_pos) */
 } sr_ppt;
-void sr_point_eval(const sr_kstate *k, const sr_pdef *d, sr_ppt *out);
+
+/* R(t) (a, b) = (a cos t + b sin t, -a sin t + b cos t) (kinematics.c) */
+static inline void sr_rot2(double c, double s, const double v[2], double out[2])
+{
+    out[0] = v[0] * c + v[1] * s;
+    out[1] = -v[0] * s + v[1] * c;
+}
+
+/* The point's position alone, r (and Rp, Rc for sr_point_jac): the contact
+ * loop needs the gap before anything else, and most RHS calls find some
+ * points off the snow. */
+static inline void sr_point_pos(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    double p[2] = {d->p0[0], d->p0[1]};
+    if (d->slide >= 0) {
+        double qs = k->q[d->slide];
+        p[0] += qs * d->e[0];
+        p[1] += qs * d->e[1];
+    }
+    sr_rot2(k->cphi, k->sphi, p, o->Rp);
+    o->slide = d->slide;
+    o->rot = d->rot;
+    o->r[0] = k->q[SR_Q_X] + o->Rp[0];
+    o->r[1] = k->q[SR_Q_Z] + o->Rp[1];
+    if (d->rot >= 0) {
+        sr_rot2(k->crot[d->rot], k->srot[d->rot], d->c, o->Rc);
+        o->r[0] += o->Rc[0];
+        o->r[1] += o->Rc[1];
+    } else {
+        o->Rc[0] = o->Rc[1] = 0.0;
+    }
+}
+
+/* Jacobian columns and velocity after sr_point_pos. R(t) v_perp with
+ * v_perp = (b, -a) is (R v)[1], -(R v)[0] in the same floating-point
+ * operations (a product's sign and a sum's order do not change its
+ * rounding), so the rotated perpendiculars are read off R p, R e, R c. */
+static inline void sr_point_jac(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    double phid = k->qd[SR_Q_PHI_C];
+    o->d_phi[0] = o->Rp[1];
+    o->d_phi[1] = -o->Rp[0];
+    if (d->slide >= 0) {
+        sr_rot2(k->cphi, k->sphi, d->e, o->d_slide);
+    } else {
+        o->d_slide[0] = o->d_slide[1] = 0;
+    }
+    o->d_rot[0] = o->d_rot[1] = 0;
+    if (d->rot >= 0) {
+        o->d_phi[0] += o->Rc[1];
+        o->d_phi[1] += -o->Rc[0];
+        o->d_rot[0] = o->Rc[1];
+        o->d_rot[1] = -o->Rc[0];
+    }
+    o->v[0] = k->qd[SR_Q_X] + o->d_phi[0] * phid;
+    o->v[1] = k->qd[SR_Q_Z] + o->d_phi[1] * phid;
+    if (d->slide >= 0) {
+        double qsd = k->qd[d->slide];
+        o->v[0] += o->d_slide[0] * qsd;
+        o->v[1] += o->d_slide[1] * qsd;
+    }
+    if (d->rot >= 0) {
+        o->v[0] += o->d_rot[0] * k->qd[d->rot];
+        o->v[1] += o->d_rot[1] * k->qd[d->rot];
+    }
+}
+
+/* Jdot qdot after sr_point_jac (the mass matrix's h, point accelerations). */
+static inline void sr_point_acc(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    double phid = k->qd[SR_Q_PHI_C];
+    o->acc_vp[0] = -o->Rp[0] * phid * phid;
+    o->acc_vp[1] = -o->Rp[1] * phid * phid;
+    if (d->slide >= 0) {
+        double qsd = k->qd[d->slide];
+        /* R(phi_c) e_perp = (d_slide[1], -d_slide[0]) */
+        o->acc_vp[0] += 2.0 * o->d_slide[1] * qsd * phid;
+        o->acc_vp[1] += 2.0 * -o->d_slide[0] * qsd * phid;
+    }
+    if (d->rot >= 0) {
+        double w = phid + k->qd[d->rot];
+        o->acc_vp[0] -= o->Rc[0] * w * w;
+        o->acc_vp[1] -= o->Rc[1] * w * w;
+    }
+}
+
+/* Everything of a point: position, Jacobian, velocity, Jdot qdot. */
+static inline void sr_point_eval(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    sr_point_pos(k, d, o);
+    sr_point_jac(k, d, o);
+    sr_point_acc(k, d, o);
+}
+/* Position, Jacobian and velocity: what a force needs (sr_point_force). */
+static inline void sr_point_eval_force(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    sr_point_pos(k, d, o);
+    sr_point_jac(k, d, o);
+}
 /* Q += J^T F */
 static inline void sr_point_force(const sr_ppt *pt, const double F[2], double *Q)
 {
@@ -223,7 +322,22 @@ struct sr_sim {
     double g_lambda, g_mean;  /* equilibrium homotopy: profile z -> mean + lambda (z - mean) */
     double rig_k;             /* N/m, stiffness standing in for the rigid cells */
     double rig_F[4];          /* cell loads of the last force evaluation (ski block x2, centre, rear) */
+    size_t drive_hint;        /* last interval of the drive's time table (bracket_hint.h) */
+    /* The last RHS of the stepper in a run (sr_sim_run sets memo_on): GSL's
+     * rkck evaluates the derivative at the end of every step it tries
+     * (dydt_out, also the next step's dydt_in), and the run evaluates it
+     * there again for the Hermite samples (run.c take_step). The RHS is a
+     * pure function of (t, y) while a run lasts, so a repeat of the same
+     * bits returns the stored result: one evaluation fewer per step,
+     * bit-identical. */
+    bool memo_on, memo_ok;
+    double memo_t, memo_y[SR_SIM_NY], memo_f[SR_SIM_NY];
+    sr_forces_out memo_fo;
 };
+
+/* sim.c: switch the RHS memo on (for the length of a run) or off; either
+ * way it starts empty. */
+void sr_sim_memo(sr_sim *s, bool on);
 
 /* forces.c: generalised forces Q(t, q, qd) (without inertia) and, when o is
  * non-NULL, the force channels. Q is overwritten; gravity included unless
@@ -243,7 +357,10 @@ double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzd
 #define SR_BRAKE_W_EPS 1.0
 /* Axle torque at (t, state): the drive input of cfg.drive, its negative part
  * and the brake acting as friction against the axle rotation (docs/sim/model.md §3). */
-double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k);
+double sr_drive_torque(sr_sim *s, double t, const sr_kstate *k);
+/* sr_drive_track_ref from the remembered table index *hint (bracket_hint.h:
+ * the same answer for any hint, found faster from the last one). */
+void sr_drive_track_ref_hint(const sr_drive *d, double t, double *x, double *v, size_t *hint);
 
 /* shock force (one unit) at stroke x and stroke speed xd; V: potential */
 double sr_shock_force(const sr_shock_p *sp, double x, double xd, bool damping);
