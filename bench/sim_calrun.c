@@ -9,13 +9,15 @@
  * the issue's figure (the lead's 117 ms per simulation at 10:50 UTC).
  *
  * With a second argument DUMP it also writes every channel of every
- * simulated run (name, n, then n doubles) to DUMP, so that two builds can be
- * compared sample by sample (bench/sim_calrun_compare.py): the speed work
- * must leave the simulation bit-identical or within round-off.
+ * simulated run (name, n, then n doubles) and its weighted residuals (the
+ * numbers the fit sees, record "wres") to DUMP, so that two builds can be
+ * compared sample by sample and residual by residual
+ * (bench/sim_calrun_compare.py).
  *
  * A fourth argument RUN simulates that run alone (for a profiler).
  *
  *   bench_sim_calrun OUT [DUMP|-] [REPEATS] [RUN] */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,19 +35,43 @@ static int cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+static void dump_record(FILE *f, const char *name, const double *data, uint64_t n)
+{
+    char nm[64] = {0};
+    snprintf(nm, sizeof nm, "%s", name);
+    fwrite(nm, 1, sizeof nm, f);
+    fwrite(&n, sizeof n, 1, f);
+    fwrite(data, sizeof(double), (size_t)n, f);
+}
+
+/* The run's weighted residuals (calibrate.h: (sim - field)/sigma, or
+ * ln(sim/field)/sigma), the numbers the fit sees, in units of their noise. */
+static void dump_wres(FILE *f, const sr_cal_problem *c, size_t k, const sr_run *r)
+{
+    const sr_cal_run *run = &c->runs[k];
+    double w[4096];
+    size_t n = 0;
+    for (size_t i = run->r0; i < run->r0 + run->nr && n < 4096; i++) {
+        const sr_cal_resid *re = &c->res[i];
+        double sim = sr_cal_feature(re, r);
+        bool ln = re->kind == SR_CAL_K_STD || re->kind == SR_CAL_K_RMS || re->kind == SR_CAL_K_BAND;
+        w[n++] = (ln ? log(sim / re->field) : sim - re->field) / re->sigma;
+    }
+    dump_record(f, "wres", w, n);
+}
+
 static void dump_run(FILE *f, const sr_run *r)
 {
     for (size_t c = 0; c < r->nchannels; c++) {
         const sr_channel *ch = &r->channels[c];
-        uint64_t n = (uint64_t)ch->n;
-        fwrite(ch->name, 1, sizeof ch->name, f);
-        fwrite(&n, sizeof n, 1, f);
-        fwrite(ch->data, sizeof(double), (size_t)ch->n, f);
+        dump_record(f, ch->name, ch->data, (uint64_t)ch->n);
     }
 }
 
-/* One run simulated `rep` times: median CPU seconds, and its statistics. */
-static int time_run(const sr_cal_problem *c, size_t k, int rep, FILE *dump, double *cpu_med, double *steps,
+/* One run simulated `rep` times: median and least CPU seconds (the least is
+ * the one other processes on the machine disturbed least), statistics. */
+static int time_run(const sr_cal_problem *c, size_t k, int rep, FILE *dump, double *cpu_med, double *cpu_min,
+                    double *steps,
                     double *rhs, double *simt)
 {
     double cpu[64];
@@ -64,12 +90,15 @@ static int time_run(const sr_cal_problem *c, size_t k, int rep, FILE *dump, doub
         *steps = sr_json_number_or(m, "steps", 0);
         *rhs = sr_json_number_or(m, "rhs_evals", 0);
         *simt = sr_json_number_or(m, "duration", 0);
-        if (i == 0 && dump)
+        if (i == 0 && dump) {
             dump_run(dump, r);
+            dump_wres(dump, c, k, r);
+        }
         sr_run_free(r);
     }
     qsort(cpu, (size_t)rep, sizeof cpu[0], cmp);
     *cpu_med = cpu[rep / 2];
+    *cpu_min = cpu[0];
     return 0;
 }
 
@@ -95,28 +124,31 @@ int main(int argc, char **argv)
         sr_error_print(&err);
         return 1;
     }
-    double load0 = sr_load_average(), sum_cpu = 0, sum_t = 0, sum_rhs = 0;
+    double load0 = sr_load_average(), sum_cpu = 0, sum_min = 0, sum_t = 0, sum_rhs = 0;
     printf("machine load average %.2f; %zu runs, rtol %g, %d repeats each (median CPU)\n", load0, c->nruns,
            c->opts.rtol, rep);
     size_t nsim = 0;
     for (size_t k = 0; k < c->nruns; k++) {
-        double cpu, steps, rhs, simt;
+        double cpu, cpu_min, steps, rhs, simt;
         if (argc > 4 && strcmp(argv[4], c->runs[k].id))
             continue;
         nsim++;
-        if (time_run(c, k, rep, dump, &cpu, &steps, &rhs, &simt))
+        if (time_run(c, k, rep, dump, &cpu, &cpu_min, &steps, &rhs, &simt))
             return 1;
         printf("  %-12s simulated %6.2f s  %6.0f steps  %7.0f RHS  CPU %7.2f ms  (%.2f ms per simulated s, "
                "%.2f us per RHS)\n",
                c->runs[k].id, simt, steps, rhs, 1e3 * cpu, 1e3 * cpu / simt, 1e6 * cpu / rhs);
         sum_cpu += cpu;
+        sum_min += cpu_min;
         sum_t += simt;
         sum_rhs += rhs;
     }
     double per = 1e3 * sum_cpu / (double)(nsim ? nsim : 1);
-    printf("CPU per calibration simulation %.2f ms (%.2f ms per simulated s, %.2f us per RHS); "
-           "the issue's figure %.0f ms: ratio %.2f\n",
-           per, 1e3 * sum_cpu / sum_t, 1e6 * sum_cpu / sum_rhs, LEAD_MS_PER_SIM, LEAD_MS_PER_SIM / per);
+    double per_min = 1e3 * sum_min / (double)(nsim ? nsim : 1);
+    printf("CPU per calibration simulation: median %.2f ms, least %.2f ms (%.2f ms per simulated s, %.2f us per "
+           "RHS); the issue's figure %.0f ms: ratio %.2f (least: %.2f)\n",
+           per, per_min, 1e3 * sum_cpu / sum_t, 1e6 * sum_cpu / sum_rhs, LEAD_MS_PER_SIM, LEAD_MS_PER_SIM / per,
+           LEAD_MS_PER_SIM / per_min);
     printf("load average at the end %.2f\n", sr_load_average());
     if (dump)
         fclose(dump);

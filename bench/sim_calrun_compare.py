@@ -2,7 +2,8 @@
 """Compare two channel dumps of bench_sim_calrun (or any file of records
 name[64] + uint64 n + n doubles): per channel name, the number of samples
 that differ and the largest difference relative to the channel's rms
-(round-off shows as ~1e-12 and below; bit-identical as 0).
+(bit-identical shows as 0), and for the calibration's weighted residuals
+(records "wres") the largest change in units of their noise.
 
     python3 bench/sim_calrun_compare.py A.bin B.bin
 """
@@ -42,6 +43,12 @@ def main():
         rel = float(d.max()) / scale if len(d) else 0.0
         worst[na] = max(worst.get(na, 0.0), rel)
     print(f"{len(a)} records, {total} samples, {ndiff} differ")
+    wa = np.concatenate([d for n, d in a if n == "wres"] or [np.zeros(0)])
+    wb = np.concatenate([d for n, d in b if n == "wres"] or [np.zeros(0)])
+    if len(wa):
+        dw = np.abs(wa - wb)
+        print(f"weighted residuals (units of their noise sigma): {len(wa)}, largest change {dw.max():.3e}, "
+              f"median {np.median(dw):.3e}; chi2 {np.sum(wa * wa):.6f} vs {np.sum(wb * wb):.6f}")
     for name, rel in sorted(worst.items(), key=lambda kv: -kv[1])[:12]:
         print(f"  {name:10s} max |diff| / rms {rel:.3e}")
     return 0
