@@ -6,6 +6,9 @@
  * so the result does not depend on the number of threads. */
 #include <math.h>
 #include <pthread.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -118,8 +121,28 @@ static void *worker(void *arg)
     }
 }
 
+/* Each simulation allocates its sample channels (38 of them, about 2.7 MB
+ * for an 18 s run at 500 Hz) and frees them once its residuals are taken.
+ * glibc hands the top of a heap back to the kernel when more than 128 KB
+ * lie free there (M_TRIM_THRESHOLD), so the next simulation faulted the
+ * same pages in again: about 600 page faults per simulation, a tenth of its
+ * CPU time on this machine (bench/sim_calrun; docs/calibrate.md, speed).
+ * A calibration keeps up to 256 MB of freed heap instead, and serves the
+ * channels from the heap rather than from fresh mappings (M_MMAP_THRESHOLD:
+ * a 40 s run's channels are 160 KB each). Process-wide, set once, before
+ * the first worker thread starts. */
+static void keep_heap(void)
+{
+#ifdef __GLIBC__
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+#endif
+}
+
 sr_status sr_cal_eval(sr_cal_problem *c, size_t K, const double *X, double *R, sr_error *err)
 {
+    static pthread_once_t heap_once = PTHREAD_ONCE_INIT;
+    pthread_once(&heap_once, keep_heap);
     pool P = {.c = c, .K = K, .ntasks = K * c->nruns, .X = X, .R = R, .st = SR_OK};
     sr_error_clear(&P.err);
     /* longest first, so that the threads finish a batch together */
