@@ -229,7 +229,7 @@ static double pivot_stop_force(const sr_vparams *p, double Dp, double Dpd, bool 
         return 0.0;
     double F = copysign(pivot_stop_elastic(p, fabs(pen)), pen);
     if (damping)
-        F += sr_adams_step(fabs(pen), 0.0, 0.0, 1e-3, p->pivot_stop_c, NULL) * Dpd;
+        F += sr_step_value(fabs(pen), 0.0, 0.0, 1e-3, p->pivot_stop_c) * Dpd;
     /* a stop pushes only out of itself */
     if (pen < 0 && F > 0)
         F = 0;
@@ -259,7 +259,7 @@ static double seat_force(const sr_vparams *p, double Ds, double Dsd, bool dampin
         return 0.0;
     double F = p->seat_spring_scale * sr_curve_eval(&p->seat_spring, Ds);
     if (damping)
-        F += sr_adams_step(Ds, 0.0, 0.0, p->seat_ramp, p->seat_c * p->seat_damper_scale, NULL) * Dsd;
+        F += sr_step_value(Ds, 0.0, 0.0, p->seat_ramp, p->seat_c * p->seat_damper_scale) * Dsd;
     return F > 0 ? F : 0.0;
 }
 
@@ -276,7 +276,7 @@ static void track_forces(sr_sim *s, const sr_kstate *k, double F_lon, double Df,
         c[i][1] = pt[i].r[1];
     }
     sr_track_geo g;
-    if (!sr_track_geometry(c, d->corner_r, &g))
+    if (!sr_track_geometry_forces(c, d->corner_r, &g))
         return;
     /* belt acceleration from eq. 3.4 */
     double a = d->r_eff * phibdd, rho = p->track_density;
@@ -409,10 +409,18 @@ static inline void snow_contact(sr_sim *s, double t, const sr_kstate *k, bool da
     double e = p->contact_exp;
     double mu_ski = p->ski_mu + p->rail_c * p->rail_split * sr_powe(fabs(k->qd[SR_Q_X]), p->rail_exp);
     sr_ppt pt;
+    memset(&pt, 0, sizeof pt); /* set by the first carrier; the compiler cannot see that */
+    const sr_pdef *carrier = NULL;
     cs->Fski = cs->Frail = cs->pen_max = 0;
     for (size_t i = 0; i < (s->rig ? 0 : d->ncontact); i++) {
         const sr_contact *ct = &d->contact[i];
-        sr_point_pos(k, &ct->at, &pt); /* the gap first: points off the snow stop here */
+        /* the gap first: points off the snow stop here; the carrier's part
+         * once for the points of a ski or of the rail */
+        if (!carrier || !sr_pdef_same_carrier(carrier, &ct->at)) {
+            sr_point_carrier(k, &ct->at, &pt);
+            carrier = &ct->at;
+        }
+        sr_point_offset(k, &ct->at, &pt);
         double zx, zt;
         double zg = ground_eval(s, ct->part, pt.r[0], t, &zx, &zt);
         double g = zg - pt.r[1];
@@ -424,7 +432,7 @@ static inline void snow_contact(sr_sim *s, double t, const sr_kstate *k, bool da
         double gd = zx * pt.v[0] + zt - pt.v[1];
         double Fn = ct->k * sr_powe(g, e);
         if (damp)
-            Fn += sr_adams_step(g, 0.0, 0.0, ct->dmax, ct->c, NULL) * gd;
+            Fn += sr_step_value(g, 0.0, 0.0, ct->dmax, ct->c) * gd;
         if (Fn <= 0)
             continue; /* IMPACT: the contact never pulls */
         /* force along -grad g = (-z', 1): conservative over a fixed profile */

@@ -6,20 +6,11 @@
 
 double sr_adams_step(double x, double x0, double h0, double x1, double h1, double *dstep)
 {
-    if (x <= x0) {
-        if (dstep)
-            *dstep = 0.0;
-        return h0;
+    if (dstep) {
+        double L = x1 - x0, u = (x - x0) / L;
+        *dstep = x <= x0 || x >= x1 ? 0.0 : (h1 - h0) * 6.0 * u * (1.0 - u) / L;
     }
-    if (x >= x1) {
-        if (dstep)
-            *dstep = 0.0;
-        return h1;
-    }
-    double L = x1 - x0, u = (x - x0) / L;
-    if (dstep)
-        *dstep = (h1 - h0) * 6.0 * u * (1.0 - u) / L;
-    return h0 + (h1 - h0) * u * u * (3.0 - 2.0 * u);
+    return sr_step_value(x, x0, h0, x1, h1);
 }
 
 /* eq. 3.16. The two branches meet at gamma = 0, where both vanish
@@ -182,7 +173,7 @@ double sr_shock_force(const sr_shock_p *sp, double x, double xd, bool damping)
         /* ADAMS IMPACT (REFERENCE.md): damping STEP-ramped over the first
          * SR_BUMP_DAMP_RAMP of penetration; the stop never pulls */
         if (damping && pen > 0 && sp->bump_c > 0) {
-            Fb += sr_adams_step(pen, 0.0, 0.0, SR_BUMP_DAMP_RAMP, sp->bump_c, NULL) * xd;
+            Fb += sr_step_value(pen, 0.0, 0.0, SR_BUMP_DAMP_RAMP, sp->bump_c) * xd;
             if (Fb < 0)
                 Fb = 0;
         }

@@ -161,6 +161,18 @@ static inline double sr_powe(double x, double e)
     return pow(x, e);
 }
 
+/* ADAMS STEP's value (sr_adams_step without the slope, laws.c), inline for
+ * the force laws that call it for every contact point in every RHS call. */
+static inline double sr_step_value(double x, double x0, double h0, double x1, double h1)
+{
+    if (x <= x0)
+        return h0;
+    if (x >= x1)
+        return h1;
+    double L = x1 - x0, u = (x - x0) / L;
+    return h0 + (h1 - h0) * u * u * (3.0 - 2.0 * u);
+}
+
 /* curves */
 double sr_curve_eval(const sr_curve *c, double x);
 double sr_curve_integral(const sr_curve *c, double x);  /* int_0^x */
@@ -182,6 +194,7 @@ typedef struct sr_ppt {
     double acc_vp[2];         /* Jdot qdot (sr_point_eval only) */
     int slide, rot;
     double Rp[2], Rc[2];      /* R(phi_c) p and R(phi_c + q_rot) c (sr_point_pos) */
+    double rb[2];             /* X + R(phi_c) p: the carrier's part of r */
 } sr_ppt;
 
 /* R(t) (a, b) = (a cos t + b sin t, -a sin t + b cos t) (kinematics.c) */
@@ -191,22 +204,40 @@ static inline void sr_rot2(double c, double s, const double v[2], double out[2])
     out[1] = -v[0] * s + v[1] * c;
 }
 
-/* The point's position alone, r (and Rp, Rc for sr_point_jac): the contact
- * loop needs the gap before anything else, and most RHS calls find some
- * points off the snow. */
-static inline void sr_point_pos(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+/* The part of a point its carrier fixes: R(phi_c) (p0 + q_s e), the base
+ * X + that, and the slider column R(phi_c) e. Points with the same p0,
+ * slide, e and rot (a ski's or the rail's contact points) get the same
+ * numbers, so the contact loop computes them once per carrier
+ * (sr_pdef_same_carrier). */
+static inline void sr_point_carrier(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
 {
     double p[2] = {d->p0[0], d->p0[1]};
     if (d->slide >= 0) {
         double qs = k->q[d->slide];
         p[0] += qs * d->e[0];
         p[1] += qs * d->e[1];
+        sr_rot2(k->cphi, k->sphi, d->e, o->d_slide);
+    } else {
+        o->d_slide[0] = o->d_slide[1] = 0;
     }
     sr_rot2(k->cphi, k->sphi, p, o->Rp);
     o->slide = d->slide;
     o->rot = d->rot;
-    o->r[0] = k->q[SR_Q_X] + o->Rp[0];
-    o->r[1] = k->q[SR_Q_Z] + o->Rp[1];
+    o->rb[0] = k->q[SR_Q_X] + o->Rp[0];
+    o->rb[1] = k->q[SR_Q_Z] + o->Rp[1];
+}
+
+static inline bool sr_pdef_same_carrier(const sr_pdef *a, const sr_pdef *b)
+{
+    return a->p0[0] == b->p0[0] && a->p0[1] == b->p0[1] && a->slide == b->slide && a->e[0] == b->e[0] &&
+           a->e[1] == b->e[1] && a->rot == b->rot;
+}
+
+/* The point's own offset after sr_point_carrier: its position r. */
+static inline void sr_point_offset(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    o->r[0] = o->rb[0];
+    o->r[1] = o->rb[1];
     if (d->rot >= 0) {
         sr_rot2(k->crot[d->rot], k->srot[d->rot], d->c, o->Rc);
         o->r[0] += o->Rc[0];
@@ -216,7 +247,16 @@ static inline void sr_point_pos(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
     }
 }
 
-/* Jacobian columns and velocity after sr_point_pos. R(t) v_perp with
+/* The point's position alone, r (and what sr_point_jac needs): the contact
+ * loop needs the gap before anything else, and most RHS calls find some
+ * points off the snow. */
+static inline void sr_point_pos(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    sr_point_carrier(k, d, o);
+    sr_point_offset(k, d, o);
+}
+
+/* Jacobian columns and velocity after sr_point_pos (d_slide is set there). R(t) v_perp with
  * v_perp = (b, -a) is (R v)[1], -(R v)[0] in the same floating-point
  * operations (a product's sign and a sum's order do not change its
  * rounding), so the rotated perpendiculars are read off R p, R e, R c. */
@@ -225,11 +265,6 @@ static inline void sr_point_jac(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
     double phid = k->qd[SR_Q_PHI_C];
     o->d_phi[0] = o->Rp[1];
     o->d_phi[1] = -o->Rp[0];
-    if (d->slide >= 0) {
-        sr_rot2(k->cphi, k->sphi, d->e, o->d_slide);
-    } else {
-        o->d_slide[0] = o->d_slide[1] = 0;
-    }
     o->d_rot[0] = o->d_rot[1] = 0;
     if (d->rot >= 0) {
         o->d_phi[0] += o->Rc[1];

@@ -13,7 +13,7 @@
 #include <math.h>
 #include "track.h"
 
-bool sr_track_geometry(const double c[4][2], const double r[4], sr_track_geo *g)
+static inline bool track_geometry(const double c[4][2], const double r[4], sr_track_geo *g, bool full)
 {
     double n[4][2];
     g->length = 0.0;
@@ -34,7 +34,7 @@ bool sr_track_geometry(const double c[4][2], const double r[4], sr_track_geo *g)
         g->length += l;
     }
     /* corner k is entered by span k-1 and left by span k */
-    for (int k = 0; k < 4; k++) {
+    for (int k = full ? 0 : 1; k < 4; k++) {
         const double *ni = n[(k + 3) & 3], *no = n[k];
         double cr = ni[0] * no[1] - ni[1] * no[0], dt = ni[0] * no[0] + ni[1] * no[1];
         double w = -atan2(cr, dt);
@@ -43,5 +43,19 @@ bool sr_track_geometry(const double c[4][2], const double r[4], sr_track_geo *g)
         g->wrap[k] = w;
         g->length += r[k] * w;
     }
+    if (!full) {
+        g->wrap[0] = NAN;
+        g->length = NAN;
+    }
     return true;
+}
+
+bool sr_track_geometry(const double c[4][2], const double r[4], sr_track_geo *g)
+{
+    return track_geometry(c, r, g, true);
+}
+
+bool sr_track_geometry_forces(const double c[4][2], const double r[4], sr_track_geo *g)
+{
+    return track_geometry(c, r, g, false);
 }

@@ -16,5 +16,10 @@ typedef struct sr_track_geo {
 /* c: corner centres (world or any common frame), r: belt centre-line radii.
  * False when two circles overlap (no tangent). */
 bool sr_track_geometry(const double c[4][2], const double r[4], sr_track_geo *g);
+/* The same but what the belt forces use (forces.c): spans, their directions
+ * and the wraps of corners 1-3; wrap[0] (the driven arc, whose transient
+ * tension increment is zero) and length are left NaN. Each value it sets is
+ * sr_track_geometry's, bit for bit, one atan2 fewer per RHS call. */
+bool sr_track_geometry_forces(const double c[4][2], const double r[4], sr_track_geo *g);
 
 #endif
