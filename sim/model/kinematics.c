@@ -146,3 +146,118 @@ bool sr_chol_solve(double *A, double *b, int n)
         return false;
     return chol_solve_n(A, b, n);
 }
+
+/* Blocks of the coordinates after X, Z, phi_c: a body joins its slider and
+ * its rotation (union of the two); a block of more than two, or a body
+ * carried on a frame coordinate, leaves nblock 0 (dense solve). */
+void sr_mass_blocks(const sr_vehicle *v, sr_mblocks *mb)
+{
+    const int NF = 3; /* X, Z, phi_c; the rotor's phi_b couples to phi_c only */
+    int grp[SR_SIM_NQ];
+    for (int i = 0; i < SR_SIM_NQ; i++)
+        grp[i] = i;
+    memset(mb, 0, sizeof *mb);
+    for (int b = 0; b < SR_NBODY; b++) {
+        int sl = v->d.body[b].at.slide, ro = v->d.body[b].at.rot;
+        if ((sl >= 0 && sl < NF) || (ro >= 0 && ro < NF))
+            return;
+        if (sl >= 0 && ro >= 0) {
+            int gs = grp[sl], gr = grp[ro];
+            for (int i = 0; i < SR_SIM_NQ; i++)
+                if (grp[i] == gr)
+                    grp[i] = gs;
+        }
+    }
+    int n = 0;
+    for (int g = NF; g < SR_SIM_NQ; g++) {
+        int sz = 0;
+        for (int i = NF; i < SR_SIM_NQ; i++)
+            if (grp[i] == g) {
+                if (sz == 2)
+                    return;
+                mb->idx[n][sz++] = i;
+            }
+        if (sz)
+            mb->size[n++] = sz;
+    }
+    mb->nblock = n;
+}
+
+/* One block's Cholesky factor l (l00, l10, l11; reciprocals of the
+ * diagonal in il), Y = L^-1 M[I, frame] and z = L^-1 b[I]. */
+typedef struct mblock_fac {
+    double l10, il0, il1;
+    double Y[2][3], z[2];
+} mblock_fac;
+
+static bool block_factor(const double *M, const double *b, const int *I, int sz, mblock_fac *f)
+{
+    enum { N = SR_SIM_NQ };
+    int i0 = I[0];
+    double d0 = M[i0 * N + i0];
+    if (!(d0 > 0))
+        return false;
+    f->il0 = 1.0 / sqrt(d0);
+    for (int a = 0; a < 3; a++)
+        f->Y[0][a] = M[i0 * N + a] * f->il0;
+    f->z[0] = b[i0] * f->il0;
+    if (sz == 1)
+        return true;
+    int i1 = I[1];
+    f->l10 = M[i1 * N + i0] * f->il0;
+    double d1 = M[i1 * N + i1] - f->l10 * f->l10;
+    if (!(d1 > 0))
+        return false;
+    f->il1 = 1.0 / sqrt(d1);
+    for (int a = 0; a < 3; a++)
+        f->Y[1][a] = (M[i1 * N + a] - f->l10 * f->Y[0][a]) * f->il1;
+    f->z[1] = (b[i1] - f->l10 * f->z[0]) * f->il1;
+    return true;
+}
+
+/* The permuted M = [D C; C^T A] (D the blocks, A the frame's 3 x 3):
+ * L_D = chol(D), Y = L_D^-1 C, S = A - Y^T Y = L_S L_S^T; forward
+ * z = L_D^-1 b_D, r = b_A - Y^T z; x_A = S^-1 r; back
+ * x_D = L_D^-T (z - Y x_A). */
+bool sr_mass_solve(const sr_mblocks *mb, double *M, double *b)
+{
+    enum { N = SR_SIM_NQ };
+    if (mb->nblock == 0)
+        return sr_chol_solve(M, b, N);
+    double S[9], r[3];
+    for (int a = 0; a < 3; a++) {
+        r[a] = b[a];
+        for (int c = 0; c < 3; c++)
+            S[a * 3 + c] = M[a * N + c];
+    }
+    mblock_fac f[SR_SIM_NQ];
+    for (int k = 0; k < mb->nblock; k++) {
+        int sz = mb->size[k];
+        if (!block_factor(M, b, mb->idx[k], sz, &f[k]))
+            return false;
+        for (int j = 0; j < sz; j++)
+            for (int a = 0; a < 3; a++) {
+                r[a] -= f[k].Y[j][a] * f[k].z[j];
+                for (int c = 0; c < 3; c++)
+                    S[a * 3 + c] -= f[k].Y[j][a] * f[k].Y[j][c];
+            }
+    }
+    if (!chol_solve_n(S, r, 3))
+        return false;
+    for (int a = 0; a < 3; a++)
+        b[a] = r[a];
+    for (int k = 0; k < mb->nblock; k++) {
+        const mblock_fac *fk = &f[k];
+        const int *I = mb->idx[k];
+        double t[2];
+        for (int j = 0; j < mb->size[k]; j++)
+            t[j] = fk->z[j] - (fk->Y[j][0] * r[0] + fk->Y[j][1] * r[1] + fk->Y[j][2] * r[2]);
+        if (mb->size[k] == 2) {
+            b[I[1]] = t[1] * fk->il1;
+            b[I[0]] = (t[0] - fk->l10 * b[I[1]]) * fk->il0;
+        } else {
+            b[I[0]] = t[0] * fk->il0;
+        }
+    }
+    return true;
+}

@@ -157,6 +157,7 @@ sr_status sr_sim_new(const sr_vehicle *v, const sr_sim_config *cfg, sr_sim **out
     s->v.source = NULL;
     s->cfg = *cfg;
     s->rig_k = 1e7;
+    sr_mass_blocks(&s->v, &s->mblocks);
     s->g_lambda = 1.0;
     if (cfg->ground.profile && cfg->ground.profile->n >= 2) {
         s->spl = spline_coeffs(cfg->ground.profile);
@@ -260,7 +261,7 @@ static sr_status rhs_solve(sr_sim *s, double t, const double *y, double *f, sr_f
         M[i * SR_SIM_NQ + i] = 1.0;
         b[i] = 0.0;
     }
-    if (!sr_chol_solve(M, b, SR_SIM_NQ))
+    if (!sr_mass_solve(&s->mblocks, M, b))
         return SR_E_NUMERIC;
     for (int i = 0; i < SR_SIM_NQ; i++) {
         bool locked = s->cfg.lock & (1u << i);

@@ -330,6 +330,18 @@ static inline void sr_point_force(const sr_ppt *pt, const double F[2], double *Q
 }
 
 /* ---- the simulation object ---- */
+/* The sparsity of M (kinematics.c): X, Z and phi_c couple to every
+ * coordinate, every other coordinate only to those of its own bodies (a
+ * body's slider and rotation; the drive rotor's phi_b to phi_c alone). The
+ * other coordinates fall into blocks of at most two (the ski's D_l, phi_s,
+ * the rail's D_r, phi_r, phi_b, D_s); nblock 0 when they do not (a vehicle
+ * description with other couplings): then the dense Cholesky solves. */
+typedef struct sr_mblocks {
+    int nblock;
+    int size[SR_SIM_NQ];
+    int idx[SR_SIM_NQ][2];
+} sr_mblocks;
+
 typedef struct sr_forces_out {
     double F_ski, F_rail, F_lon, slip, T[8], F_seat, pen_max, tau;
     double Dcs, Dl, Dp;
@@ -358,6 +370,7 @@ struct sr_sim {
     double rig_k;             /* N/m, stiffness standing in for the rigid cells */
     double rig_F[4];          /* cell loads of the last force evaluation (ski block x2, centre, rear) */
     size_t drive_hint;        /* last interval of the drive's time table (bracket_hint.h) */
+    sr_mblocks mblocks;       /* M's block structure (sr_mass_blocks) */
     /* The last RHS of the stepper in a run (sr_sim_run sets memo_on): GSL's
      * rkck evaluates the derivative at the end of every step it tries
      * (dydt_out, also the next step's dydt_in), and the run evaluates it
@@ -384,6 +397,12 @@ double sr_potential(const sr_sim *s, const sr_kstate *k);
 void sr_mass_matrix(const sr_vehicle *v, const sr_kstate *k, double *M, double *h, double *Qg);
 /* Solve M x = b in place (Cholesky); false when not positive definite. */
 bool sr_chol_solve(double *M, double *b, int n);
+
+void sr_mass_blocks(const sr_vehicle *v, sr_mblocks *mb);
+/* Solve M x = b in place by block Cholesky with the blocks eliminated first
+ * and the frame's 3 x 3 Schur complement last: no fill-in, a fifth of the
+ * dense factorisation's operations; false when M is not positive definite. */
+bool sr_mass_solve(const sr_mblocks *mb, double *M, double *b);
 
 /* Ground height and its partials for a contact part. */
 double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt);

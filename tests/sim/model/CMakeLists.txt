@@ -10,6 +10,7 @@ snowride_cli_test(sim_bad_inputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_
 snowride_cli_test(sim_static_check COMMAND ${CMAKE_BINARY_DIR}/bin/snowride-sim static --check)
 snowride_unit_test(sim_track test_sim_track.c LIBS snowride-sim-model)
 snowride_unit_test(sim_bracket_hint test_sim_bracket_hint.c LIBS snowride-sim-model)
+snowride_unit_test(sim_mass_solve test_sim_mass_solve.c LIBS snowride-sim-model)
 snowride_unit_test(sim_seat_driver test_sim_seat_driver.c LIBS snowride-sim-model)
 snowride_unit_test(sim_driver_mass test_sim_driver_mass.c LIBS snowride-sim-model)
 snowride_unit_test(sim_driveline test_sim_driveline.c LIBS snowride-sim-model)
