@@ -8,31 +8,54 @@
 #include "track.h"
 
 /* ---- ground (profile + motion hook) ----
+ * Natural cubic spline through the profile points: C2, so contact forces
+ * (which use the slope through dg/dt) stay smooth across the profile nodes
+ * and the adaptive stepper is not hit by a kink at every node under every
+ * contact point. Per interval z = a + b u + c u^2 + d u^3, u in [0, 1).
  * Inline here for the contact loop (every point, every RHS call). */
+typedef struct ground_spline {
+    const double *spl, *z;
+    double x0, inv_h;
+    size_t n;
+} ground_spline;
+
+static inline double spline_at(const ground_spline *g, double x, double *zx)
+{
+    double u = (x - g->x0) * g->inv_h;
+    *zx = 0.0;
+    if (u <= 0)
+        return g->z[0];
+    if (u >= (double)(g->n - 1))
+        return g->z[g->n - 1];
+    size_t i = (size_t)u;
+    if (i > g->n - 2)
+        i = g->n - 2;
+    double w = u - (double)i;
+    const double *c = g->spl + 4 * i;
+    *zx = (c[1] + w * (2.0 * c[2] + 3.0 * w * c[3])) * g->inv_h;
+    return c[0] + w * (c[1] + w * (c[2] + w * c[3]));
+}
+
+/* The profile's spline, or false when the sim has none. */
+static inline bool ground_spline_of(const sr_sim *s, ground_spline *g)
+{
+    const sr_profile *p = s->cfg.ground.profile;
+    if (!(p && p->n >= 2 && s->spl))
+        return false;
+    g->spl = s->spl;
+    g->z = p->z;
+    g->x0 = p->x0;
+    g->inv_h = s->spl_inv_h;
+    g->n = p->n;
+    return true;
+}
+
 static inline double ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt)
 {
     double z = 0.0, zx = 0.0, zt = 0.0;
-    const sr_profile *p = s->cfg.ground.profile;
-    if (p && p->n >= 2 && s->spl) {
-        /* natural cubic spline through the profile points: C2, so contact
-         * forces (which use the slope through dg/dt) stay smooth across the
-         * profile nodes and the adaptive stepper is not hit by a kink at
-         * every node under every contact point. Per interval
-         * z = a + b u + c u^2 + d u^3, u in [0, 1). */
-        double u = (x - p->x0) * s->spl_inv_h;
-        if (u <= 0) {
-            z = p->z[0];
-        } else if (u >= (double)(p->n - 1)) {
-            z = p->z[p->n - 1];
-        } else {
-            size_t i = (size_t)u;
-            if (i > p->n - 2)
-                i = p->n - 2;
-            double w = u - (double)i;
-            const double *c = s->spl + 4 * i;
-            z = c[0] + w * (c[1] + w * (c[2] + w * c[3]));
-            zx = (c[1] + w * (2.0 * c[2] + 3.0 * w * c[3])) * s->spl_inv_h;
-        }
+    ground_spline gs;
+    if (ground_spline_of(s, &gs)) {
+        z = spline_at(&gs, x, &zx);
         if (s->g_lambda != 1.0) {
             z = s->g_mean + s->g_lambda * (z - s->g_mean);
             zx *= s->g_lambda;
@@ -410,19 +433,20 @@ static inline void snow_contact(sr_sim *s, double t, const sr_kstate *k, bool da
     double mu_ski = p->ski_mu + p->rail_c * p->rail_split * sr_powe(fabs(k->qd[SR_Q_X]), p->rail_exp);
     sr_ppt pt;
     memset(&pt, 0, sizeof pt); /* set by the first carrier; the compiler cannot see that */
-    const sr_pdef *carrier = NULL;
+    /* the profile alone (no homotopy, no motion hook): its spline directly */
+    ground_spline gs = {NULL, NULL, 0.0, 0.0, 0};
+    bool plain = ground_spline_of(s, &gs) && s->g_lambda == 1.0 && !s->cfg.ground.motion;
     cs->Fski = cs->Frail = cs->pen_max = 0;
     for (size_t i = 0; i < (s->rig ? 0 : d->ncontact); i++) {
         const sr_contact *ct = &d->contact[i];
         /* the gap first: points off the snow stop here; the carrier's part
-         * once for the points of a ski or of the rail */
-        if (!carrier || !sr_pdef_same_carrier(carrier, &ct->at)) {
+         * once for the points of a ski or of the rail (contact 0 never
+         * shares: vehicle_derive.c) */
+        if (!ct->same_carrier)
             sr_point_carrier(k, &ct->at, &pt);
-            carrier = &ct->at;
-        }
         sr_point_offset(k, &ct->at, &pt);
-        double zx, zt;
-        double zg = ground_eval(s, ct->part, pt.r[0], t, &zx, &zt);
+        double zx, zt = 0.0;
+        double zg = plain ? spline_at(&gs, pt.r[0], &zx) : ground_eval(s, ct->part, pt.r[0], t, &zx, &zt);
         double g = zg - pt.r[1];
         if (g <= 0)
             continue;

@@ -49,49 +49,66 @@ void sr_kstate_set(sr_kstate *k, const double *y)
     k->srot[SR_Q_PHI_R] = sin(tr);
 }
 
+/* One body's share: M += m J^T J + I a a^T, h += m J^T (Jdot qdot) and
+ * gravity, with J = [e_x e_z | the columns of phi_c, slide, rot]. The
+ * translation columns are unit vectors, so their products are m, m J_c and
+ * m acc themselves (what m (1 J_c0 + 0 J_c1) rounds to); the rest pair by
+ * pair, each written to both halves (the products commute exactly). */
+static inline void body_mass(const sr_vehicle *v, const sr_body *body, const sr_kstate *k, double *M, double *h,
+                             double *Qg)
+{
+    enum { N = SR_SIM_NQ };
+    sr_ppt pt;
+    sr_point_eval(k, &body->at, &pt);
+    int col[3], nc = 0;
+    double J[3][2];
+    col[nc] = SR_Q_PHI_C; J[nc][0] = pt.d_phi[0]; J[nc][1] = pt.d_phi[1]; nc++;
+    if (pt.slide >= 0) { col[nc] = pt.slide; J[nc][0] = pt.d_slide[0]; J[nc][1] = pt.d_slide[1]; nc++; }
+    if (pt.rot >= 0) { col[nc] = pt.rot; J[nc][0] = pt.d_rot[0]; J[nc][1] = pt.d_rot[1]; nc++; }
+    double m = body->m;
+    /* gravity on the CM, Q += J^T (0, -m g), while the Jacobian is at hand */
+    if (Qg) {
+        double mg = m * v->p.gravity;
+        Qg[SR_Q_Z] -= mg;
+        for (int a = 0; a < nc; a++)
+            Qg[col[a]] -= mg * J[a][1];
+    }
+    M[SR_Q_X * N + SR_Q_X] += m;
+    M[SR_Q_Z * N + SR_Q_Z] += m;
+    h[SR_Q_X] += m * pt.acc_vp[0];
+    h[SR_Q_Z] += m * pt.acc_vp[1];
+    for (int a = 0; a < nc; a++) {
+        int ca = col[a];
+        double mx = m * J[a][0], mz = m * J[a][1];
+        M[SR_Q_X * N + ca] += mx;
+        M[ca * N + SR_Q_X] += mx;
+        M[SR_Q_Z * N + ca] += mz;
+        M[ca * N + SR_Q_Z] += mz;
+        for (int c = a; c < nc; c++) {
+            double mac = m * (J[a][0] * J[c][0] + J[a][1] * J[c][1]);
+            M[ca * N + col[c]] += mac;
+            if (c != a)
+                M[col[c] * N + ca] += mac;
+        }
+        h[ca] += m * (J[a][0] * pt.acc_vp[0] + J[a][1] * pt.acc_vp[1]);
+    }
+    /* rotation: omega = phic_dot (+ q_rot dot) */
+    double I = body->I;
+    M[SR_Q_PHI_C * N + SR_Q_PHI_C] += I;
+    if (body->at.rot >= 0) {
+        int r = body->at.rot;
+        M[SR_Q_PHI_C * N + r] += I;
+        M[r * N + SR_Q_PHI_C] += I;
+        M[r * N + r] += I;
+    }
+}
+
 void sr_mass_matrix(const sr_vehicle *v, const sr_kstate *k, double *M, double *h, double *Qg)
 {
     memset(M, 0, sizeof(double) * SR_SIM_NQ * SR_SIM_NQ);
     memset(h, 0, sizeof(double) * SR_SIM_NQ);
-    for (int b = 0; b < SR_NBODY; b++) {
-        const sr_body *body = &v->d.body[b];
-        sr_ppt pt;
-        sr_point_eval(k, &body->at, &pt);
-        /* non-zero Jacobian columns of the CM */
-        int col[5];
-        double J[5][2];
-        int nc = 0;
-        col[nc] = SR_Q_X; J[nc][0] = 1; J[nc][1] = 0; nc++;
-        col[nc] = SR_Q_Z; J[nc][0] = 0; J[nc][1] = 1; nc++;
-        col[nc] = SR_Q_PHI_C; J[nc][0] = pt.d_phi[0]; J[nc][1] = pt.d_phi[1]; nc++;
-        if (pt.slide >= 0) { col[nc] = pt.slide; J[nc][0] = pt.d_slide[0]; J[nc][1] = pt.d_slide[1]; nc++; }
-        if (pt.rot >= 0) { col[nc] = pt.rot; J[nc][0] = pt.d_rot[0]; J[nc][1] = pt.d_rot[1]; nc++; }
-        double m = body->m;
-        /* gravity on the CM, Q += J^T (0, -m g), while the Jacobian is at hand */
-        if (Qg)
-            for (int a = 0; a < nc; a++)
-                Qg[col[a]] -= m * v->p.gravity * J[a][1];
-        /* each pair once, written to both halves (the products commute
-         * exactly, so both halves are what the full loop wrote) */
-        for (int a = 0; a < nc; a++) {
-            for (int c = a; c < nc; c++) {
-                double mac = m * (J[a][0] * J[c][0] + J[a][1] * J[c][1]);
-                M[col[a] * SR_SIM_NQ + col[c]] += mac;
-                if (c != a)
-                    M[col[c] * SR_SIM_NQ + col[a]] += mac;
-            }
-            h[col[a]] += m * (J[a][0] * pt.acc_vp[0] + J[a][1] * pt.acc_vp[1]);
-        }
-        /* rotation: omega = phic_dot (+ q_rot dot) */
-        double I = body->I;
-        M[SR_Q_PHI_C * SR_SIM_NQ + SR_Q_PHI_C] += I;
-        if (body->at.rot >= 0) {
-            int r = body->at.rot;
-            M[SR_Q_PHI_C * SR_SIM_NQ + r] += I;
-            M[r * SR_SIM_NQ + SR_Q_PHI_C] += I;
-            M[r * SR_SIM_NQ + r] += I;
-        }
-    }
+    for (int b = 0; b < SR_NBODY; b++)
+        body_mass(v, &v->d.body[b], k, M, h, Qg);
     /* drive axle, belt and wheels: one rotor at angle phi_c + phi_b (eq. 3.4) */
     double Id = v->d.I_drive;
     M[SR_Q_PHI_C * SR_SIM_NQ + SR_Q_PHI_C] += Id;

@@ -105,6 +105,7 @@ typedef struct sr_contact {
     double k, c;              /* per point: N/m^e and N s/m (weights applied) */
     double dmax;
     int part;                 /* SR_GROUND_SKI / SR_GROUND_RAIL */
+    bool same_carrier;        /* at's carrier is the previous point's (sr_pdef_same_carrier) */
 } sr_contact;
 
 typedef struct sr_derived {

@@ -57,6 +57,8 @@ static sr_status add_contact(sr_derived *d, const sr_pdef *at, double k, double 
     ct->c = c;
     ct->dmax = dmax;
     ct->part = part;
+    /* the contact loop computes a carrier's part once for its run of points */
+    ct->same_carrier = d->ncontact > 1 && sr_pdef_same_carrier(&d->contact[d->ncontact - 2].at, at);
     return SR_OK;
 }
 
