@@ -200,11 +200,12 @@ void sr_mass_blocks(const sr_vehicle *v, sr_mblocks *mb)
     mb->nblock = n;
 }
 
-/* One block's Cholesky factor l (l00, l10, l11; reciprocals of the
- * diagonal in il), Y = L^-1 M[I, frame] and z = L^-1 b[I]. */
+/* One block's LDL^T factor (l10 and the reciprocal pivots id = 1/d; no
+ * square roots, whose latency the RHS would wait for), W = L^-1 M[I, frame]
+ * and w = L^-1 b[I]. */
 typedef struct mblock_fac {
-    double l10, il0, il1;
-    double Y[2][3], z[2];
+    double l10, id[2];
+    double W[2][3], w[2];
 } mblock_fac;
 
 static bool block_factor(const double *M, const double *b, const int *I, int sz, mblock_fac *f)
@@ -214,28 +215,59 @@ static bool block_factor(const double *M, const double *b, const int *I, int sz,
     double d0 = M[i0 * N + i0];
     if (!(d0 > 0))
         return false;
-    f->il0 = 1.0 / sqrt(d0);
+    f->id[0] = 1.0 / d0;
     for (int a = 0; a < 3; a++)
-        f->Y[0][a] = M[i0 * N + a] * f->il0;
-    f->z[0] = b[i0] * f->il0;
+        f->W[0][a] = M[i0 * N + a];
+    f->w[0] = b[i0];
     if (sz == 1)
         return true;
     int i1 = I[1];
-    f->l10 = M[i1 * N + i0] * f->il0;
-    double d1 = M[i1 * N + i1] - f->l10 * f->l10;
+    double m10 = M[i1 * N + i0];
+    f->l10 = m10 * f->id[0];
+    double d1 = M[i1 * N + i1] - f->l10 * m10;
     if (!(d1 > 0))
         return false;
-    f->il1 = 1.0 / sqrt(d1);
+    f->id[1] = 1.0 / d1;
     for (int a = 0; a < 3; a++)
-        f->Y[1][a] = (M[i1 * N + a] - f->l10 * f->Y[0][a]) * f->il1;
-    f->z[1] = (b[i1] - f->l10 * f->z[0]) * f->il1;
+        f->W[1][a] = M[i1 * N + a] - f->l10 * f->W[0][a];
+    f->w[1] = b[i1] - f->l10 * f->w[0];
     return true;
 }
 
-/* The permuted M = [D C; C^T A] (D the blocks, A the frame's 3 x 3):
- * L_D = chol(D), Y = L_D^-1 C, S = A - Y^T Y = L_S L_S^T; forward
- * z = L_D^-1 b_D, r = b_A - Y^T z; x_A = S^-1 r; back
- * x_D = L_D^-T (z - Y x_A). */
+/* S x = r for the 3 x 3 Schur complement (lower triangle read), LDL^T. */
+static bool ldl3_solve(const double *S, double *r)
+{
+    double L[3][3] = {{0}}, d[3], id[3];
+    for (int j = 0; j < 3; j++) {
+        double dj = S[j * 3 + j];
+        for (int k = 0; k < j; k++)
+            dj -= L[j][k] * L[j][k] * d[k];
+        if (!(dj > 0))
+            return false;
+        d[j] = dj;
+        id[j] = 1.0 / dj;
+        for (int i = j + 1; i < 3; i++) {
+            double t = S[i * 3 + j];
+            for (int k = 0; k < j; k++)
+                t -= L[i][k] * L[j][k] * d[k];
+            L[i][j] = t * id[j];
+        }
+    }
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < i; k++)
+            r[i] -= L[i][k] * r[k];
+    for (int i = 0; i < 3; i++)
+        r[i] *= id[i];
+    for (int i = 2; i >= 0; i--)
+        for (int k = i + 1; k < 3; k++)
+            r[i] -= L[k][i] * r[k];
+    return true;
+}
+
+/* The permuted M = [D C; C^T A] (D the blocks, A the frame's 3 x 3),
+ * D = L diag(d) L^T: W = L^-1 C, w = L^-1 b_D,
+ * S = A - W^T diag(1/d) W, r = b_A - W^T diag(1/d) w; x_A = S^-1 r; back
+ * x_D = L^-T diag(1/d) (w - W x_A). */
 bool sr_mass_solve(const sr_mblocks *mb, double *M, double *b)
 {
     enum { N = SR_SIM_NQ };
@@ -244,7 +276,7 @@ bool sr_mass_solve(const sr_mblocks *mb, double *M, double *b)
     double S[9], r[3];
     for (int a = 0; a < 3; a++) {
         r[a] = b[a];
-        for (int c = 0; c < 3; c++)
+        for (int c = 0; c <= a; c++)
             S[a * 3 + c] = M[a * N + c];
     }
     mblock_fac f[SR_SIM_NQ];
@@ -254,12 +286,13 @@ bool sr_mass_solve(const sr_mblocks *mb, double *M, double *b)
             return false;
         for (int j = 0; j < sz; j++)
             for (int a = 0; a < 3; a++) {
-                r[a] -= f[k].Y[j][a] * f[k].z[j];
-                for (int c = 0; c < 3; c++)
-                    S[a * 3 + c] -= f[k].Y[j][a] * f[k].Y[j][c];
+                double v = f[k].W[j][a] * f[k].id[j];
+                r[a] -= v * f[k].w[j];
+                for (int c = 0; c <= a; c++)
+                    S[a * 3 + c] -= v * f[k].W[j][c];
             }
     }
-    if (!chol_solve_n(S, r, 3))
+    if (!ldl3_solve(S, r))
         return false;
     for (int a = 0; a < 3; a++)
         b[a] = r[a];
@@ -268,12 +301,12 @@ bool sr_mass_solve(const sr_mblocks *mb, double *M, double *b)
         const int *I = mb->idx[k];
         double t[2];
         for (int j = 0; j < mb->size[k]; j++)
-            t[j] = fk->z[j] - (fk->Y[j][0] * r[0] + fk->Y[j][1] * r[1] + fk->Y[j][2] * r[2]);
+            t[j] = (fk->w[j] - (fk->W[j][0] * r[0] + fk->W[j][1] * r[1] + fk->W[j][2] * r[2])) * fk->id[j];
         if (mb->size[k] == 2) {
-            b[I[1]] = t[1] * fk->il1;
-            b[I[0]] = (t[0] - fk->l10 * b[I[1]]) * fk->il0;
+            b[I[1]] = t[1];
+            b[I[0]] = t[0] - fk->l10 * t[1];
         } else {
-            b[I[0]] = t[0] * fk->il0;
+            b[I[0]] = t[0];
         }
     }
     return true;

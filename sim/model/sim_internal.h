@@ -400,9 +400,10 @@ void sr_mass_matrix(const sr_vehicle *v, const sr_kstate *k, double *M, double *
 bool sr_chol_solve(double *M, double *b, int n);
 
 void sr_mass_blocks(const sr_vehicle *v, sr_mblocks *mb);
-/* Solve M x = b in place by block Cholesky with the blocks eliminated first
+/* Solve M x = b in place by block LDL^T with the blocks eliminated first
  * and the frame's 3 x 3 Schur complement last: no fill-in, a fifth of the
- * dense factorisation's operations; false when M is not positive definite. */
+ * dense factorisation's operations, no square root; false when M is not
+ * positive definite. */
 bool sr_mass_solve(const sr_mblocks *mb, double *M, double *b);
 
 /* Ground height and its partials for a contact part. */

@@ -24,13 +24,15 @@ static inline bool track_geometry(const double c[4][2], const double r[4], sr_tr
         double dr = r[i] - r[j];
         if (!(L > fabs(dr)))
             return false;
-        double dx = Dx / L, dz = Dz / L, s = dr / L, cs = sqrt(1.0 - s * s);
+        /* one division and one root per span besides |D|: the span length
+         * sqrt(L^2 - dr^2) is L cs (the RHS calls this every time) */
+        double iL = 1.0 / L, dx = Dx * iL, dz = Dz * iL, s = dr * iL, cs = sqrt(1.0 - s * s);
         n[i][0] = -dz * cs + dx * s;
         n[i][1] = dx * cs + dz * s;
-        double l = sqrt(L * L - dr * dr);
+        double l = L * cs, il = 1.0 / l;
         g->span[i] = l;
-        g->u[i][0] = (Dx - dr * n[i][0]) / l;
-        g->u[i][1] = (Dz - dr * n[i][1]) / l;
+        g->u[i][0] = (Dx - dr * n[i][0]) * il;
+        g->u[i][1] = (Dz - dr * n[i][1]) * il;
         g->length += l;
     }
     /* corner k is entered by span k-1 and left by span k */
