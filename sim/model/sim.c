@@ -202,7 +202,12 @@ void sr_sim_free(sr_sim *s)
 const sr_vehicle *sr_sim_vehicle(const sr_sim *s) { return &s->v; }
 const sr_sim_config *sr_sim_get_config(const sr_sim *s) { return &s->cfg; }
 
-static sr_status rhs_solve(sr_sim *s, double t, const double *y, double *f, sr_forces_out *o);
+static sr_status rhs_solve(sr_sim *s, double t, const double *y, double *f, sr_forces_out *o, sr_kstate *k);
+
+static inline bool memo_hit(const sr_sim *s, double t, const double *y)
+{
+    return s->memo_ok && t == s->memo_t && !memcmp(y, s->memo_y, sizeof s->memo_y);
+}
 
 /* The RHS, through the run's memo (sim_internal.h): the stored result when
  * (t, y) repeats the last evaluation of the stepper bit for bit. An output
@@ -211,19 +216,19 @@ static sr_status rhs_solve(sr_sim *s, double t, const double *y, double *f, sr_f
 static sr_status rhs_eval(sr_sim *s, double t, const double *y, double *f, sr_forces_out *o)
 {
     if (!s->memo_on)
-        return rhs_solve(s, t, y, f, o);
-    if (s->memo_ok && t == s->memo_t && !memcmp(y, s->memo_y, sizeof s->memo_y)) {
+        return rhs_solve(s, t, y, f, o, NULL);
+    if (memo_hit(s, t, y)) {
         memcpy(f, s->memo_f, sizeof s->memo_f);
         if (o)
             *o = s->memo_fo;
         return SR_OK;
     }
     if (o)
-        return rhs_solve(s, t, y, f, o);
+        return rhs_solve(s, t, y, f, o, NULL);
     /* the force channels too, so that a sample at a step end hits */
     sr_forces_out fo;
     memset(&fo, 0, sizeof fo);
-    sr_status st = rhs_solve(s, t, y, f, &fo);
+    sr_status st = rhs_solve(s, t, y, f, &fo, NULL);
     s->memo_ok = st == SR_OK;
     if (s->memo_ok) {
         s->memo_t = t;
@@ -240,16 +245,19 @@ void sr_sim_memo(sr_sim *s, bool on)
     s->memo_ok = false;
 }
 
-static sr_status rhs_solve(sr_sim *s, double t, const double *y, double *f, sr_forces_out *o)
+/* The RHS proper; the kinematic state it computed goes to *kout when
+ * given (the output channels need it too). */
+static sr_status rhs_solve(sr_sim *s, double t, const double *y, double *f, sr_forces_out *o, sr_kstate *kout)
 {
     s->nrhs++;
-    sr_kstate k;
-    sr_kstate_set(&k, y);
+    sr_kstate kl, *kp = kout ? kout : &kl;
+    sr_kstate_set(kp, y);
+    const sr_kstate *k = kp;
     double M[SR_SIM_NQ * SR_SIM_NQ], h[SR_SIM_NQ], Q[SR_SIM_NQ];
     s->gravity_in_mass = true;
-    sr_forces(s, t, &k, Q, o);
+    sr_forces(s, t, k, Q, o);
     s->gravity_in_mass = false;
-    sr_mass_matrix(&s->v, &k, M, h, Q);
+    sr_mass_matrix(&s->v, k, M, h, Q);
     double b[SR_SIM_NQ];
     for (int i = 0; i < SR_SIM_NQ; i++)
         b[i] = Q[i] - h[i];
@@ -312,12 +320,14 @@ sr_status sr_sim_outputs_at(sr_sim *s, double t, const double y[SR_SIM_NY], sr_s
     double f[SR_SIM_NY];
     sr_forces_out fo;
     memset(&fo, 0, sizeof fo);
-    sr_status st = rhs_eval(s, t, y, f, &fo);
+    sr_kstate k;
+    bool memo = memo_hit(s, t, y); /* else the RHS hands over its kinematic state */
+    sr_status st = memo ? rhs_eval(s, t, y, f, &fo) : rhs_solve(s, t, y, f, &fo, &k);
     if (st)
         return st;
     const double *qdd = f + SR_SIM_NQ;
-    sr_kstate k;
-    sr_kstate_set(&k, y);
+    if (memo)
+        sr_kstate_set(&k, y);
     const sr_derived *d = &s->v.d;
     double c = k.cphi, sn = k.sphi;
     double a[2];
