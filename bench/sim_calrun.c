@@ -18,6 +18,9 @@
  *
  *   bench_sim_calrun OUT [DUMP|-] [REPEATS] [RUN] */
 #include <math.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -109,6 +112,12 @@ int main(int argc, char **argv)
         return 2;
     }
     gsl_set_error_handler_off();
+#ifdef __GLIBC__
+    /* the heap policy of calibrate/cal_eval.c (keep_heap): freed sample
+     * buffers stay in the heap instead of being faulted in again */
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+#endif
     int rep = argc > 3 ? atoi(argv[3]) : 3;
     if (rep < 1 || rep > 64)
         rep = 3;
