@@ -3,34 +3,59 @@
  * reference) and the potential energy of the conservative ones. */
 #include <math.h>
 #include <string.h>
-#include "sim_internal.h"
+#include "sim_internal.h" /* before bracket_hint.h: complex.h defines I */
+#include "bracket_hint.h"
 #include "track.h"
 
-/* ---- ground (profile + motion hook) ---- */
-double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt)
+/* ---- ground (profile + motion hook) ----
+ * Natural cubic spline through the profile points: C2, so contact forces
+ * (which use the slope through dg/dt) stay smooth across the profile nodes
+ * and the adaptive stepper is not hit by a kink at every node under every
+ * contact point. Per interval z = a + b u + c u^2 + d u^3, u in [0, 1).
+ * Inline here for the contact loop (every point, every RHS call). */
+typedef struct ground_spline {
+    const double *spl, *z;
+    double x0, inv_h;
+    size_t n;
+} ground_spline;
+
+static inline double spline_at(const ground_spline *g, double x, double *zx)
+{
+    double u = (x - g->x0) * g->inv_h;
+    *zx = 0.0;
+    if (u <= 0)
+        return g->z[0];
+    if (u >= (double)(g->n - 1))
+        return g->z[g->n - 1];
+    size_t i = (size_t)u;
+    if (i > g->n - 2)
+        i = g->n - 2;
+    double w = u - (double)i;
+    const double *c = g->spl + 4 * i;
+    *zx = (c[1] + w * (2.0 * c[2] + 3.0 * w * c[3])) * g->inv_h;
+    return c[0] + w * (c[1] + w * (c[2] + w * c[3]));
+}
+
+/* The profile's spline, or false when the sim has none. */
+static inline bool ground_spline_of(const sr_sim *s, ground_spline *g)
+{
+    const sr_profile *p = s->cfg.ground.profile;
+    if (!(p && p->n >= 2 && s->spl))
+        return false;
+    g->spl = s->spl;
+    g->z = p->z;
+    g->x0 = p->x0;
+    g->inv_h = s->spl_inv_h;
+    g->n = p->n;
+    return true;
+}
+
+static inline double ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt)
 {
     double z = 0.0, zx = 0.0, zt = 0.0;
-    const sr_profile *p = s->cfg.ground.profile;
-    if (p && p->n >= 2 && s->spl) {
-        /* natural cubic spline through the profile points: C2, so contact
-         * forces (which use the slope through dg/dt) stay smooth across the
-         * profile nodes and the adaptive stepper is not hit by a kink at
-         * every node under every contact point. Per interval
-         * z = a + b u + c u^2 + d u^3, u in [0, 1). */
-        double u = (x - p->x0) * s->spl_inv_h;
-        if (u <= 0) {
-            z = p->z[0];
-        } else if (u >= (double)(p->n - 1)) {
-            z = p->z[p->n - 1];
-        } else {
-            size_t i = (size_t)u;
-            if (i > p->n - 2)
-                i = p->n - 2;
-            double w = u - (double)i;
-            const double *c = s->spl + 4 * i;
-            z = c[0] + w * (c[1] + w * (c[2] + w * c[3]));
-            zx = (c[1] + w * (2.0 * c[2] + 3.0 * w * c[3])) * s->spl_inv_h;
-        }
+    ground_spline gs;
+    if (ground_spline_of(s, &gs)) {
+        z = spline_at(&gs, x, &zx);
         if (s->g_lambda != 1.0) {
             z = s->g_mean + s->g_lambda * (z - s->g_mean);
             zx *= s->g_lambda;
@@ -45,6 +70,11 @@ double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzd
     *dzdx = zx;
     *dzdt = zt;
     return z;
+}
+
+double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt)
+{
+    return ground_eval(s, part, x, t, dzdx, dzdt);
 }
 
 /* ---- drive line (issue 17 item 4) ----
@@ -66,7 +96,7 @@ static double drive_line_limit(const sr_vparams *p, double tau, double phibd)
 }
 
 /* ---- driver input (§3.2.4, §4.3.4, §5.2) ---- */
-double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k)
+double sr_drive_torque(sr_sim *s, double t, const sr_kstate *k)
 {
     const sr_drive *d = &s->cfg.drive;
     double tau = 0.0;
@@ -89,14 +119,7 @@ double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k)
         } else if (t >= d->table_t[n - 1]) {
             tau = d->table_tau[n - 1];
         } else {
-            size_t lo = 0, hi = n - 1;
-            while (hi - lo > 1) {
-                size_t mid = (lo + hi) / 2;
-                if (d->table_t[mid] <= t)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
+            size_t lo = sr_bracket_hint(d->table_t, n, t, &s->drive_hint), hi = lo + 1;
             double w = (t - d->table_t[lo]) / (d->table_t[hi] - d->table_t[lo]);
             tau = d->table_tau[lo] + w * (d->table_tau[hi] - d->table_tau[lo]);
         }
@@ -104,7 +127,7 @@ double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k)
     }
     case SR_DRIVE_TRACK: { /* driver_track.c */
         double xr, vr;
-        sr_drive_track_ref(d, t, &xr, &vr);
+        sr_drive_track_ref_hint(d, t, &xr, &vr, &s->drive_hint);
         tau = d->tau_ff + d->kp * (s->X0_pd + xr - k->q[SR_Q_X]) + d->kd * (vr - k->qd[SR_Q_X]);
         break;
     }
@@ -229,7 +252,7 @@ static double pivot_stop_force(const sr_vparams *p, double Dp, double Dpd, bool 
         return 0.0;
     double F = copysign(pivot_stop_elastic(p, fabs(pen)), pen);
     if (damping)
-        F += sr_adams_step(fabs(pen), 0.0, 0.0, 1e-3, p->pivot_stop_c, NULL) * Dpd;
+        F += sr_step_value(fabs(pen), 0.0, 0.0, 1e-3, p->pivot_stop_c) * Dpd;
     /* a stop pushes only out of itself */
     if (pen < 0 && F > 0)
         F = 0;
@@ -259,7 +282,7 @@ static double seat_force(const sr_vparams *p, double Ds, double Dsd, bool dampin
         return 0.0;
     double F = p->seat_spring_scale * sr_curve_eval(&p->seat_spring, Ds);
     if (damping)
-        F += sr_adams_step(Ds, 0.0, 0.0, p->seat_ramp, p->seat_c * p->seat_damper_scale, NULL) * Dsd;
+        F += sr_step_value(Ds, 0.0, 0.0, p->seat_ramp, p->seat_c * p->seat_damper_scale) * Dsd;
     return F > 0 ? F : 0.0;
 }
 
@@ -271,12 +294,12 @@ static void track_forces(sr_sim *s, const sr_kstate *k, double F_lon, double Df,
     sr_ppt pt[4];
     double c[4][2];
     for (int i = 0; i < 4; i++) {
-        sr_point_eval(k, &d->corner[i], &pt[i]);
+        sr_point_eval_force(k, &d->corner[i], &pt[i]);
         c[i][0] = pt[i].r[0];
         c[i][1] = pt[i].r[1];
     }
     sr_track_geo g;
-    if (!sr_track_geometry(c, d->corner_r, &g))
+    if (!sr_track_geometry_forces(c, d->corner_r, &g))
         return;
     /* belt acceleration from eq. 3.4 */
     double a = d->r_eff * phibdd, rho = p->track_density;
@@ -337,7 +360,7 @@ static inline void gravity_forces(const sr_sim *s, const sr_kstate *k, double *Q
     const sr_derived *d = &s->v.d;
     sr_ppt pt;
     for (int b = 0; b < (s->gravity_in_mass ? 0 : SR_NBODY); b++) {
-        sr_point_eval(k, &d->body[b].at, &pt);
+        sr_point_eval_force(k, &d->body[b].at, &pt);
         double F[2] = {0.0, -d->body[b].m * p->gravity};
         sr_point_force(&pt, F, Q);
     }
@@ -388,7 +411,7 @@ static inline void rig_forces(sr_sim *s, const sr_kstate *k, double *Q)
     const sr_pdef *cells[4] = {&d->cell_ski, &d->cell_ski2, &d->cell_front, &d->cell_rear};
     sr_ppt pt;
     for (int i = 0; i < 4; i++) {
-        sr_point_eval(k, cells[i], &pt);
+        sr_point_eval_force(k, cells[i], &pt);
         double F[2] = {0.0, -s->rig_k * pt.r[1]};
         s->rig_F[i] = F[1];
         sr_point_force(&pt, F, Q);
@@ -409,21 +432,31 @@ static inline void snow_contact(sr_sim *s, double t, const sr_kstate *k, bool da
     double e = p->contact_exp;
     double mu_ski = p->ski_mu + p->rail_c * p->rail_split * sr_powe(fabs(k->qd[SR_Q_X]), p->rail_exp);
     sr_ppt pt;
+    memset(&pt, 0, sizeof pt); /* set by the first carrier; the compiler cannot see that */
+    /* the profile alone (no homotopy, no motion hook): its spline directly */
+    ground_spline gs = {NULL, NULL, 0.0, 0.0, 0};
+    bool plain = ground_spline_of(s, &gs) && s->g_lambda == 1.0 && !s->cfg.ground.motion;
     cs->Fski = cs->Frail = cs->pen_max = 0;
     for (size_t i = 0; i < (s->rig ? 0 : d->ncontact); i++) {
         const sr_contact *ct = &d->contact[i];
-        sr_point_eval(k, &ct->at, &pt);
-        double zx, zt;
-        double zg = sr_ground_eval(s, ct->part, pt.r[0], t, &zx, &zt);
+        /* the gap first: points off the snow stop here; the carrier's part
+         * once for the points of a ski or of the rail (contact 0 never
+         * shares: vehicle_derive.c) */
+        if (!ct->same_carrier)
+            sr_point_carrier(k, &ct->at, &pt);
+        sr_point_offset(k, &ct->at, &pt);
+        double zx, zt = 0.0;
+        double zg = plain ? spline_at(&gs, pt.r[0], &zx) : ground_eval(s, ct->part, pt.r[0], t, &zx, &zt);
         double g = zg - pt.r[1];
         if (g <= 0)
             continue;
         if (g > cs->pen_max)
             cs->pen_max = g;
+        sr_point_jac(k, &ct->at, &pt);
         double gd = zx * pt.v[0] + zt - pt.v[1];
         double Fn = ct->k * sr_powe(g, e);
         if (damp)
-            Fn += sr_adams_step(g, 0.0, 0.0, ct->dmax, ct->c, NULL) * gd;
+            Fn += sr_step_value(g, 0.0, 0.0, ct->dmax, ct->c) * gd;
         if (Fn <= 0)
             continue; /* IMPACT: the contact never pulls */
         /* force along -grad g = (-z', 1): conservative over a fixed profile */
@@ -457,13 +490,13 @@ static inline void rail_belt_forces(sr_sim *s, const sr_kstate *k, double Flon, 
     mid.c[1] = p->front_z - p->front_r - p->track_thickness - p->track_lug - p->rail_cm_z;
     if (!(s->cfg.off & SR_OFF_TRACK)) {
         if (Df != 0.0) {
-            sr_point_eval(k, &mid, &pt);
+            sr_point_eval_force(k, &mid, &pt);
             double F[2] = {-Df * rx[0], -Df * rx[1]};
             sr_point_force(&pt, F, Q);
         }
         track_forces(s, k, Flon, Df, phibdd, Q, o);
     } else {
-        sr_point_eval(k, &mid, &pt);
+        sr_point_eval_force(k, &mid, &pt);
         double F[2] = {Flon * rx[0], Flon * rx[1]};
         sr_point_force(&pt, F, Q);
         if (o)
@@ -475,7 +508,7 @@ static inline void rail_belt_forces(sr_sim *s, const sr_kstate *k, double Flon, 
 static inline void aero_drag(const sr_vparams *p, const sr_derived *d, const sr_kstate *k, double *Q)
 {
     sr_ppt pt;
-    sr_point_eval(k, &d->aero_pt, &pt);
+    sr_point_eval_force(k, &d->aero_pt, &pt);
     double F[2] = {-0.5 * p->air_density * p->aero_cda * fabs(pt.v[0]) * pt.v[0], 0.0};
     sr_point_force(&pt, F, Q);
 }

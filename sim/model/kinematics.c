@@ -49,70 +49,57 @@ void sr_kstate_set(sr_kstate *k, const double *y)
     k->srot[SR_Q_PHI_R] = sin(tr);
 }
 
-static inline void rot(double c, double s, const double v[2], double out[2])
+/* One body's share: M += m J^T J + I a a^T, h += m J^T (Jdot qdot) and
+ * gravity, with J = [e_x e_z | the columns of phi_c, slide, rot]. The
+ * translation columns are unit vectors, so their products are m, m J_c and
+ * m acc themselves (what m (1 J_c0 + 0 J_c1) rounds to); the rest pair by
+ * pair, each written to both halves (the products commute exactly). */
+static inline void body_mass(const sr_vehicle *v, const sr_body *body, const sr_kstate *k, double *M, double *h,
+                             double *Qg)
 {
-    out[0] = v[0] * c + v[1] * s;
-    out[1] = -v[0] * s + v[1] * c;
-}
-
-void sr_point_eval(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
-{
-    double p[2] = {d->p0[0], d->p0[1]};
-    double qs = 0, qsd = 0;
-    if (d->slide >= 0) {
-        qs = k->q[d->slide];
-        qsd = k->qd[d->slide];
-        p[0] += qs * d->e[0];
-        p[1] += qs * d->e[1];
+    enum { N = SR_SIM_NQ };
+    sr_ppt pt;
+    sr_point_eval(k, &body->at, &pt);
+    int col[3], nc = 0;
+    double J[3][2];
+    col[nc] = SR_Q_PHI_C; J[nc][0] = pt.d_phi[0]; J[nc][1] = pt.d_phi[1]; nc++;
+    if (pt.slide >= 0) { col[nc] = pt.slide; J[nc][0] = pt.d_slide[0]; J[nc][1] = pt.d_slide[1]; nc++; }
+    if (pt.rot >= 0) { col[nc] = pt.rot; J[nc][0] = pt.d_rot[0]; J[nc][1] = pt.d_rot[1]; nc++; }
+    double m = body->m;
+    /* gravity on the CM, Q += J^T (0, -m g), while the Jacobian is at hand */
+    if (Qg) {
+        double mg = m * v->p.gravity;
+        Qg[SR_Q_Z] -= mg;
+        for (int a = 0; a < nc; a++)
+            Qg[col[a]] -= mg * J[a][1];
     }
-    double Rp[2], Rpp[2], pperp[2] = {p[1], -p[0]};
-    rot(k->cphi, k->sphi, p, Rp);
-    rot(k->cphi, k->sphi, pperp, Rpp);
-    double phid = k->qd[SR_Q_PHI_C];
-    o->slide = d->slide;
-    o->rot = d->rot;
-    o->r[0] = k->q[SR_Q_X] + Rp[0];
-    o->r[1] = k->q[SR_Q_Z] + Rp[1];
-    o->d_phi[0] = Rpp[0];
-    o->d_phi[1] = Rpp[1];
-    o->acc_vp[0] = -Rp[0] * phid * phid;
-    o->acc_vp[1] = -Rp[1] * phid * phid;
-    if (d->slide >= 0) {
-        double eperp[2] = {d->e[1], -d->e[0]}, Re[2], Rep[2];
-        rot(k->cphi, k->sphi, d->e, Re);
-        rot(k->cphi, k->sphi, eperp, Rep);
-        o->d_slide[0] = Re[0];
-        o->d_slide[1] = Re[1];
-        o->acc_vp[0] += 2.0 * Rep[0] * qsd * phid;
-        o->acc_vp[1] += 2.0 * Rep[1] * qsd * phid;
-    } else {
-        o->d_slide[0] = o->d_slide[1] = 0;
+    M[SR_Q_X * N + SR_Q_X] += m;
+    M[SR_Q_Z * N + SR_Q_Z] += m;
+    h[SR_Q_X] += m * pt.acc_vp[0];
+    h[SR_Q_Z] += m * pt.acc_vp[1];
+    for (int a = 0; a < nc; a++) {
+        int ca = col[a];
+        double mx = m * J[a][0], mz = m * J[a][1];
+        M[SR_Q_X * N + ca] += mx;
+        M[ca * N + SR_Q_X] += mx;
+        M[SR_Q_Z * N + ca] += mz;
+        M[ca * N + SR_Q_Z] += mz;
+        for (int c = a; c < nc; c++) {
+            double mac = m * (J[a][0] * J[c][0] + J[a][1] * J[c][1]);
+            M[ca * N + col[c]] += mac;
+            if (c != a)
+                M[col[c] * N + ca] += mac;
+        }
+        h[ca] += m * (J[a][0] * pt.acc_vp[0] + J[a][1] * pt.acc_vp[1]);
     }
-    o->d_rot[0] = o->d_rot[1] = 0;
-    if (d->rot >= 0) {
-        double cc = k->crot[d->rot], ss = k->srot[d->rot];
-        double Rc[2], Rcp[2], cperp[2] = {d->c[1], -d->c[0]};
-        rot(cc, ss, d->c, Rc);
-        rot(cc, ss, cperp, Rcp);
-        double w = phid + k->qd[d->rot];
-        o->r[0] += Rc[0];
-        o->r[1] += Rc[1];
-        o->d_phi[0] += Rcp[0];
-        o->d_phi[1] += Rcp[1];
-        o->d_rot[0] = Rcp[0];
-        o->d_rot[1] = Rcp[1];
-        o->acc_vp[0] -= Rc[0] * w * w;
-        o->acc_vp[1] -= Rc[1] * w * w;
-    }
-    o->v[0] = k->qd[SR_Q_X] + o->d_phi[0] * phid;
-    o->v[1] = k->qd[SR_Q_Z] + o->d_phi[1] * phid;
-    if (d->slide >= 0) {
-        o->v[0] += o->d_slide[0] * qsd;
-        o->v[1] += o->d_slide[1] * qsd;
-    }
-    if (d->rot >= 0) {
-        o->v[0] += o->d_rot[0] * k->qd[d->rot];
-        o->v[1] += o->d_rot[1] * k->qd[d->rot];
+    /* rotation: omega = phic_dot (+ q_rot dot) */
+    double I = body->I;
+    M[SR_Q_PHI_C * N + SR_Q_PHI_C] += I;
+    if (body->at.rot >= 0) {
+        int r = body->at.rot;
+        M[SR_Q_PHI_C * N + r] += I;
+        M[r * N + SR_Q_PHI_C] += I;
+        M[r * N + r] += I;
     }
 }
 
@@ -120,39 +107,8 @@ void sr_mass_matrix(const sr_vehicle *v, const sr_kstate *k, double *M, double *
 {
     memset(M, 0, sizeof(double) * SR_SIM_NQ * SR_SIM_NQ);
     memset(h, 0, sizeof(double) * SR_SIM_NQ);
-    for (int b = 0; b < SR_NBODY; b++) {
-        const sr_body *body = &v->d.body[b];
-        sr_ppt pt;
-        sr_point_eval(k, &body->at, &pt);
-        /* non-zero Jacobian columns of the CM */
-        int col[5];
-        double J[5][2];
-        int nc = 0;
-        col[nc] = SR_Q_X; J[nc][0] = 1; J[nc][1] = 0; nc++;
-        col[nc] = SR_Q_Z; J[nc][0] = 0; J[nc][1] = 1; nc++;
-        col[nc] = SR_Q_PHI_C; J[nc][0] = pt.d_phi[0]; J[nc][1] = pt.d_phi[1]; nc++;
-        if (pt.slide >= 0) { col[nc] = pt.slide; J[nc][0] = pt.d_slide[0]; J[nc][1] = pt.d_slide[1]; nc++; }
-        if (pt.rot >= 0) { col[nc] = pt.rot; J[nc][0] = pt.d_rot[0]; J[nc][1] = pt.d_rot[1]; nc++; }
-        double m = body->m;
-        /* gravity on the CM, Q += J^T (0, -m g), while the Jacobian is at hand */
-        if (Qg)
-            for (int a = 0; a < nc; a++)
-                Qg[col[a]] -= m * v->p.gravity * J[a][1];
-        for (int a = 0; a < nc; a++) {
-            for (int c = 0; c < nc; c++)
-                M[col[a] * SR_SIM_NQ + col[c]] += m * (J[a][0] * J[c][0] + J[a][1] * J[c][1]);
-            h[col[a]] += m * (J[a][0] * pt.acc_vp[0] + J[a][1] * pt.acc_vp[1]);
-        }
-        /* rotation: omega = phic_dot (+ q_rot dot) */
-        double I = body->I;
-        M[SR_Q_PHI_C * SR_SIM_NQ + SR_Q_PHI_C] += I;
-        if (body->at.rot >= 0) {
-            int r = body->at.rot;
-            M[SR_Q_PHI_C * SR_SIM_NQ + r] += I;
-            M[r * SR_SIM_NQ + SR_Q_PHI_C] += I;
-            M[r * SR_SIM_NQ + r] += I;
-        }
-    }
+    for (int b = 0; b < SR_NBODY; b++)
+        body_mass(v, &v->d.body[b], k, M, h, Qg);
     /* drive axle, belt and wheels: one rotor at angle phi_c + phi_b (eq. 3.4) */
     double Id = v->d.I_drive;
     M[SR_Q_PHI_C * SR_SIM_NQ + SR_Q_PHI_C] += Id;
@@ -161,13 +117,13 @@ void sr_mass_matrix(const sr_vehicle *v, const sr_kstate *k, double *M, double *
     M[SR_Q_PHI_B * SR_SIM_NQ + SR_Q_PHI_B] += Id;
 }
 
-bool sr_chol_solve(double *A, double *b, int n)
+/* L L^T with the reciprocals of the diagonal kept, so that the
+ * substitutions multiply instead of divide (n <= SR_SIM_NQ). Inline so that
+ * the RHS's call with n = SR_SIM_NQ gets loops of known length (unrolled
+ * by the compiler, the same operations in the same order). */
+static inline bool chol_solve_n(double *A, double *b, const int n)
 {
-    /* L L^T with the reciprocals of the diagonal kept, so that the
-     * substitutions multiply instead of divide (n <= SR_SIM_NQ) */
     double inv[SR_SIM_NQ];
-    if (n > SR_SIM_NQ)
-        return false;
     for (int j = 0; j < n; j++) {
         double s = A[j * n + j];
         for (int k = 0; k < j; k++)
@@ -195,6 +151,163 @@ bool sr_chol_solve(double *A, double *b, int n)
         for (int k = i + 1; k < n; k++)
             t -= A[k * n + i] * b[k];
         b[i] = t * inv[i];
+    }
+    return true;
+}
+
+bool sr_chol_solve(double *A, double *b, int n)
+{
+    if (n == SR_SIM_NQ)
+        return chol_solve_n(A, b, SR_SIM_NQ);
+    if (n > SR_SIM_NQ)
+        return false;
+    return chol_solve_n(A, b, n);
+}
+
+/* Blocks of the coordinates after X, Z, phi_c: a body joins its slider and
+ * its rotation (union of the two); a block of more than two, or a body
+ * carried on a frame coordinate, leaves nblock 0 (dense solve). */
+void sr_mass_blocks(const sr_vehicle *v, sr_mblocks *mb)
+{
+    const int NF = 3; /* X, Z, phi_c; the rotor's phi_b couples to phi_c only */
+    int grp[SR_SIM_NQ];
+    for (int i = 0; i < SR_SIM_NQ; i++)
+        grp[i] = i;
+    memset(mb, 0, sizeof *mb);
+    for (int b = 0; b < SR_NBODY; b++) {
+        int sl = v->d.body[b].at.slide, ro = v->d.body[b].at.rot;
+        if ((sl >= 0 && sl < NF) || (ro >= 0 && ro < NF))
+            return;
+        if (sl >= 0 && ro >= 0) {
+            int gs = grp[sl], gr = grp[ro];
+            for (int i = 0; i < SR_SIM_NQ; i++)
+                if (grp[i] == gr)
+                    grp[i] = gs;
+        }
+    }
+    int n = 0;
+    for (int g = NF; g < SR_SIM_NQ; g++) {
+        int sz = 0;
+        for (int i = NF; i < SR_SIM_NQ; i++)
+            if (grp[i] == g) {
+                if (sz == 2)
+                    return;
+                mb->idx[n][sz++] = i;
+            }
+        if (sz)
+            mb->size[n++] = sz;
+    }
+    mb->nblock = n;
+}
+
+/* One block's LDL^T factor (l10 and the reciprocal pivots id = 1/d; no
+ * square roots, whose latency the RHS would wait for), W = L^-1 M[I, frame]
+ * and w = L^-1 b[I]. */
+typedef struct mblock_fac {
+    double l10, id[2];
+    double W[2][3], w[2];
+} mblock_fac;
+
+static bool block_factor(const double *M, const double *b, const int *I, int sz, mblock_fac *f)
+{
+    enum { N = SR_SIM_NQ };
+    int i0 = I[0];
+    double d0 = M[i0 * N + i0];
+    if (!(d0 > 0))
+        return false;
+    f->id[0] = 1.0 / d0;
+    for (int a = 0; a < 3; a++)
+        f->W[0][a] = M[i0 * N + a];
+    f->w[0] = b[i0];
+    if (sz == 1)
+        return true;
+    int i1 = I[1];
+    double m10 = M[i1 * N + i0];
+    f->l10 = m10 * f->id[0];
+    double d1 = M[i1 * N + i1] - f->l10 * m10;
+    if (!(d1 > 0))
+        return false;
+    f->id[1] = 1.0 / d1;
+    for (int a = 0; a < 3; a++)
+        f->W[1][a] = M[i1 * N + a] - f->l10 * f->W[0][a];
+    f->w[1] = b[i1] - f->l10 * f->w[0];
+    return true;
+}
+
+/* S x = r for the 3 x 3 Schur complement (lower triangle read), LDL^T. */
+static bool ldl3_solve(const double *S, double *r)
+{
+    double L[3][3] = {{0}}, d[3], id[3];
+    for (int j = 0; j < 3; j++) {
+        double dj = S[j * 3 + j];
+        for (int k = 0; k < j; k++)
+            dj -= L[j][k] * L[j][k] * d[k];
+        if (!(dj > 0))
+            return false;
+        d[j] = dj;
+        id[j] = 1.0 / dj;
+        for (int i = j + 1; i < 3; i++) {
+            double t = S[i * 3 + j];
+            for (int k = 0; k < j; k++)
+                t -= L[i][k] * L[j][k] * d[k];
+            L[i][j] = t * id[j];
+        }
+    }
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < i; k++)
+            r[i] -= L[i][k] * r[k];
+    for (int i = 0; i < 3; i++)
+        r[i] *= id[i];
+    for (int i = 2; i >= 0; i--)
+        for (int k = i + 1; k < 3; k++)
+            r[i] -= L[k][i] * r[k];
+    return true;
+}
+
+/* The permuted M = [D C; C^T A] (D the blocks, A the frame's 3 x 3),
+ * D = L diag(d) L^T: W = L^-1 C, w = L^-1 b_D,
+ * S = A - W^T diag(1/d) W, r = b_A - W^T diag(1/d) w; x_A = S^-1 r; back
+ * x_D = L^-T diag(1/d) (w - W x_A). */
+bool sr_mass_solve(const sr_mblocks *mb, double *M, double *b)
+{
+    enum { N = SR_SIM_NQ };
+    if (mb->nblock == 0)
+        return sr_chol_solve(M, b, N);
+    double S[9], r[3];
+    for (int a = 0; a < 3; a++) {
+        r[a] = b[a];
+        for (int c = 0; c <= a; c++)
+            S[a * 3 + c] = M[a * N + c];
+    }
+    mblock_fac f[SR_SIM_NQ];
+    for (int k = 0; k < mb->nblock; k++) {
+        int sz = mb->size[k];
+        if (!block_factor(M, b, mb->idx[k], sz, &f[k]))
+            return false;
+        for (int j = 0; j < sz; j++)
+            for (int a = 0; a < 3; a++) {
+                double v = f[k].W[j][a] * f[k].id[j];
+                r[a] -= v * f[k].w[j];
+                for (int c = 0; c <= a; c++)
+                    S[a * 3 + c] -= v * f[k].W[j][c];
+            }
+    }
+    if (!ldl3_solve(S, r))
+        return false;
+    for (int a = 0; a < 3; a++)
+        b[a] = r[a];
+    for (int k = 0; k < mb->nblock; k++) {
+        const mblock_fac *fk = &f[k];
+        const int *I = mb->idx[k];
+        double t[2];
+        for (int j = 0; j < mb->size[k]; j++)
+            t[j] = (fk->w[j] - (fk->W[j][0] * r[0] + fk->W[j][1] * r[1] + fk->W[j][2] * r[2])) * fk->id[j];
+        if (mb->size[k] == 2) {
+            b[I[1]] = t[1];
+            b[I[0]] = t[0] - fk->l10 * t[1];
+        } else {
+            b[I[0]] = t[0];
+        }
     }
     return true;
 }

@@ -105,6 +105,7 @@ typedef struct sr_contact {
     double k, c;              /* per point: N/m^e and N s/m (weights applied) */
     double dmax;
     int part;                 /* SR_GROUND_SKI / SR_GROUND_RAIL */
+    bool same_carrier;        /* at's carrier is the previous point's (sr_pdef_same_carrier) */
 } sr_contact;
 
 typedef struct sr_derived {
@@ -161,6 +162,18 @@ static inline double sr_powe(double x, double e)
     return pow(x, e);
 }
 
+/* ADAMS STEP's value (sr_adams_step without the slope, laws.c), inline for
+ * the force laws that call it for every contact point in every RHS call. */
+static inline double sr_step_value(double x, double x0, double h0, double x1, double h1)
+{
+    if (x <= x0)
+        return h0;
+    if (x >= x1)
+        return h1;
+    double L = x1 - x0, u = (x - x0) / L;
+    return h0 + (h1 - h0) * u * u * (3.0 - 2.0 * u);
+}
+
 /* curves */
 double sr_curve_eval(const sr_curve *c, double x);
 double sr_curve_integral(const sr_curve *c, double x);  /* int_0^x */
@@ -179,10 +192,132 @@ typedef struct sr_ppt {
     double d_phi[2];          /* column phi_c */
     double d_slide[2];        /* column slide */
     double d_rot[2];          /* column rot */
-    double acc_vp[2];         /* Jdot qdot */
+    double acc_vp[2];         /* Jdot qdot (sr_point_eval only) */
     int slide, rot;
+    double Rp[2], Rc[2];      /* R(phi_c) p and R(phi_c + q_rot) c (sr_point_pos) */
+    double rb[2];             /* X + R(phi_c) p: the carrier's part of r */
 } sr_ppt;
-void sr_point_eval(const sr_kstate *k, const sr_pdef *d, sr_ppt *out);
+
+/* R(t) (a, b) = (a cos t + b sin t, -a sin t + b cos t) (kinematics.c) */
+static inline void sr_rot2(double c, double s, const double v[2], double out[2])
+{
+    out[0] = v[0] * c + v[1] * s;
+    out[1] = -v[0] * s + v[1] * c;
+}
+
+/* The part of a point its carrier fixes: R(phi_c) (p0 + q_s e), the base
+ * X + that, and the slider column R(phi_c) e. Points with the same p0,
+ * slide, e and rot (a ski's or the rail's contact points) get the same
+ * numbers, so the contact loop computes them once per carrier
+ * (sr_pdef_same_carrier). */
+static inline void sr_point_carrier(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    double p[2] = {d->p0[0], d->p0[1]};
+    if (d->slide >= 0) {
+        double qs = k->q[d->slide];
+        p[0] += qs * d->e[0];
+        p[1] += qs * d->e[1];
+        sr_rot2(k->cphi, k->sphi, d->e, o->d_slide);
+    } else {
+        o->d_slide[0] = o->d_slide[1] = 0;
+    }
+    sr_rot2(k->cphi, k->sphi, p, o->Rp);
+    o->slide = d->slide;
+    o->rot = d->rot;
+    o->rb[0] = k->q[SR_Q_X] + o->Rp[0];
+    o->rb[1] = k->q[SR_Q_Z] + o->Rp[1];
+}
+
+static inline bool sr_pdef_same_carrier(const sr_pdef *a, const sr_pdef *b)
+{
+    return a->p0[0] == b->p0[0] && a->p0[1] == b->p0[1] && a->slide == b->slide && a->e[0] == b->e[0] &&
+           a->e[1] == b->e[1] && a->rot == b->rot;
+}
+
+/* The point's own offset after sr_point_carrier: its position r. */
+static inline void sr_point_offset(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    o->r[0] = o->rb[0];
+    o->r[1] = o->rb[1];
+    if (d->rot >= 0) {
+        sr_rot2(k->crot[d->rot], k->srot[d->rot], d->c, o->Rc);
+        o->r[0] += o->Rc[0];
+        o->r[1] += o->Rc[1];
+    } else {
+        o->Rc[0] = o->Rc[1] = 0.0;
+    }
+}
+
+/* The point's position alone, r (and what sr_point_jac needs): the contact
+ * loop needs the gap before anything else, and most RHS calls find some
+ * points off the snow. */
+static inline void sr_point_pos(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    sr_point_carrier(k, d, o);
+    sr_point_offset(k, d, o);
+}
+
+/* Jacobian columns and velocity after sr_point_pos (d_slide is set there). R(t) v_perp with
+ * v_perp = (b, -a) is (R v)[1], -(R v)[0] in the same floating-point
+ * operations (a product's sign and a sum's order do not change its
+ * rounding), so the rotated perpendiculars are read off R p, R e, R c. */
+static inline void sr_point_jac(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    double phid = k->qd[SR_Q_PHI_C];
+    o->d_phi[0] = o->Rp[1];
+    o->d_phi[1] = -o->Rp[0];
+    o->d_rot[0] = o->d_rot[1] = 0;
+    if (d->rot >= 0) {
+        o->d_phi[0] += o->Rc[1];
+        o->d_phi[1] += -o->Rc[0];
+        o->d_rot[0] = o->Rc[1];
+        o->d_rot[1] = -o->Rc[0];
+    }
+    o->v[0] = k->qd[SR_Q_X] + o->d_phi[0] * phid;
+    o->v[1] = k->qd[SR_Q_Z] + o->d_phi[1] * phid;
+    if (d->slide >= 0) {
+        double qsd = k->qd[d->slide];
+        o->v[0] += o->d_slide[0] * qsd;
+        o->v[1] += o->d_slide[1] * qsd;
+    }
+    if (d->rot >= 0) {
+        o->v[0] += o->d_rot[0] * k->qd[d->rot];
+        o->v[1] += o->d_rot[1] * k->qd[d->rot];
+    }
+}
+
+/* Jdot qdot after sr_point_jac (the mass matrix's h, point accelerations). */
+static inline void sr_point_acc(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    double phid = k->qd[SR_Q_PHI_C];
+    o->acc_vp[0] = -o->Rp[0] * phid * phid;
+    o->acc_vp[1] = -o->Rp[1] * phid * phid;
+    if (d->slide >= 0) {
+        double qsd = k->qd[d->slide];
+        /* R(phi_c) e_perp = (d_slide[1], -d_slide[0]) */
+        o->acc_vp[0] += 2.0 * o->d_slide[1] * qsd * phid;
+        o->acc_vp[1] += 2.0 * -o->d_slide[0] * qsd * phid;
+    }
+    if (d->rot >= 0) {
+        double w = phid + k->qd[d->rot];
+        o->acc_vp[0] -= o->Rc[0] * w * w;
+        o->acc_vp[1] -= o->Rc[1] * w * w;
+    }
+}
+
+/* Everything of a point: position, Jacobian, velocity, Jdot qdot. */
+static inline void sr_point_eval(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    sr_point_pos(k, d, o);
+    sr_point_jac(k, d, o);
+    sr_point_acc(k, d, o);
+}
+/* Position, Jacobian and velocity: what a force needs (sr_point_force). */
+static inline void sr_point_eval_force(const sr_kstate *k, const sr_pdef *d, sr_ppt *o)
+{
+    sr_point_pos(k, d, o);
+    sr_point_jac(k, d, o);
+}
 /* Q += J^T F */
 static inline void sr_point_force(const sr_ppt *pt, const double F[2], double *Q)
 {
@@ -196,6 +331,18 @@ static inline void sr_point_force(const sr_ppt *pt, const double F[2], double *Q
 }
 
 /* ---- the simulation object ---- */
+/* The sparsity of M (kinematics.c): X, Z and phi_c couple to every
+ * coordinate, every other coordinate only to those of its own bodies (a
+ * body's slider and rotation; the drive rotor's phi_b to phi_c alone). The
+ * other coordinates fall into blocks of at most two (the ski's D_l, phi_s,
+ * the rail's D_r, phi_r, phi_b, D_s); nblock 0 when they do not (a vehicle
+ * description with other couplings): then the dense Cholesky solves. */
+typedef struct sr_mblocks {
+    int nblock;
+    int size[SR_SIM_NQ];
+    int idx[SR_SIM_NQ][2];
+} sr_mblocks;
+
 typedef struct sr_forces_out {
     double F_ski, F_rail, F_lon, slip, T[8], F_seat, pen_max, tau;
     double Dcs, Dl, Dp;
@@ -223,7 +370,23 @@ struct sr_sim {
     double g_lambda, g_mean;  /* equilibrium homotopy: profile z -> mean + lambda (z - mean) */
     double rig_k;             /* N/m, stiffness standing in for the rigid cells */
     double rig_F[4];          /* cell loads of the last force evaluation (ski block x2, centre, rear) */
+    size_t drive_hint;        /* last interval of the drive's time table (bracket_hint.h) */
+    sr_mblocks mblocks;       /* M's block structure (sr_mass_blocks) */
+    /* The last RHS of the stepper in a run (sr_sim_run sets memo_on): GSL's
+     * rkck evaluates the derivative at the end of every step it tries
+     * (dydt_out, also the next step's dydt_in), and the run evaluates it
+     * there again for the Hermite samples (run.c take_step). The RHS is a
+     * pure function of (t, y) while a run lasts, so a repeat of the same
+     * bits returns the stored result: one evaluation fewer per step,
+     * bit-identical. */
+    bool memo_on, memo_ok;
+    double memo_t, memo_y[SR_SIM_NY], memo_f[SR_SIM_NY];
+    sr_forces_out memo_fo;
 };
+
+/* sim.c: switch the RHS memo on (for the length of a run) or off; either
+ * way it starts empty. */
+void sr_sim_memo(sr_sim *s, bool on);
 
 /* forces.c: generalised forces Q(t, q, qd) (without inertia) and, when o is
  * non-NULL, the force channels. Q is overwritten; gravity included unless
@@ -236,6 +399,13 @@ void sr_mass_matrix(const sr_vehicle *v, const sr_kstate *k, double *M, double *
 /* Solve M x = b in place (Cholesky); false when not positive definite. */
 bool sr_chol_solve(double *M, double *b, int n);
 
+void sr_mass_blocks(const sr_vehicle *v, sr_mblocks *mb);
+/* Solve M x = b in place by block LDL^T with the blocks eliminated first
+ * and the frame's 3 x 3 Schur complement last: no fill-in, a fifth of the
+ * dense factorisation's operations, no square root; false when M is not
+ * positive definite. */
+bool sr_mass_solve(const sr_mblocks *mb, double *M, double *b);
+
 /* Ground height and its partials for a contact part. */
 double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzdx, double *dzdt);
 /* Axle speed over which the brake's (and a negative axle torque's) Coulomb
@@ -243,7 +413,10 @@ double sr_ground_eval(const sr_sim *s, int part, double x, double t, double *dzd
 #define SR_BRAKE_W_EPS 1.0
 /* Axle torque at (t, state): the drive input of cfg.drive, its negative part
  * and the brake acting as friction against the axle rotation (docs/sim/model.md §3). */
-double sr_drive_torque(const sr_sim *s, double t, const sr_kstate *k);
+double sr_drive_torque(sr_sim *s, double t, const sr_kstate *k);
+/* sr_drive_track_ref from the remembered table index *hint (bracket_hint.h:
+ * the same answer for any hint, found faster from the last one). */
+void sr_drive_track_ref_hint(const sr_drive *d, double t, double *x, double *v, size_t *hint);
 
 /* shock force (one unit) at stroke x and stroke speed xd; V: potential */
 double sr_shock_force(const sr_shock_p *sp, double x, double xd, bool damping);

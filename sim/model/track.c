@@ -13,7 +13,7 @@
 #include <math.h>
 #include "track.h"
 
-bool sr_track_geometry(const double c[4][2], const double r[4], sr_track_geo *g)
+static inline bool track_geometry(const double c[4][2], const double r[4], sr_track_geo *g, bool full)
 {
     double n[4][2];
     g->length = 0.0;
@@ -24,17 +24,19 @@ bool sr_track_geometry(const double c[4][2], const double r[4], sr_track_geo *g)
         double dr = r[i] - r[j];
         if (!(L > fabs(dr)))
             return false;
-        double dx = Dx / L, dz = Dz / L, s = dr / L, cs = sqrt(1.0 - s * s);
+        /* one division and one root per span besides |D|: the span length
+         * sqrt(L^2 - dr^2) is L cs (the RHS calls this every time) */
+        double iL = 1.0 / L, dx = Dx * iL, dz = Dz * iL, s = dr * iL, cs = sqrt(1.0 - s * s);
         n[i][0] = -dz * cs + dx * s;
         n[i][1] = dx * cs + dz * s;
-        double l = sqrt(L * L - dr * dr);
+        double l = L * cs, il = 1.0 / l;
         g->span[i] = l;
-        g->u[i][0] = (Dx - dr * n[i][0]) / l;
-        g->u[i][1] = (Dz - dr * n[i][1]) / l;
+        g->u[i][0] = (Dx - dr * n[i][0]) * il;
+        g->u[i][1] = (Dz - dr * n[i][1]) * il;
         g->length += l;
     }
     /* corner k is entered by span k-1 and left by span k */
-    for (int k = 0; k < 4; k++) {
+    for (int k = full ? 0 : 1; k < 4; k++) {
         const double *ni = n[(k + 3) & 3], *no = n[k];
         double cr = ni[0] * no[1] - ni[1] * no[0], dt = ni[0] * no[0] + ni[1] * no[1];
         double w = -atan2(cr, dt);
@@ -43,5 +45,19 @@ bool sr_track_geometry(const double c[4][2], const double r[4], sr_track_geo *g)
         g->wrap[k] = w;
         g->length += r[k] * w;
     }
+    if (!full) {
+        g->wrap[0] = NAN;
+        g->length = NAN;
+    }
     return true;
+}
+
+bool sr_track_geometry(const double c[4][2], const double r[4], sr_track_geo *g)
+{
+    return track_geometry(c, r, g, true);
+}
+
+bool sr_track_geometry_forces(const double c[4][2], const double r[4], sr_track_geo *g)
+{
+    return track_geometry(c, r, g, false);
 }
