@@ -10,6 +10,7 @@
  * computed in the evaluator's threads) and give the same band energy for
  * the 500 Hz simulation and the 100/500 Hz field channels alike. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -124,9 +125,10 @@ static double band_ms(const sr_channel *ch, int64_t i0, int64_t i1, bool deriv, 
     return acc / (double)(i1 - i0 + 1);
 }
 
-double sr_cal_feature(const sr_cal_resid *r, const sr_run *run)
+/* The statistic of one channel (r's kind, window and band). */
+static double statistic(const sr_cal_resid *r, const char *name, bool deriv, const sr_run *run)
 {
-    const sr_channel *ch = sr_run_find(run, r->channel);
+    const sr_channel *ch = sr_run_find(run, name);
     if (!ch || !ch->data || ch->n < 2)
         return NAN;
     int64_t i0, i1;
@@ -134,14 +136,41 @@ double sr_cal_feature(const sr_cal_resid *r, const sr_run *run)
         return NAN;
     switch (r->kind) {
     case SR_CAL_K_MEAN:
-        return mean_std(ch, i0, i1, r->deriv, false);
+        return mean_std(ch, i0, i1, deriv, false);
     case SR_CAL_K_STD:
-        return mean_std(ch, i0, i1, r->deriv, true);
+        return mean_std(ch, i0, i1, deriv, true);
     case SR_CAL_K_RMS:
-        return sqrt(band_ms(ch, i0, i1, r->deriv, RMS_F_LO, RMS_F_HI));
+        return sqrt(band_ms(ch, i0, i1, deriv, RMS_F_LO, RMS_F_HI));
     case SR_CAL_K_BAND:
-        return band_ms(ch, i0, i1, r->deriv, r->f_lo, r->f_hi);
+        return band_ms(ch, i0, i1, deriv, r->f_lo, r->f_hi);
     default:
         return NAN;
     }
+}
+
+/* A relative feature: ln of the channel's statistic less the mean ln of the
+ * same statistic over its peers (itself among them), so that a factor
+ * common to the run's levels cancels. */
+double sr_cal_feature(const sr_cal_resid *r, const sr_run *run)
+{
+    double x = statistic(r, r->channel, r->deriv, run);
+    if (!r->npeer)
+        return x;
+    if (!(x > 0))
+        return NAN;
+    double ref = 0;
+    for (unsigned i = 0; i < r->npeer; i++) {
+        /* a peer named "Dcs'" is the derivative of Dcs */
+        char name[16];
+        snprintf(name, sizeof name, "%s", r->peer[i]);
+        size_t n = strlen(name);
+        bool deriv = n > 0 && name[n - 1] == '\'';
+        if (deriv)
+            name[n - 1] = 0;
+        double y = statistic(r, name, deriv, run);
+        if (!(y > 0))
+            return NAN;
+        ref += log(y);
+    }
+    return log(x) - ref / (double)r->npeer;
 }

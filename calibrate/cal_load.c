@@ -24,6 +24,7 @@ void sr_cal_opts_default(sr_cal_opts *o)
     o->broyden_max = 8;
     o->rtol = 1e-4;
     o->seed = 14;
+    o->relative_levels = true;
 }
 
 /* The folder holding the day: two levels above a segment's survey path

@@ -58,12 +58,12 @@
 
 static const char *const DEFL[] = {"Dcs", "Dll", "Dlr", "Dp"};
 static const char *const DYN[] = {"Azl", "phi_pc", "Azs", "Dcs"};
-static const double BANDS[][2] = {{0.5, 2.0}, {2.0, 6.0}, {6.0, 20.0}};
+static const double BANDS[][2] = {{0.5, 2.0}, {2.0, 6.0}};
 
 const char *sr_cal_group_name(sr_cal_group g)
 {
-    static const char *const names[] = {"static", "mean", "spread", "speed",
-                                        "axle",   "rms",  "band"};
+    static const char *const names[] = {"static", "mean",  "launch", "spread",
+                                        "speed",  "axle", "rms",    "band"};
     return (unsigned)g < SR_CAL_G_COUNT ? names[g] : "?";
 }
 
@@ -136,40 +136,76 @@ static sr_status missing(const sr_cal_run *run, const char *ch, sr_cal_group g, 
                         run->id, ch, sr_cal_group_name(g), sr_cal_group_name(g));
 }
 
+/* The window of a deflection group: the rest, the launch (from
+ * LAUNCH_SETTLE after it leaves the rest to the coasting window: the drive
+ * torque's known load change, eq. 3.16, squats the rear and lifts the
+ * skis, so the change of the means from the rest is delta F / k whatever
+ * the preload), or the coasting window. False when the run has none. */
+#define LAUNCH_SETTLE 1.0
+#define MIN_LAUNCH 0.5
+static bool defl_window(const sr_cal_run *run, sr_cal_group g, double *lo, double *hi)
+{
+    *lo = g == SR_CAL_G_STATIC ? run->t_rest_lo
+          : g == SR_CAL_G_LAUNCH ? run->t_launch + LAUNCH_SETTLE : run->t_lo;
+    *hi = g == SR_CAL_G_STATIC ? run->t_rest_hi : g == SR_CAL_G_LAUNCH ? run->t_lo : run->t_hi;
+    return *hi - *lo >= (g == SR_CAL_G_STATIC ? MIN_REST : g == SR_CAL_G_LAUNCH ? MIN_LAUNCH : 0);
+}
+
+/* Relative spreads: each deflection's std against the run's others that
+ * move (a travel resting on its stop has none), when levels are relative. */
+static unsigned spread_peers(const sr_cal_run *run, double t_lo, double t_hi, char peer[4][16])
+{
+    unsigned n = 0;
+    for (size_t i = 0; i < 4; i++) {
+        sr_cal_resid q = {.kind = SR_CAL_K_STD, .t_lo = t_lo, .t_hi = t_hi};
+        snprintf(q.channel, sizeof q.channel, "%s", DEFL[i]);
+        if (sr_cal_feature(&q, run->field) > 0)
+            snprintf(peer[n++], 16, "%s", DEFL[i]);
+    }
+    return n;
+}
+
 static sr_status deflections(builder *b, size_t k, sr_error *err)
 {
     sr_cal_problem *c = b->c;
     const sr_cal_run *run = &c->runs[k];
-    bool rest = run->t_rest_hi - run->t_rest_lo >= MIN_REST;
     double T = run->t_hi - run->t_lo;
+    char peer[4][16];
+    unsigned npeer = c->opts.relative_levels ? spread_peers(run, run->t_lo, run->t_hi, peer) : 0;
     for (size_t i = 0; i < 4; i++) {
         double sc, step;
         channel_noise(run, DEFL[i], &sc, &step);
         double noise2 = sc * sc, quant2 = step * step / 12.0;
         for (int g = SR_CAL_G_STATIC; g <= SR_CAL_G_SPREAD; g++) {
-            if (c->opts.no_groups[g] || (g == SR_CAL_G_STATIC && !rest))
+            double lo, hi;
+            if (c->opts.no_groups[g] || !defl_window(run, (sr_cal_group)g, &lo, &hi))
                 continue;
-            double lo = g == SR_CAL_G_STATIC ? run->t_rest_lo : run->t_lo;
-            double hi = g == SR_CAL_G_STATIC ? run->t_rest_hi : run->t_hi;
-            sr_cal_resid *r = add(b, k, (sr_cal_group)g,
-                                  g == SR_CAL_G_SPREAD ? SR_CAL_K_STD : SR_CAL_K_MEAN,
+            bool spread = g == SR_CAL_G_SPREAD;
+            sr_cal_resid *r = add(b, k, (sr_cal_group)g, spread ? SR_CAL_K_STD : SR_CAL_K_MEAN,
                                   DEFL[i], lo, hi);
             if (!r)
                 return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "residuals");
             r->field = sr_cal_feature(r, run->field);
             if (!isfinite(r->field))
                 return missing(run, DEFL[i], (sr_cal_group)g, err);
-            if (g == SR_CAL_G_SPREAD && !(r->field > 0)) {
+            if (spread && !(r->field > 0)) {
                 c->nres--; /* a travel resting on its stop: no spread to compare */
                 continue;
             }
             double n = samples_in(run, DEFL[i], lo, hi);
-            if (g == SR_CAL_G_SPREAD)
+            if (spread) {
                 r->sigma = 0.5 / sqrt(DEFL_BAND * T);
-            else if (g == SR_CAL_G_STATIC)
+                if (npeer > 1) {
+                    r->npeer = npeer;
+                    memcpy(r->peer, peer, sizeof peer);
+                    r->field = sr_cal_feature(r, run->field);
+                    r->sigma *= sqrt(1.0 - 1.0 / npeer);
+                }
+            } else if (g == SR_CAL_G_STATIC) {
                 r->sigma = sqrt(noise2 / n + quant2 + STATIC_GROUND * STATIC_GROUND);
-            else
-                r->sigma = sqrt(noise2 / n + quant2 + process_var(r, run->field, T)) + 1e-7;
+            } else {
+                r->sigma = sqrt(noise2 / n + quant2 + process_var(r, run->field, hi - lo)) + 1e-7;
+            }
             snprintf(r->label, sizeof r->label, "%s %s %s", run->id, DEFL[i],
                      sr_cal_group_name((sr_cal_group)g));
         }
@@ -235,6 +271,16 @@ static sr_status dynamics(builder *b, size_t k, sr_cal_group g, sr_error *err)
                 return missing(run, DYN[i], g, err);
             r->sigma = g == SR_CAL_G_RMS ? 0.5 / sqrt(RMS_BAND * T)
                                          : 1.0 / sqrt((r->f_hi - r->f_lo) * T);
+            if (c->opts.relative_levels) {
+                r->npeer = 4;
+                for (size_t m = 0; m < 4; m++)
+                    snprintf(r->peer[m], sizeof r->peer[m], "%s%s", DYN[m],
+                             strcmp(DYN[m], "Dcs") ? "" : "'");
+                r->field = sr_cal_feature(r, run->field);
+                if (!isfinite(r->field))
+                    return missing(run, DYN[i], g, err);
+                r->sigma *= sqrt(0.75);
+            }
             if (g == SR_CAL_G_RMS)
                 snprintf(r->label, sizeof r->label, "%s %s%s rms", run->id, DYN[i],
                          r->deriv ? "'" : "");
@@ -268,7 +314,8 @@ sr_status cal_build_residuals(sr_cal_problem *c, sr_error *err)
 
 double cal_weighted(const sr_cal_resid *r, double sim)
 {
-    bool ln = r->kind == SR_CAL_K_STD || r->kind == SR_CAL_K_RMS || r->kind == SR_CAL_K_BAND;
+    bool ln = !r->npeer &&
+              (r->kind == SR_CAL_K_STD || r->kind == SR_CAL_K_RMS || r->kind == SR_CAL_K_BAND);
     if (!isfinite(sim) || (ln && !(sim > 0)))
         return SR_CAL_PENALTY;
     double d = ln ? log(sim / r->field) : sim - r->field;

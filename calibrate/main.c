@@ -42,8 +42,11 @@ static const sr_program PROG = {
     "  --drive MODE         track (default: follow each field run's distance-time history;\n"
     "                       the torque it needs is compared with tau_b) or torque (replay\n"
     "                       tau_b; Vxl is compared)\n"
-    "  --no-residuals G,..  leave out residual groups: static, mean, spread, speed, axle,\n"
-    "                       rms, band (docs/calibrate.md)\n"
+    "  --no-residuals G,..  leave out residual groups: static, mean, launch, spread, speed,\n"
+    "                       axle, rms, band (docs/calibrate.md)\n"
+    "  --levels MODE        relative (default: spreads, rms and band energies each against\n"
+    "                       the run's other channels, so the rebuilt profile's roughness\n"
+    "                       error cancels) or absolute\n"
     "  --window S           coasting window cut to at most S seconds (default: whole)\n"
     "  --speed-dt S         length of the tau_b (Vxl) and phi_pb window means, s (default 1)\n"
     "  -j N                 simulation threads (default 2)\n"
@@ -72,7 +75,7 @@ typedef struct cal_cli_opts {
 } cal_cli_opts;
 
 enum { O_VEH = SR_OPT_FIRST_FREE, O_PARAM, O_RUNS, O_NORES, O_WIN, O_SDT, O_STARTS, O_ITER,
-       O_FD, O_RTOL, O_DRIVE, O_ACCEL, O_BROYDEN };
+       O_FD, O_RTOL, O_DRIVE, O_ACCEL, O_BROYDEN, O_LEVELS };
 
 static int parse_groups(const sr_cli *cli, char *s, sr_cal_opts *o)
 {
@@ -121,6 +124,11 @@ static int parse_option(const sr_cli *cli, int c, cal_cli_opts *o)
         else
             return sr_cli_usage_error(cli, "--drive: 'track' or 'torque', got '%s'", optarg);
         return 0;
+    case O_LEVELS:
+        if (strcmp(optarg, "relative") && strcmp(optarg, "absolute"))
+            return sr_cli_usage_error(cli, "--levels: 'relative' or 'absolute', got '%s'", optarg);
+        o->cal.relative_levels = !strcmp(optarg, "relative");
+        return 0;
     case O_WIN: return sr_cli_parse_double(cli, "--window", optarg, &o->cal.max_window) ? 0 : 2;
     case O_SDT: return sr_cli_parse_double(cli, "--speed-dt", optarg, &o->cal.speed_dt) ? 0 : 2;
     case O_FD: return sr_cli_parse_double(cli, "--fd-step", optarg, &o->cal.fd_step) ? 0 : 2;
@@ -156,7 +164,7 @@ static int cal_parse(int argc, char **argv, cal_cli_opts *o, sr_cli *cli, int *s
                             {"starts", 1, 0, O_STARTS}, {"max-iter", 1, 0, O_ITER},
                             {"fd-step", 1, 0, O_FD}, {"rtol", 1, 0, O_RTOL},
                             {"drive", 1, 0, O_DRIVE}, {"accel", 0, 0, O_ACCEL},
-                            {"broyden", 1, 0, O_BROYDEN}, SR_CAL_CLUSTER_LONGOPTS, {0, 0, 0, 0}};
+                            {"broyden", 1, 0, O_BROYDEN}, {"levels", 1, 0, O_LEVELS}, SR_CAL_CLUSTER_LONGOPTS, {0, 0, 0, 0}};
     int c, rc;
     while ((c = sr_cli_next_option(cli, argc, argv, SR_CLI_COMMON_SHORTOPTS "j:", opts, stop)) !=
            SR_CLI_END) {

@@ -7,9 +7,9 @@
 #   recovery   day A: the embedded truth's four parameters recovered (springs 5 %, friction and
 #              traction 15 %), each inside its own interval; the calibrated vehicle file carries
 #              them with provenance and loads
-#   truthset   day B: the rear spring within 10 %, the front damper's truth inside its interval
-#              and within 20 % (the issue's 10 % is not met), a third (centre spring, truth
-#              1.0) inside its interval
+#   truthset   day B: the rear spring and the front damper within 10 % (issue 14), the
+#              damper's truth inside its interval, a third (centre spring, truth 1.0) inside its
+#              interval
 #   unident    a damper with residuals that cannot see it (means only) is reported as not
 #              identifiable and left out of the vehicle file
 #   badinput   unknown path, LOW >= HIGH, a run without a needed channel, a pipeline folder
@@ -99,15 +99,12 @@ truthset)
       --param rear.spring.scale --param front.damper.scale --param centre.spring.scale || fail "calibrate B"
   st=0
   check "$W/calB" rear.spring.scale "$(truth_of "$W/dayB" rear.spring.scale)" 0.10 || st=1
-  # Issue 14 asks 10 % for the damper: NOT MET. Measured 0.593 for 0.7 (15.4 %) with
-  # these 8 iterations (Broyden Jacobians), 0.555 (21 %) converged on the whole windows,
-  # 0.56 with transmissibility residuals added (calib14b's note in the issue): the
-  # rebuilt profile's error (the truth vehicle's own rms ratios 0.85-1.31) bends the
-  # damper. Asserted: the truth inside the damper's 95 % interval, and the estimate
-  # within 20 % (so that the fit still has to find the damper softer, and fails on a
-  # real regression).
+  # Issue 14: both within 10 %. Met since the levels are relative (calibrate/cal_resid.c:
+  # a common factor of a run's rms and band levels, the rebuilt profile's roughness error,
+  # cancels) and the 6-20 Hz band left out: 0.724 for 0.7 (was 0.602 with absolute levels,
+  # asserted at 20 % then). The truth must also lie inside the damper's interval.
   check "$W/calB" front.damper.scale "$(truth_of "$W/dayB" front.damper.scale)" 0 || st=1
-  check "$W/calB" front.damper.scale "$(truth_of "$W/dayB" front.damper.scale)" 0.20 || st=1
+  check "$W/calB" front.damper.scale "$(truth_of "$W/dayB" front.damper.scale)" 0.10 || st=1
   check "$W/calB" centre.spring.scale "$(truth_of "$W/dayB" centre.spring.scale)" 0 || st=1
   exit $st
   ;;

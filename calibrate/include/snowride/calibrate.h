@@ -77,6 +77,7 @@ double sr_cal_dxdu(const sr_cal_param *p, double u);
 typedef enum sr_cal_group {
     SR_CAL_G_STATIC = 0,   /* deflection means on the initial rest */
     SR_CAL_G_MEAN,         /* deflection means over the coasting window */
+    SR_CAL_G_LAUNCH,       /* deflection means over the launch (known load change) */
     SR_CAL_G_SPREAD,       /* deflection standard deviations over it */
     SR_CAL_G_SPEED,        /* tau_b(t) (track) or Vxl(t) (torque replay): means over speed_dt */
     SR_CAL_G_AXLE,         /* phi_pb(t): likewise */
@@ -101,6 +102,12 @@ typedef struct sr_cal_resid {
     bool deriv;            /* of its time derivative (dDcs/dt) */
     double t_lo, t_hi;     /* s from the run start */
     double f_lo, f_hi;     /* Hz, BAND */
+    /* relative: the feature is ln(value) less the mean ln(value) of the same
+     * statistic of the npeer channels peer[] (the channel among them): a
+     * common factor of a run's levels (the rebuilt profile's roughness
+     * error) cancels */
+    unsigned npeer;
+    char peer[4][16];
     double field;          /* the field run's value */
     double sigma;          /* its noise: residual = (sim - field)/sigma, or
                               ln(sim/field)/sigma for STD, RMS, BAND */
@@ -157,6 +164,8 @@ typedef struct sr_cal_opts {
                                   0: a difference Jacobian at every accepted step) */
     double rtol;               /* integrator rtol of the calibration runs (1e-4) */
     bool no_groups[SR_CAL_G_COUNT]; /* residual groups switched off */
+    bool relative_levels;      /* spreads, rms and band energies relative to the run's
+                                  other channels (a common level factor cancels) */
     unsigned seed;             /* multi-start points */
     int only_start;            /* 1-based: run that start alone (a cluster unit,
                                   cal_cluster.h); 0: every start */
