@@ -95,6 +95,34 @@ static double mean_std(const sr_channel *ch, int64_t i0, int64_t i1, bool deriv,
     return sqrt(s2 / (double)(n - 1));
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The median of the window: the level of the drive axle's speed or torque
+ * without its spin-ups over single bumps (sparse spikes a mean keeps, whose
+ * timing and size the rebuilt profile cannot reproduce). */
+static double median(const sr_channel *ch, int64_t i0, int64_t i1)
+{
+    size_t n = (size_t)(i1 - i0 + 1);
+    double *v = malloc(n * sizeof *v);
+    if (!v)
+        return NAN;
+    for (size_t i = 0; i < n; i++) {
+        v[i] = ch->data[i0 + (int64_t)i];
+        if (!isfinite(v[i])) {
+            free(v);
+            return NAN;
+        }
+    }
+    qsort(v, n, sizeof *v, cmp_double);
+    double m = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    free(v);
+    return m;
+}
+
 static double band_ms(const sr_channel *ch, int64_t i0, int64_t i1, bool deriv, double f_lo,
                       double f_hi)
 {
@@ -143,6 +171,8 @@ static double statistic(const sr_cal_resid *r, const char *name, bool deriv, con
         return sqrt(band_ms(ch, i0, i1, deriv, RMS_F_LO, RMS_F_HI));
     case SR_CAL_K_BAND:
         return band_ms(ch, i0, i1, deriv, r->f_lo, r->f_hi);
+    case SR_CAL_K_MEDIAN:
+        return median(ch, i0, i1);
     default:
         return NAN;
     }

@@ -213,6 +213,19 @@ static sr_status deflections(builder *b, size_t k, sr_error *err)
     return SR_OK;
 }
 
+/* The track driver follows the motion rebuild's Xg(t), whose speed is in
+ * error by SPEED_NOISE (the zero-velocity updates pin it only on the rests):
+ * a simulation driven at that speed turns its drive axle faster or slower in
+ * proportion, by phi_pb SPEED_NOISE / Vxl. Without it an axle mean at steady
+ * speed (1 rpm in 660) outweighed every deflection residual. */
+static double axle_drive_error(const sr_cal_run *run, const sr_cal_resid *axle)
+{
+    sr_cal_resid q = *axle;
+    snprintf(q.channel, sizeof q.channel, "Vxl");
+    double v = fabs(sr_cal_feature(&q, run->field));
+    return v > 1.0 ? SPEED_NOISE * fabs(axle->field) / v : 0.0;
+}
+
 static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
 {
     sr_cal_problem *c = b->c;
@@ -230,10 +243,13 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
      * 1.2 Hz, sim.h) takes that long to take up the reference from rest */
     double t0 = run->t_launch + (track ? TRACK_SETTLE : c->opts.speed_dt);
     for (double t = t0; t + 0.5 * c->opts.speed_dt <= run->t_hi + 1e-9; t += c->opts.speed_dt) {
-        /* a mean over dt about t: the speed at t without the axle's spin-ups
-         * over single bumps, which the rebuilt profile cannot time exactly */
+        /* the median over dt about t: the speed (torque) at t without the
+         * axle's spin-ups over single bumps, which the rebuilt profile cannot
+         * reproduce. With means, the embedded day's default calibration made
+         * the centre spring 2.64 for 2: a stiffer centre unit spins the axle up
+         * more over the smoother rebuilt profile (docs/calibrate.md) */
         double h = 0.5 * c->opts.speed_dt;
-        sr_cal_resid *r = add(b, k, g, SR_CAL_K_MEAN, name, t - h, t + h);
+        sr_cal_resid *r = add(b, k, g, SR_CAL_K_MEDIAN, name, t - h, t + h);
         if (!r)
             return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "residuals");
         r->field = sr_cal_feature(r, run->field);
@@ -242,7 +258,8 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
             continue;
         }
         double n = samples_in(run, name, r->t_lo, r->t_hi);
-        double rel = track && g == SR_CAL_G_SPEED ? TAU_REL * r->field : 0.0;
+        double rel = track && g == SR_CAL_G_SPEED ? TAU_REL * r->field
+                     : track ? axle_drive_error(run, r) : 0.0;
         r->sigma = sqrt(sc * sc / n + quant2 + floor * floor + rel * rel +
                         process_var(r, run->field, c->opts.speed_dt)) + 1e-9;
         snprintf(r->label, sizeof r->label, "%s %s(%.2f s)", run->id, name, t);

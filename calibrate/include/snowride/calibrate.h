@@ -91,7 +91,8 @@ typedef enum sr_cal_kind {
     SR_CAL_K_MEAN = 0,     /* mean over [t_lo, t_hi] */
     SR_CAL_K_STD,          /* standard deviation over it (compared in ln) */
     SR_CAL_K_RMS,          /* rms of the 0.3-20 Hz band over the window (ln) */
-    SR_CAL_K_BAND          /* mean square in [f_lo, f_hi] over the window (ln) */
+    SR_CAL_K_BAND,         /* mean square in [f_lo, f_hi] over the window (ln) */
+    SR_CAL_K_MEDIAN        /* median over [t_lo, t_hi] */
 } sr_cal_kind;
 
 typedef struct sr_cal_resid {
