@@ -64,11 +64,59 @@ static void singular_flags(sr_cal_problem *c, const gsl_matrix *V, const gsl_vec
     }
 }
 
+/* The cluster-robust ("sandwich") variances of the estimate, clustered by
+ * segment (Liang & Zeger 1986; Cameron & Miller 2015 §VI): the runs over
+ * one segment share its rebuilt profile, whose error against the ground is
+ * a model error the noise weights do not see and which does not average
+ * out within the segment. With P = (J^T J)^-1 and g_s = sum over the
+ * segment's residuals of J_i r_i,
+ *     V = G/(G-1) P (sum_s g_s g_s^T) P,
+ * with Student's t on G-1 degrees of freedom for the interval (few
+ * clusters). Returns G (0 when there are fewer than MIN_CLUSTERS
+ * segments: the noise covariance alone is used then). */
+#define MIN_CLUSTERS 4
+static size_t cluster_var(const sr_cal_problem *c, const double *J,
+                          double P[SR_CAL_MAX_PARAMS][SR_CAL_MAX_PARAMS], double *var)
+{
+    size_t np = c->np, G = 0;
+    const char *seg[SR_CAL_MAX_RUNS];
+    for (size_t k = 0; k < c->nruns; k++) {
+        size_t q = 0;
+        while (q < G && strcmp(seg[q], c->runs[k].segment))
+            q++;
+        if (q == G)
+            seg[G++] = c->runs[k].segment;
+    }
+    if (G < MIN_CLUSTERS || !c->r_end)
+        return 0;
+    double B[SR_CAL_MAX_PARAMS][SR_CAL_MAX_PARAMS] = {{0}};
+    for (size_t q = 0; q < G; q++) {
+        double g[SR_CAL_MAX_PARAMS] = {0};
+        for (size_t i = 0; i < c->nres; i++)
+            if (!strcmp(c->runs[c->res[i].run].segment, seg[q]))
+                for (size_t a = 0; a < np; a++)
+                    g[a] += J[i * np + a] * c->r_end[i];
+        for (size_t a = 0; a < np; a++)
+            for (size_t b = 0; b < np; b++)
+                B[a][b] += g[a] * g[b];
+    }
+    for (size_t a = 0; a < np; a++) {
+        double v = 0;
+        for (size_t m = 0; m < np; m++)
+            for (size_t k = 0; k < np; k++)
+                v += P[a][m] * B[m][k] * P[k][a];
+        var[a] = v * (double)G / (double)(G - 1);
+    }
+    return G;
+}
+
 void sr_cal_statistics(sr_cal_problem *c, const double *J, double chi2)
 {
     size_t n = c->nres, np = c->np;
     double dof = (double)(n - np);
-    double s2 = dof > 0 ? chi2 / dof : NAN;
+    /* s^2 widens the intervals for misfit beyond the noise weights, never
+     * narrows them below the noise */
+    double s2 = dof > 0 ? fmax(1.0, chi2 / dof) : NAN;
     double t = dof > 0 ? gsl_cdf_tdist_Pinv(0.975, dof) : NAN;
     gsl_matrix *A = gsl_matrix_alloc(n, np), *V = gsl_matrix_alloc(np, np);
     gsl_vector *S = gsl_vector_alloc(np), *wk = gsl_vector_alloc(np);
@@ -102,13 +150,25 @@ void sr_cal_statistics(sr_cal_problem *c, const double *J, double chi2)
                 double term = gsl_matrix_get(V, a, k) * gsl_matrix_get(V, b, k);
                 sum += sk > 0 ? term / (sk * sk) : (term != 0 ? INFINITY : 0);
             }
-            cov[a][b] = d[a] > 0 && d[b] > 0 ? s2 * sum / (d[a] * d[b]) : INFINITY;
+            cov[a][b] = d[a] > 0 && d[b] > 0 ? sum / (d[a] * d[b]) : INFINITY;
         }
+    double cvar[SR_CAL_MAX_PARAMS];
+    size_t G = cluster_var(c, J, cov, cvar);
+    double tg = G ? gsl_cdf_tdist_Pinv(0.975, (double)(G - 1)) : NAN;
+    for (size_t a = 0; a < np; a++)
+        for (size_t b = 0; b < np; b++)
+            cov[a][b] *= s2;
     for (size_t j = 0; j < np; j++) {
         sr_cal_param *p = &c->p[j];
+        /* the wider of the noise interval and the segment-clustered one */
+        double hw = t * sqrt(cov[j][j]);
         p->sd = sqrt(cov[j][j]);
-        p->ci_lo = p->value - t * p->sd;
-        p->ci_hi = p->value + t * p->sd;
+        if (G && isfinite(cvar[j]) && tg * sqrt(cvar[j]) > hw) {
+            hw = tg * sqrt(cvar[j]);
+            p->sd = sqrt(cvar[j]);
+        }
+        p->ci_lo = p->value - hw;
+        p->ci_hi = p->value + hw;
         double w = p->hi - p->lo;
         if (p->value - p->lo < AT_BOUND * w || p->hi - p->value < AT_BOUND * w)
             flag(p, "estimate on a bound: the data would take it beyond the bounds");

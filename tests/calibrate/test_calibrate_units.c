@@ -9,6 +9,8 @@
  *   - the statistics on a linear problem whose covariance is known in
  *     closed form (sigma^2 (J^T J)^-1 for two columns), and a problem with
  *     a zero column and one with two identical columns (not identifiable);
+ *   - the segment-clustered sandwich covariance on one parameter (closed
+ *     form), the median, and the relative levels of four sines;
  *   - Broyden's update (cal_jac.c) against its defining properties (Dennis
  *     & Schnabel §8.1): the secant equation J+ du = df, no change on the
  *     directions orthogonal to du, and, on a linear map A, J = A after
@@ -134,7 +136,7 @@ static void test_statistics(void)
         J[2 * i + 1] = 1 / sigma;
         St += t;
         Stt += t * t;
-        double r = (i % 2 ? 1.0 : -1.0) * 0.9; /* residuals of the fit, chi2 = 20 * 0.81 */
+        double r = (i % 2 ? 1.0 : -1.0) * 1.5; /* residuals of the fit, chi2 = 20 * 2.25 */
         chi2 += r * r;
     }
     for (int j = 0; j < 2; j++) {
@@ -165,8 +167,120 @@ static void test_statistics(void)
     sr_cal_statistics(c, J, chi2);
     TEST_ASSERT(!c->p[0].identifiable && !c->p[1].identifiable);
     TEST_ASSERT(strstr(c->p[0].note, "p1") != NULL);
+    /* a fit better than its noise weights (chi2 < n - p): the noise covariance
+     * itself, never narrower (s^2 floored at 1) */
+    for (size_t i = 0; i < 20; i++)
+        J[2 * i + 1] = 1 / sigma;
+    sr_cal_statistics(c, J, chi2 * 0.1);
+    TEST_ASSERT_NEAR(c->p[0].sd, sqrt(var_a / s2), 1e-9 * sqrt(var_a / s2));
     free(c->corr);
     free(c);
+}
+
+/* The segment-clustered sandwich (cal_stats.c) on one parameter, in closed
+ * form: J^T J = sum j_i^2, V = G/(G-1) sum_s (sum_{i in s} j_i r_i)^2 /
+ * (J^T J)^2, the interval t(G-1) sqrt(V) when wider than the noise's. Four
+ * segments whose residuals share a sign within each (a profile error). */
+static void test_cluster(void)
+{
+    sr_cal_problem *c = calloc(1, sizeof *c);
+    c->np = 1;
+    c->nruns = 8;
+    c->nres = 40;
+    c->res = calloc(40, sizeof *c->res);
+    c->r_end = calloc(40, sizeof *c->r_end);
+    double J[40], jj = 0, g[4] = {0}, chi2 = 0;
+    const double shift[4] = {0.8, -0.5, 1.1, -0.9};
+    for (size_t k = 0; k < 8; k++)
+        snprintf(c->runs[k].segment, sizeof c->runs[k].segment, "S%zu", k % 4 + 1);
+    for (size_t i = 0; i < 40; i++) {
+        size_t k = i / 5;
+        c->res[i].run = k;
+        J[i] = 1.0 + 0.1 * (double)(i % 7);
+        c->r_end[i] = shift[k % 4] + 0.2 * ((i % 3) - 1.0);
+        jj += J[i] * J[i];
+        g[k % 4] += J[i] * c->r_end[i];
+        chi2 += c->r_end[i] * c->r_end[i];
+    }
+    snprintf(c->p[0].path, sizeof c->p[0].path, "p");
+    c->p[0].lo = -100;
+    c->p[0].hi = 100;
+    c->p[0].value = 0;
+    sr_cal_statistics(c, J, chi2);
+    double V = 0;
+    for (int q = 0; q < 4; q++)
+        V += g[q] * g[q];
+    V *= 4.0 / 3.0 / (jj * jj);
+    double noise = sqrt(fmax(1.0, chi2 / 39.0) / jj);
+    /* Student t 97.5 %: t(3) = 3.182446, t(39) = 2.022691 (tables) */
+    TEST_ASSERT(3.182446 * sqrt(V) > 2.022691 * noise);
+    TEST_ASSERT_NEAR(c->p[0].sd, sqrt(V), 1e-9 * sqrt(V));
+    TEST_ASSERT_NEAR(c->p[0].ci_hi, 3.182446 * sqrt(V), 1e-5 * sqrt(V));
+    /* three segments: too few clusters, the noise interval alone */
+    for (size_t k = 0; k < 8; k++)
+        snprintf(c->runs[k].segment, sizeof c->runs[k].segment, "S%zu", k % 3 + 1);
+    sr_cal_statistics(c, J, chi2);
+    TEST_ASSERT_NEAR(c->p[0].sd, noise, 1e-9 * noise);
+    free(c->corr);
+    free(c->res);
+    free(c->r_end);
+    free(c);
+}
+
+/* The median (speed and axle residuals) and the relative levels (spreads,
+ * rms, band energies against the run's other channels) against values
+ * written here: a median of a known sequence with spikes; four sines at
+ * one frequency, amplitudes a_k, whose relative rms is ln a_k - mean ln a
+ * (the filters' gain is common and cancels), and does not change when every
+ * channel is scaled alike (a profile roughness factor). */
+static void test_median_relative(void)
+{
+    sr_run *r = sr_run_new("m");
+    double *x = malloc(101 * sizeof *x);
+    for (int i = 0; i < 101; i++)
+        x[i] = i % 10 == 0 ? 50.0 : 2.0 + 0.01 * (i % 10); /* spikes every 10th */
+    sr_run_adopt_channel(r, "phi_pb", "angular velocity", "rad/s", 100, 0, x, 101, NULL, NULL);
+    sr_cal_resid q = {0};
+    snprintf(q.channel, sizeof q.channel, "phi_pb");
+    q.kind = SR_CAL_K_MEDIAN;
+    q.t_lo = 0;
+    q.t_hi = 1.0;
+    /* 101 values: 90 of 2.01..2.09 (10 each), then 11 spikes; sorted, the
+     * 51st is 2.06 (a mean would be 6.5) */
+    TEST_ASSERT_NEAR(sr_cal_feature(&q, r), 2.06, 1e-12);
+    sr_run_free(r);
+
+    const char *names[4] = {"Azl", "phi_pc", "Azs", "Dcs"};
+    const double a[4] = {2.0, 0.3, 3.0, 0.05};
+    double first[4];
+    for (int scale = 1; scale <= 2; scale++) {
+        r = sr_run_new("rel");
+        for (int k = 0; k < 4; k++) {
+            double *y = malloc(5000 * sizeof *y);
+            for (int i = 0; i < 5000; i++)
+                y[i] = scale * a[k] * sin(2 * M_PI * 4.0 * i / 500.0 + k);
+            sr_run_adopt_channel(r, names[k], "x", "-", 500, 0, y, 5000, NULL, NULL);
+        }
+        double lm = 0;
+        for (int k = 0; k < 4; k++)
+            lm += log(a[k]) / 4;
+        for (int k = 0; k < 4; k++) {
+            sr_cal_resid p = {.kind = SR_CAL_K_RMS, .t_lo = 3, .t_hi = 9, .npeer = 4};
+            snprintf(p.channel, sizeof p.channel, "%s", names[k]);
+            for (int m = 0; m < 4; m++)
+                snprintf(p.peer[m], sizeof p.peer[m], "%s", names[m]);
+            /* 5e-3: the 0.3 Hz high-pass, started 1 s before the window, has
+             * not quite settled (each sine has its own phase) */
+            double v = sr_cal_feature(&p, r);
+            TEST_ASSERT_NEAR(v, log(a[k]) - lm, 5e-3);
+            if (scale == 1)
+                first[k] = v;
+            else /* every channel x 2: a common factor cancels exactly */
+                sr_check_close("relative rms, all channels doubled", v, first[k], 1e-12,
+                               "the same value");
+        }
+        sr_run_free(r);
+    }
 }
 
 static void test_broyden(void)
@@ -234,6 +348,8 @@ int main(void)
     test_transform();
     test_parse();
     test_statistics();
+    test_cluster();
+    test_median_relative();
     test_broyden();
     return sr_test_end();
 }
