@@ -5,22 +5,32 @@
  *   static  Dcs Dll Dlr Dp mean on the initial rest      springs + preloads
  *           (§4.2 Tables 4.1-4.2: the static deflections)
  *   mean    the same over the coasting window             (§4.3.2 Table 4.4 "Mean")
- *   spread  their standard deviations over it (ln)        rate vs preload
- *   speed   Vxl(t), means over speed_dt from the launch        rail friction, traction
+ *   launch  the same over the launch                      rates: the drive torque's
+ *           load change (§2.5.2, eq. 3.16) moves them by delta F / k
+ *   spread  their standard deviations over it             rate vs preload
+ *   speed   tau_b(t) (Vxl(t) under the torque replay), medians over speed_dt
+ *           from the launch                               rail friction, traction
  *           (§4.3.1: "initial slope" of Vxl, eq. 3.3 drag, eq. 3.16 traction)
  *   axle    phi_pb(t) likewise                            traction (slip, eq. 3.15)
- *   rms     0.3-20 Hz rms of Azl phi_pc Azs dDcs/dt (ln)  dampers (Table 4.3 RMS)
- *   band    their energies in 0.5-2, 2-6, 6-20 Hz (ln)    dampers (§4.3.1 Fig. 4.2 PSDs)
+ *   rms     0.3-20 Hz rms of Azl phi_pc Azs dDcs/dt       dampers (Table 4.3 RMS)
+ *   band    energies of Azl phi_pc Azs dDcs/dt in 0.5-2, 2-6 Hz
+ *                                                         dampers (§4.3.1 Fig. 4.2 PSDs)
+ *
+ * With relative levels (the default) a spread, rms or band residual is the
+ * channel's ln level less the mean ln level of the run's other channels of
+ * the group (cal_feature.c): the rebuilt profile's roughness error scales a
+ * run's levels alike and cancels.
  *
  * Noise: a window mean's is the channel's scatter on the rest (sensor noise)
  * over the number of samples and its quantisation (a 12-bit logger over the
  * channel's range, Table 2.3; step^2/12, not averaged away: a still signal
  * quantises to the same step in every sample), plus, for means over a moving run, the
- * sampling variance of a mean of a random signal (process_var); a Vxl mean's
+ * sampling variance of a mean of a random signal (process_var); a Vxl median's
  * also
  * SPEED_NOISE (the motion rebuild's speed error, which the rest cannot show:
  * the zero-velocity update pins it to zero there); an axle-speed sample's
- * plus one rpm (the timing light's resolution); a statistic over a window
+ * plus one rpm (the timing light's resolution) and, in track mode, that
+ * speed error carried to the axle; a statistic over a window
  * of T seconds of a band B Hz wide varies by 1/sqrt(B T) in ln (energy) or
  * half that (rms, std): the chi-square sampling law of a spectral estimate
  * (Bendat & Piersol, Random Data, §8.5). */
@@ -274,35 +284,37 @@ static sr_status dynamics(builder *b, size_t k, sr_cal_group g, sr_error *err)
     const sr_cal_run *run = &c->runs[k];
     double T = run->t_hi - run->t_lo;
     size_t nb = g == SR_CAL_G_RMS ? 1 : sizeof BANDS / sizeof *BANDS;
-    for (size_t i = 0; i < 4; i++) {
+    const char *const *chans = DYN;
+    const unsigned nch = 4;
+    for (size_t i = 0; i < nch; i++) {
         for (size_t j = 0; j < nb; j++) {
             sr_cal_resid *r = add(b, k, g, g == SR_CAL_G_RMS ? SR_CAL_K_RMS : SR_CAL_K_BAND,
-                                  DYN[i], run->t_lo, run->t_hi);
+                                  chans[i], run->t_lo, run->t_hi);
             if (!r)
                 return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "residuals");
-            r->deriv = !strcmp(DYN[i], "Dcs");
+            r->deriv = !strcmp(chans[i], "Dcs");
             r->f_lo = g == SR_CAL_G_RMS ? 0.3 : BANDS[j][0];
             r->f_hi = g == SR_CAL_G_RMS ? 20.0 : BANDS[j][1];
             r->field = sr_cal_feature(r, run->field);
             if (!(r->field > 0))
-                return missing(run, DYN[i], g, err);
+                return missing(run, chans[i], g, err);
             r->sigma = g == SR_CAL_G_RMS ? 0.5 / sqrt(RMS_BAND * T)
                                          : 1.0 / sqrt((r->f_hi - r->f_lo) * T);
             if (c->opts.relative_levels) {
-                r->npeer = 4;
-                for (size_t m = 0; m < 4; m++)
-                    snprintf(r->peer[m], sizeof r->peer[m], "%s%s", DYN[m],
-                             strcmp(DYN[m], "Dcs") ? "" : "'");
+                r->npeer = nch;
+                for (size_t m = 0; m < nch; m++)
+                    snprintf(r->peer[m], sizeof r->peer[m], "%s%s", chans[m],
+                             strcmp(chans[m], "Dcs") ? "" : "'");
                 r->field = sr_cal_feature(r, run->field);
                 if (!isfinite(r->field))
-                    return missing(run, DYN[i], g, err);
-                r->sigma *= sqrt(0.75);
+                    return missing(run, chans[i], g, err);
+                r->sigma *= sqrt(1.0 - 1.0 / nch);
             }
             if (g == SR_CAL_G_RMS)
-                snprintf(r->label, sizeof r->label, "%s %s%s rms", run->id, DYN[i],
+                snprintf(r->label, sizeof r->label, "%s %s%s rms", run->id, chans[i],
                          r->deriv ? "'" : "");
             else
-                snprintf(r->label, sizeof r->label, "%s %s%s %g-%g Hz", run->id, DYN[i],
+                snprintf(r->label, sizeof r->label, "%s %s%s %g-%g Hz", run->id, chans[i],
                          r->deriv ? "'" : "", r->f_lo, r->f_hi);
         }
     }

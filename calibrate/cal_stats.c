@@ -1,9 +1,11 @@
 /* cal_stats.c — what the fit can say about each parameter: the covariance
  * s^2 (J^T J)^-1 of the linearised weighted least-squares problem at the
- * estimate (Seber & Wild, Nonlinear Regression, §5.1), s^2 = chi2/(n-p) so
- * that model error the noise weights do not cover widens the intervals
- * instead of hiding in them; 95 % intervals with Student's t on n-p degrees
- * of freedom; the correlation matrix; and the identifiability checks:
+ * estimate (Seber & Wild, Nonlinear Regression, §5.1), s^2 = max(1,
+ * chi2/(n-p)) so that model error the noise weights do not cover widens the
+ * intervals instead of hiding in them (and a fit better than its weights
+ * does not narrow them); 95 % intervals with Student's t on n-p degrees of
+ * freedom, or the segment-clustered sandwich's when wider (cluster_var); the
+ * correlation matrix; and the identifiability checks:
  *
  *   - a Jacobian column of zero (no residual moves the parameter);
  *   - a near-singular Jacobian: the columns, scaled to unit length, have a

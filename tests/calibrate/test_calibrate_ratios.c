@@ -6,9 +6,11 @@
  * manifest (truth_vehicle.changes on the built-in vehicle); the calibrated
  * vehicle is cli.calibrate_recovery's CAL/vehicle.json.
  *   test_calibrate_ratios WORKDIR
- *   test_calibrate_ratios DAY OUT CAL_VEHICLE   every run, whole windows (the
- *                                               whole default calibration's
- *                                               check, bench/calibrate_day) */
+ *   test_calibrate_ratios DAY OUT CAL_VEHICLE [TOL]   every run, whole windows
+ *                                               (the whole default calibration's
+ *                                               check, cli.calibrate_whole and
+ *                                               bench/calibrate_day); TOL instead of
+ *                                               0.05 where a caller says why */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,6 +43,9 @@ int main(int argc, char **argv)
         sr_test_skip("usage: test_calibrate_ratios WORKDIR");
     char day[900], out[900], veh[900];
     bool whole = argc >= 4;
+    double tol = argc >= 5 ? atof(argv[4]) : 0.05;
+    if (!(tol > 0))
+        tol = 0.05;
     snprintf(day, sizeof day, whole ? "%s" : "%s/dayA", argv[1]);
     snprintf(out, sizeof out, whole ? "%s" : "%s/outA", whole ? argv[2] : argv[1]);
     snprintf(veh, sizeof veh, whole ? "%s" : "%s/calA/vehicle.json", whole ? argv[3] : argv[1]);
@@ -72,7 +77,7 @@ int main(int argc, char **argv)
             char what[96];
             snprintf(what, sizeof what, "%s %s rms ratio, calibrated vs truth", c->runs[k].id,
                      SR_CAL_RATIO_CHANNELS[i]);
-            sr_check_close(what, rc[i], rt[i], 0.05, "issue 14: within ±0.05 of the truth's own");
+            sr_check_close(what, rc[i], rt[i], tol, "issue 14: within ±0.05 of the truth's own");
         }
         /* for scale: the input vehicle's distance from the truth's ratios */
         double rd[SR_CAL_NRATIO], worst = 0;

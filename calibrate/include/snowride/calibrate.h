@@ -11,19 +11,23 @@
  * region Levenberg-Marquardt, optionally with geodesic acceleration) to residuals chosen
  * for what each parameter moves (cal_resid.c):
  *
- *   static / steady mean deflections Dcs Dll Dlr Dp   springs and preloads
+ *   static / steady / launch mean deflections          springs and preloads
+ *   Dcs Dll Dlr Dp
  *   deflection spread (std) over the coasting window  spring rates vs preloads
  *   tau_b(t) to follow the field's X(t), phi_pb(t)    rail friction, traction
- *   (or Vxl(t), phi_pb(t) under the replayed torque)
+ *   (or Vxl(t), phi_pb(t) under the replayed torque), medians
  *   rms and band energies of Azl phi_pc Azs dDcs/dt    dampers
+ *   (spreads, rms and bands relative to the run's other channels)
  *
  * each divided by its measurement noise (the channel's scatter on the rest,
  * the sensor resolution, and for spectral estimates their own sampling
  * variance). Bounds are kept by a logistic transformation; the Jacobian is
  * by forward differences, its columns simulated in parallel threads (each
  * its own sr_sim and vehicle copy, sim.h). Estimates come with 95 %
- * intervals from the covariance (scaled by the residual variance), the
- * correlation matrix and identifiability flags.
+ * intervals from the covariance (scaled by the residual variance, and
+ * clustered by segment when the runs cover 4 or more: the runs over one
+ * segment share its rebuilt profile's error), the correlation matrix and
+ * identifiability flags.
  *
  * Nothing here prints; errors come back as sr_status + sr_error. */
 #ifndef SNOWRIDE_CALIBRATE_H
@@ -242,8 +246,10 @@ sr_status sr_cal_eval(sr_cal_problem *c, size_t K, const double *X, double *R, s
 sr_status sr_cal_solve(sr_cal_problem *c, sr_error *err);
 
 /* After the fit, from the weighted Jacobian at the estimate (n x np,
- * row-major, d r / d x): standard errors scaled by chi2/(n-p), 95 %
- * intervals (Student t), correlations, identifiability (cal_stats.c). */
+ * row-major, d r / d x) and c->r_end: standard errors scaled by
+ * max(1, chi2/(n-p)), or the segment-clustered sandwich's when wider (4 or
+ * more segments), 95 % intervals (Student t), correlations,
+ * identifiability (cal_stats.c). */
 void sr_cal_statistics(sr_cal_problem *c, const double *J, double chi2);
 
 /* ---- outputs ------------------------------------------------------ */
