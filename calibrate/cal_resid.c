@@ -5,22 +5,32 @@
  *   static  Dcs Dll Dlr Dp mean on the initial rest      springs + preloads
  *           (§4.2 Tables 4.1-4.2: the static deflections)
  *   mean    the same over the coasting window             (§4.3.2 Table 4.4 "Mean")
- *   spread  their standard deviations over it (ln)        rate vs preload
- *   speed   Vxl(t), means over speed_dt from the launch        rail friction, traction
+ *   launch  the same over the launch                      rates: the drive torque's
+ *           load change (§2.5.2, eq. 3.16) moves them by delta F / k
+ *   spread  their standard deviations over it             rate vs preload
+ *   speed   tau_b(t) (Vxl(t) under the torque replay), medians over speed_dt
+ *           from the launch                               rail friction, traction
  *           (§4.3.1: "initial slope" of Vxl, eq. 3.3 drag, eq. 3.16 traction)
  *   axle    phi_pb(t) likewise                            traction (slip, eq. 3.15)
- *   rms     0.3-20 Hz rms of Azl phi_pc Azs dDcs/dt (ln)  dampers (Table 4.3 RMS)
- *   band    their energies in 0.5-2, 2-6, 6-20 Hz (ln)    dampers (§4.3.1 Fig. 4.2 PSDs)
+ *   rms     0.3-20 Hz rms of Azl phi_pc Azs dDcs/dt       dampers (Table 4.3 RMS)
+ *   band    energies of Azl phi_pc Azs dDcs/dt in 0.5-2, 2-6 Hz
+ *                                                         dampers (§4.3.1 Fig. 4.2 PSDs)
+ *
+ * With relative levels (the default) a spread, rms or band residual is the
+ * channel's ln level less the mean ln level of the run's other channels of
+ * the group (cal_feature.c): the rebuilt profile's roughness error scales a
+ * run's levels alike and cancels.
  *
  * Noise: a window mean's is the channel's scatter on the rest (sensor noise)
  * over the number of samples and its quantisation (a 12-bit logger over the
  * channel's range, Table 2.3; step^2/12, not averaged away: a still signal
  * quantises to the same step in every sample), plus, for means over a moving run, the
- * sampling variance of a mean of a random signal (process_var); a Vxl mean's
+ * sampling variance of a mean of a random signal (process_var); a Vxl median's
  * also
  * SPEED_NOISE (the motion rebuild's speed error, which the rest cannot show:
  * the zero-velocity update pins it to zero there); an axle-speed sample's
- * plus one rpm (the timing light's resolution); a statistic over a window
+ * plus one rpm (the timing light's resolution) and, in track mode, that
+ * speed error carried to the axle; a statistic over a window
  * of T seconds of a band B Hz wide varies by 1/sqrt(B T) in ln (energy) or
  * half that (rms, std): the chi-square sampling law of a spectral estimate
  * (Bendat & Piersol, Random Data, §8.5). */
@@ -58,12 +68,12 @@
 
 static const char *const DEFL[] = {"Dcs", "Dll", "Dlr", "Dp"};
 static const char *const DYN[] = {"Azl", "phi_pc", "Azs", "Dcs"};
-static const double BANDS[][2] = {{0.5, 2.0}, {2.0, 6.0}, {6.0, 20.0}};
+static const double BANDS[][2] = {{0.5, 2.0}, {2.0, 6.0}};
 
 const char *sr_cal_group_name(sr_cal_group g)
 {
-    static const char *const names[] = {"static", "mean", "spread", "speed",
-                                        "axle",   "rms",  "band"};
+    static const char *const names[] = {"static", "mean",  "launch", "spread",
+                                        "speed",  "axle", "rms",    "band"};
     return (unsigned)g < SR_CAL_G_COUNT ? names[g] : "?";
 }
 
@@ -136,45 +146,94 @@ static sr_status missing(const sr_cal_run *run, const char *ch, sr_cal_group g, 
                         run->id, ch, sr_cal_group_name(g), sr_cal_group_name(g));
 }
 
+/* The window of a deflection group: the rest, the launch (from
+ * LAUNCH_SETTLE after it leaves the rest to the coasting window: the drive
+ * torque's known load change, eq. 3.16, squats the rear and lifts the
+ * skis, so the change of the means from the rest is delta F / k whatever
+ * the preload), or the coasting window. False when the run has none. */
+#define LAUNCH_SETTLE 1.0
+#define MIN_LAUNCH 0.5
+static bool defl_window(const sr_cal_run *run, sr_cal_group g, double *lo, double *hi)
+{
+    *lo = g == SR_CAL_G_STATIC ? run->t_rest_lo
+          : g == SR_CAL_G_LAUNCH ? run->t_launch + LAUNCH_SETTLE : run->t_lo;
+    *hi = g == SR_CAL_G_STATIC ? run->t_rest_hi : g == SR_CAL_G_LAUNCH ? run->t_lo : run->t_hi;
+    return *hi - *lo >= (g == SR_CAL_G_STATIC ? MIN_REST : g == SR_CAL_G_LAUNCH ? MIN_LAUNCH : 0);
+}
+
+/* Relative spreads: each deflection's std against the run's others that
+ * move (a travel resting on its stop has none), when levels are relative. */
+static unsigned spread_peers(const sr_cal_run *run, double t_lo, double t_hi, char peer[4][16])
+{
+    unsigned n = 0;
+    for (size_t i = 0; i < 4; i++) {
+        sr_cal_resid q = {.kind = SR_CAL_K_STD, .t_lo = t_lo, .t_hi = t_hi};
+        snprintf(q.channel, sizeof q.channel, "%s", DEFL[i]);
+        if (sr_cal_feature(&q, run->field) > 0)
+            snprintf(peer[n++], 16, "%s", DEFL[i]);
+    }
+    return n;
+}
+
 static sr_status deflections(builder *b, size_t k, sr_error *err)
 {
     sr_cal_problem *c = b->c;
     const sr_cal_run *run = &c->runs[k];
-    bool rest = run->t_rest_hi - run->t_rest_lo >= MIN_REST;
     double T = run->t_hi - run->t_lo;
+    char peer[4][16];
+    unsigned npeer = c->opts.relative_levels ? spread_peers(run, run->t_lo, run->t_hi, peer) : 0;
     for (size_t i = 0; i < 4; i++) {
         double sc, step;
         channel_noise(run, DEFL[i], &sc, &step);
         double noise2 = sc * sc, quant2 = step * step / 12.0;
         for (int g = SR_CAL_G_STATIC; g <= SR_CAL_G_SPREAD; g++) {
-            if (c->opts.no_groups[g] || (g == SR_CAL_G_STATIC && !rest))
+            double lo, hi;
+            if (c->opts.no_groups[g] || !defl_window(run, (sr_cal_group)g, &lo, &hi))
                 continue;
-            double lo = g == SR_CAL_G_STATIC ? run->t_rest_lo : run->t_lo;
-            double hi = g == SR_CAL_G_STATIC ? run->t_rest_hi : run->t_hi;
-            sr_cal_resid *r = add(b, k, (sr_cal_group)g,
-                                  g == SR_CAL_G_SPREAD ? SR_CAL_K_STD : SR_CAL_K_MEAN,
+            bool spread = g == SR_CAL_G_SPREAD;
+            sr_cal_resid *r = add(b, k, (sr_cal_group)g, spread ? SR_CAL_K_STD : SR_CAL_K_MEAN,
                                   DEFL[i], lo, hi);
             if (!r)
                 return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "residuals");
             r->field = sr_cal_feature(r, run->field);
             if (!isfinite(r->field))
                 return missing(run, DEFL[i], (sr_cal_group)g, err);
-            if (g == SR_CAL_G_SPREAD && !(r->field > 0)) {
+            if (spread && !(r->field > 0)) {
                 c->nres--; /* a travel resting on its stop: no spread to compare */
                 continue;
             }
             double n = samples_in(run, DEFL[i], lo, hi);
-            if (g == SR_CAL_G_SPREAD)
+            if (spread) {
                 r->sigma = 0.5 / sqrt(DEFL_BAND * T);
-            else if (g == SR_CAL_G_STATIC)
+                if (npeer > 1) {
+                    r->npeer = npeer;
+                    memcpy(r->peer, peer, sizeof peer);
+                    r->field = sr_cal_feature(r, run->field);
+                    r->sigma *= sqrt(1.0 - 1.0 / npeer);
+                }
+            } else if (g == SR_CAL_G_STATIC) {
                 r->sigma = sqrt(noise2 / n + quant2 + STATIC_GROUND * STATIC_GROUND);
-            else
-                r->sigma = sqrt(noise2 / n + quant2 + process_var(r, run->field, T)) + 1e-7;
+            } else {
+                r->sigma = sqrt(noise2 / n + quant2 + process_var(r, run->field, hi - lo)) + 1e-7;
+            }
             snprintf(r->label, sizeof r->label, "%s %s %s", run->id, DEFL[i],
                      sr_cal_group_name((sr_cal_group)g));
         }
     }
     return SR_OK;
+}
+
+/* The track driver follows the motion rebuild's Xg(t), whose speed is in
+ * error by SPEED_NOISE (the zero-velocity updates pin it only on the rests):
+ * a simulation driven at that speed turns its drive axle faster or slower in
+ * proportion, by phi_pb SPEED_NOISE / Vxl. Without it an axle mean at steady
+ * speed (1 rpm in 660) outweighed every deflection residual. */
+static double axle_drive_error(const sr_cal_run *run, const sr_cal_resid *axle)
+{
+    sr_cal_resid q = *axle;
+    snprintf(q.channel, sizeof q.channel, "Vxl");
+    double v = fabs(sr_cal_feature(&q, run->field));
+    return v > 1.0 ? SPEED_NOISE * fabs(axle->field) / v : 0.0;
 }
 
 static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
@@ -194,10 +253,13 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
      * 1.2 Hz, sim.h) takes that long to take up the reference from rest */
     double t0 = run->t_launch + (track ? TRACK_SETTLE : c->opts.speed_dt);
     for (double t = t0; t + 0.5 * c->opts.speed_dt <= run->t_hi + 1e-9; t += c->opts.speed_dt) {
-        /* a mean over dt about t: the speed at t without the axle's spin-ups
-         * over single bumps, which the rebuilt profile cannot time exactly */
+        /* the median over dt about t: the speed (torque) at t without the
+         * axle's spin-ups over single bumps, which the rebuilt profile cannot
+         * reproduce. With means, the embedded day's default calibration made
+         * the centre spring 2.64 for 2: a stiffer centre unit spins the axle up
+         * more over the smoother rebuilt profile (docs/calibrate.md) */
         double h = 0.5 * c->opts.speed_dt;
-        sr_cal_resid *r = add(b, k, g, SR_CAL_K_MEAN, name, t - h, t + h);
+        sr_cal_resid *r = add(b, k, g, SR_CAL_K_MEDIAN, name, t - h, t + h);
         if (!r)
             return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "residuals");
         r->field = sr_cal_feature(r, run->field);
@@ -206,7 +268,8 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
             continue;
         }
         double n = samples_in(run, name, r->t_lo, r->t_hi);
-        double rel = track && g == SR_CAL_G_SPEED ? TAU_REL * r->field : 0.0;
+        double rel = track && g == SR_CAL_G_SPEED ? TAU_REL * r->field
+                     : track ? axle_drive_error(run, r) : 0.0;
         r->sigma = sqrt(sc * sc / n + quant2 + floor * floor + rel * rel +
                         process_var(r, run->field, c->opts.speed_dt)) + 1e-9;
         snprintf(r->label, sizeof r->label, "%s %s(%.2f s)", run->id, name, t);
@@ -221,25 +284,37 @@ static sr_status dynamics(builder *b, size_t k, sr_cal_group g, sr_error *err)
     const sr_cal_run *run = &c->runs[k];
     double T = run->t_hi - run->t_lo;
     size_t nb = g == SR_CAL_G_RMS ? 1 : sizeof BANDS / sizeof *BANDS;
-    for (size_t i = 0; i < 4; i++) {
+    const char *const *chans = DYN;
+    const unsigned nch = 4;
+    for (size_t i = 0; i < nch; i++) {
         for (size_t j = 0; j < nb; j++) {
             sr_cal_resid *r = add(b, k, g, g == SR_CAL_G_RMS ? SR_CAL_K_RMS : SR_CAL_K_BAND,
-                                  DYN[i], run->t_lo, run->t_hi);
+                                  chans[i], run->t_lo, run->t_hi);
             if (!r)
                 return sr_error_set(err, SR_E_NOMEM, NULL, -1, -1, "residuals");
-            r->deriv = !strcmp(DYN[i], "Dcs");
+            r->deriv = !strcmp(chans[i], "Dcs");
             r->f_lo = g == SR_CAL_G_RMS ? 0.3 : BANDS[j][0];
             r->f_hi = g == SR_CAL_G_RMS ? 20.0 : BANDS[j][1];
             r->field = sr_cal_feature(r, run->field);
             if (!(r->field > 0))
-                return missing(run, DYN[i], g, err);
+                return missing(run, chans[i], g, err);
             r->sigma = g == SR_CAL_G_RMS ? 0.5 / sqrt(RMS_BAND * T)
                                          : 1.0 / sqrt((r->f_hi - r->f_lo) * T);
+            if (c->opts.relative_levels) {
+                r->npeer = nch;
+                for (size_t m = 0; m < nch; m++)
+                    snprintf(r->peer[m], sizeof r->peer[m], "%s%s", chans[m],
+                             strcmp(chans[m], "Dcs") ? "" : "'");
+                r->field = sr_cal_feature(r, run->field);
+                if (!isfinite(r->field))
+                    return missing(run, chans[i], g, err);
+                r->sigma *= sqrt(1.0 - 1.0 / nch);
+            }
             if (g == SR_CAL_G_RMS)
-                snprintf(r->label, sizeof r->label, "%s %s%s rms", run->id, DYN[i],
+                snprintf(r->label, sizeof r->label, "%s %s%s rms", run->id, chans[i],
                          r->deriv ? "'" : "");
             else
-                snprintf(r->label, sizeof r->label, "%s %s%s %g-%g Hz", run->id, DYN[i],
+                snprintf(r->label, sizeof r->label, "%s %s%s %g-%g Hz", run->id, chans[i],
                          r->deriv ? "'" : "", r->f_lo, r->f_hi);
         }
     }
@@ -268,7 +343,8 @@ sr_status cal_build_residuals(sr_cal_problem *c, sr_error *err)
 
 double cal_weighted(const sr_cal_resid *r, double sim)
 {
-    bool ln = r->kind == SR_CAL_K_STD || r->kind == SR_CAL_K_RMS || r->kind == SR_CAL_K_BAND;
+    bool ln = !r->npeer &&
+              (r->kind == SR_CAL_K_STD || r->kind == SR_CAL_K_RMS || r->kind == SR_CAL_K_BAND);
     if (!isfinite(sim) || (ln && !(sim > 0)))
         return SR_CAL_PENALTY;
     double d = ln ? log(sim / r->field) : sim - r->field;

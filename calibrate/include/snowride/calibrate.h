@@ -11,19 +11,23 @@
  * region Levenberg-Marquardt, optionally with geodesic acceleration) to residuals chosen
  * for what each parameter moves (cal_resid.c):
  *
- *   static / steady mean deflections Dcs Dll Dlr Dp   springs and preloads
+ *   static / steady / launch mean deflections          springs and preloads
+ *   Dcs Dll Dlr Dp
  *   deflection spread (std) over the coasting window  spring rates vs preloads
  *   tau_b(t) to follow the field's X(t), phi_pb(t)    rail friction, traction
- *   (or Vxl(t), phi_pb(t) under the replayed torque)
+ *   (or Vxl(t), phi_pb(t) under the replayed torque), medians
  *   rms and band energies of Azl phi_pc Azs dDcs/dt    dampers
+ *   (spreads, rms and bands relative to the run's other channels)
  *
  * each divided by its measurement noise (the channel's scatter on the rest,
  * the sensor resolution, and for spectral estimates their own sampling
  * variance). Bounds are kept by a logistic transformation; the Jacobian is
  * by forward differences, its columns simulated in parallel threads (each
  * its own sr_sim and vehicle copy, sim.h). Estimates come with 95 %
- * intervals from the covariance (scaled by the residual variance), the
- * correlation matrix and identifiability flags.
+ * intervals from the covariance (scaled by the residual variance, and
+ * clustered by segment when the runs cover 4 or more: the runs over one
+ * segment share its rebuilt profile's error), the correlation matrix and
+ * identifiability flags.
  *
  * Nothing here prints; errors come back as sr_status + sr_error. */
 #ifndef SNOWRIDE_CALIBRATE_H
@@ -77,6 +81,7 @@ double sr_cal_dxdu(const sr_cal_param *p, double u);
 typedef enum sr_cal_group {
     SR_CAL_G_STATIC = 0,   /* deflection means on the initial rest */
     SR_CAL_G_MEAN,         /* deflection means over the coasting window */
+    SR_CAL_G_LAUNCH,       /* deflection means over the launch (known load change) */
     SR_CAL_G_SPREAD,       /* deflection standard deviations over it */
     SR_CAL_G_SPEED,        /* tau_b(t) (track) or Vxl(t) (torque replay): means over speed_dt */
     SR_CAL_G_AXLE,         /* phi_pb(t): likewise */
@@ -90,7 +95,8 @@ typedef enum sr_cal_kind {
     SR_CAL_K_MEAN = 0,     /* mean over [t_lo, t_hi] */
     SR_CAL_K_STD,          /* standard deviation over it (compared in ln) */
     SR_CAL_K_RMS,          /* rms of the 0.3-20 Hz band over the window (ln) */
-    SR_CAL_K_BAND          /* mean square in [f_lo, f_hi] over the window (ln) */
+    SR_CAL_K_BAND,         /* mean square in [f_lo, f_hi] over the window (ln) */
+    SR_CAL_K_MEDIAN        /* median over [t_lo, t_hi] */
 } sr_cal_kind;
 
 typedef struct sr_cal_resid {
@@ -101,6 +107,12 @@ typedef struct sr_cal_resid {
     bool deriv;            /* of its time derivative (dDcs/dt) */
     double t_lo, t_hi;     /* s from the run start */
     double f_lo, f_hi;     /* Hz, BAND */
+    /* relative: the feature is ln(value) less the mean ln(value) of the same
+     * statistic of the npeer channels peer[] (the channel among them): a
+     * common factor of a run's levels (the rebuilt profile's roughness
+     * error) cancels */
+    unsigned npeer;
+    char peer[4][16];
     double field;          /* the field run's value */
     double sigma;          /* its noise: residual = (sim - field)/sigma, or
                               ln(sim/field)/sigma for STD, RMS, BAND */
@@ -157,6 +169,8 @@ typedef struct sr_cal_opts {
                                   0: a difference Jacobian at every accepted step) */
     double rtol;               /* integrator rtol of the calibration runs (1e-4) */
     bool no_groups[SR_CAL_G_COUNT]; /* residual groups switched off */
+    bool relative_levels;      /* spreads, rms and band energies relative to the run's
+                                  other channels (a common level factor cancels) */
     unsigned seed;             /* multi-start points */
     int only_start;            /* 1-based: run that start alone (a cluster unit,
                                   cal_cluster.h); 0: every start */
@@ -232,8 +246,10 @@ sr_status sr_cal_eval(sr_cal_problem *c, size_t K, const double *X, double *R, s
 sr_status sr_cal_solve(sr_cal_problem *c, sr_error *err);
 
 /* After the fit, from the weighted Jacobian at the estimate (n x np,
- * row-major, d r / d x): standard errors scaled by chi2/(n-p), 95 %
- * intervals (Student t), correlations, identifiability (cal_stats.c). */
+ * row-major, d r / d x) and c->r_end: standard errors scaled by
+ * max(1, chi2/(n-p)), or the segment-clustered sandwich's when wider (4 or
+ * more segments), 95 % intervals (Student t), correlations,
+ * identifiability (cal_stats.c). */
 void sr_cal_statistics(sr_cal_problem *c, const double *J, double chi2);
 
 /* ---- outputs ------------------------------------------------------ */
