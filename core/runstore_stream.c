@@ -118,19 +118,26 @@ static size_t queue_avail(const queue *q)
     return (size_t)((q->spill_w - q->spill_r) / (int64_t)sizeof(double)) + q->len;
 }
 
-/* Take n samples (n <= queue_avail) into dst, the oldest first. */
-static sr_status queue_take(sr_run_stream *w, queue *q, double *dst, size_t n, sr_error *err)
+/* Take n samples (n <= queue_avail) into dst[0], dst[stride], ..., the
+ * oldest first (stride > 1: straight into the interleaved frames; what is
+ * spilled comes back through tmp, CHUNK_FRAMES samples). */
+static sr_status queue_take(sr_run_stream *w, queue *q, double *dst, size_t stride, size_t n,
+                            double *tmp, sr_error *err)
 {
     while (n > 0 && q->spill_w > q->spill_r) {
-        size_t bytes = n * sizeof *dst;
+        size_t bytes = (stride == 1 ? n : (n < CHUNK_FRAMES ? n : CHUNK_FRAMES)) * sizeof *dst;
         if ((int64_t)bytes > q->spill_w - q->spill_r)
             bytes = (size_t)(q->spill_w - q->spill_r);
-        ssize_t k = pread(q->spill, dst, bytes, (off_t)q->spill_r);
+        double *into = stride == 1 ? dst : tmp;
+        ssize_t k = pread(q->spill, into, bytes, (off_t)q->spill_r);
         if (k <= 0 || k % (ssize_t)sizeof *dst)
             return sr_error_set(err, SR_E_IO, w->target, -1, -1, "spill file read failed");
         q->spill_r += k;
-        dst += (size_t)k / sizeof *dst;
-        n -= (size_t)k / sizeof *dst;
+        size_t got = (size_t)k / sizeof *dst;
+        for (size_t i = 0; stride > 1 && i < got; i++)
+            dst[i * stride] = tmp[i];
+        dst += got * stride;
+        n -= got;
     }
     if (q->spill_w == q->spill_r && q->spill >= 0) {
         /* all read back: start the spill file over */
@@ -138,28 +145,49 @@ static sr_status queue_take(sr_run_stream *w, queue *q, double *dst, size_t n, s
         if (ftruncate(q->spill, 0) != 0)
             return sr_error_set(err, SR_E_IO, w->target, -1, -1, "spill file truncate failed");
     }
-    memcpy(dst, q->buf + q->head, n * sizeof *dst);
+    const double *src = q->buf + q->head;
+    if (stride == 1)
+        memcpy(dst, src, n * sizeof *dst);
+    else
+        for (size_t i = 0; i < n; i++)
+            dst[i * stride] = src[i];
     q->head += n;
     q->len -= n;
     return SR_OK;
 }
 
-/* nf frames of file f: columns that have run out are padded with NaN, as the
- * whole-run writer pads shorter channels. */
-static sr_status write_frames(sr_run_stream *w, rate_file *f, size_t nf, sr_error *err)
+/* nf frames of file f to libsndfile: column dc (< ncol) from dv, the caller's
+ * block (the next samples of that column, its queue empty), the others from
+ * their queues; columns that have run out are padded with NaN, as the
+ * whole-run writer pads shorter channels. A one-column file is written from
+ * the caller's block or the queue's memory without a copy (libsndfile writes
+ * host-order doubles from the pointer given). */
+static sr_status put_frames(sr_run_stream *w, rate_file *f, size_t nf, size_t dc, const double *dv,
+                            sr_error *err)
 {
     sr_status s = SR_OK;
-    for (size_t c = 0; c < f->ncol && s == SR_OK; c++) {
+    const double *out = w->frame_buf;
+    queue *q0 = &w->q[f->cols[0]];
+    if (f->ncol == 1 && dv)
+        out = dv;
+    else if (f->ncol == 1 && q0->spill_w == q0->spill_r && q0->len >= nf) {
+        out = q0->buf + q0->head; /* (consumed here; nothing writes it before sf_writef) */
+        q0->head += nf;
+        q0->len -= nf;
+    }
+    for (size_t c = 0; c < f->ncol && s == SR_OK && out == w->frame_buf; c++) {
+        double *dst = w->frame_buf + c;
+        if (c == dc && dv) {
+            for (size_t k = 0; k < nf; k++)
+                dst[k * f->ncol] = dv[k];
+            continue;
+        }
         queue *q = &w->q[f->cols[c]];
         size_t have = queue_avail(q);
         size_t take = have < nf ? have : nf;
-        double *dst = f->ncol == 1 ? w->frame_buf : w->col_buf;
-        s = queue_take(w, q, dst, take, err);
+        s = queue_take(w, q, dst, f->ncol, take, w->col_buf, err);
         for (size_t k = take; k < nf; k++)
-            dst[k] = NAN;
-        if (f->ncol > 1)
-            for (size_t k = 0; k < nf; k++)
-                w->frame_buf[k * f->ncol + c] = dst[k];
+            dst[k * f->ncol] = NAN;
     }
     if (s != SR_OK)
         return s;
@@ -168,11 +196,16 @@ static sr_status write_frames(sr_run_stream *w, rate_file *f, size_t nf, sr_erro
         return sr_error_set(err, SR_E_RANGE, w->target, -1, -1,
                             "%s: more samples than the recording declared, beyond what a plain "
                             "WAV holds (4e9 bytes)", f->name);
-    if (sf_writef_double(f->sf, w->frame_buf, (sf_count_t)nf) != (sf_count_t)nf)
+    if (sf_writef_double(f->sf, out, (sf_count_t)nf) != (sf_count_t)nf)
         return sr_error_set(err, SR_E_IO, w->target, -1, -1, "%s: write failed: %s", f->name,
                             sf_strerror(f->sf));
     f->written += (int64_t)nf;
     return SR_OK;
+}
+
+static sr_status write_frames(sr_run_stream *w, rate_file *f, size_t nf, sr_error *err)
+{
+    return put_frames(w, f, nf, SIZE_MAX, NULL, err);
 }
 
 static sr_status open_rate_files(sr_run_stream *w, const int64_t *expected, sr_error *err)
@@ -288,18 +321,49 @@ static sr_status drain(sr_run_stream *w, rate_file *f, sr_error *err)
     }
 }
 
+/* The first samples of v that can go to the file at once, without a copy
+ * into the queue: channel ch's queue is empty and every other column of its
+ * file holds them (its frames are next in the file). */
+static size_t direct_frames(const sr_run_stream *w, const rate_file *f, size_t ch, size_t n,
+                            size_t *col)
+{
+    if (queue_avail(&w->q[ch]) > 0)
+        return 0;
+    size_t m = n;
+    for (size_t c = 0; c < f->ncol; c++) {
+        if (f->cols[c] == ch) {
+            *col = c;
+            continue;
+        }
+        size_t a = queue_avail(&w->q[f->cols[c]]);
+        m = a < m ? a : m;
+    }
+    return m;
+}
+
 sr_status sr_run_stream_append(sr_run_stream *w, size_t ch, const double *v, size_t n, sr_error *err)
 {
     if (w->closed || ch >= w->run->nchannels)
         return sr_error_set(err, SR_E_INVALID, w->target, -1, -1, "append after close or to no channel");
     queue *q = &w->q[ch];
+    rate_file *f = &w->files[w->file_of[ch]];
     sr_status s = SR_OK;
-    /* in pieces of at most a queue, so a huge append never sits in memory */
+    /* frames that are next in the file straight from v, in chunks (the
+     * bytes written are the same however the frames are cut) */
+    size_t col = 0, d = direct_frames(w, f, ch, n, &col);
+    for (size_t k; d > 0 && s == SR_OK; d -= k, v += k, n -= k) {
+        k = d < CHUNK_FRAMES || f->ncol == 1 ? d : CHUNK_FRAMES;
+        q->total += (int64_t)k;
+        w->run->channels[ch].n += (int64_t)k;
+        s = put_frames(w, f, k, col, v, err);
+    }
+    /* the rest in pieces of at most a queue, so a huge append never sits
+     * in memory */
     while (n > 0 && s == SR_OK) {
         size_t k = n < QUEUE_SAMPLES ? n : QUEUE_SAMPLES;
         s = queue_put(w, q, v, k, err);
         if (s == SR_OK)
-            s = drain(w, &w->files[w->file_of[ch]], err);
+            s = drain(w, f, err);
         w->run->channels[ch].n += (int64_t)k;
         v += k;
         n -= k;

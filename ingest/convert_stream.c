@@ -28,6 +28,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -59,6 +60,10 @@ typedef struct conv {
     ingest_switch sw;
     int pass;                 /* re-read passes done */
     int64_t *fill;            /* GPS channels: samples loaded */
+    bool *coded;              /* channel i int16-coded (re-read passes decode the SIE again) */
+    const bool *want;         /* the re-read pass's channels */
+    int64_t *got;             /* re-decode: values of each channel so far */
+    struct stat st0;          /* the input when first opened */
 } conv;
 
 static void calibrate(const void *cal, double *x, size_t n)
@@ -79,6 +84,7 @@ static void code_maps(conv *k, const sr_run *run)
                 !strcmp(ci->name, run->channels[c].source) &&
                 sr_sie_channel_int16(k->f, i, &s, &o, &has)) {
                 qa_stream_code_map(k->qa, c, s, o, has, calibrate, &k->cal[c]);
+                k->coded[c] = true;
                 break;
             }
         }
@@ -91,7 +97,8 @@ static sr_status conv_begin(void *user, sr_run *run, const int64_t *expected, sr
     k->run = run;
     k->cal = calloc(run->nchannels + 1, sizeof *k->cal);
     k->buf = malloc(BUF_SAMPLES * sizeof *k->buf);
-    if (!k->cal || !k->buf)
+    k->coded = calloc(run->nchannels + 1, sizeof *k->coded);
+    if (!k->cal || !k->buf || !k->coded)
         return sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
     sr_status s = ingest_apply_manifest(run, k->m, k->o->manifest, k->cal, err);
     if (s == SR_OK)
@@ -162,6 +169,97 @@ static sr_status reread_chunk(void *user, size_t ch, const double *v, size_t n, 
     return SR_OK;
 }
 
+/* ---- a re-read pass from the SIE file again ----
+ * The store holds, for every channel, ingest_calib_apply_to of the values
+ * the SIE stream gave (conv_put; float64 samples keep every bit), so a
+ * second decode of the unchanged file, calibrated the same way, gives the
+ * checks the same doubles in the same order. For int16-coded channels that
+ * reads the file (2 bytes a sample) instead of the store (8 bytes a sample
+ * through libsndfile): the check pass's input at a quarter of the bytes.
+ * Taken when every wanted channel is int16-coded and the input's size,
+ * time and inode are those of the first open; else the store. A count that
+ * differs from the store's (the file changed meanwhile) is an error. */
+static bool same_file(const struct stat *a, const struct stat *b)
+{
+    return a->st_dev == b->st_dev && a->st_ino == b->st_ino && a->st_size == b->st_size &&
+           a->st_mtim.tv_sec == b->st_mtim.tv_sec && a->st_mtim.tv_nsec == b->st_mtim.tv_nsec;
+}
+
+static bool redecode_ok(const conv *k, const bool *w)
+{
+    struct stat st;
+    if (getenv("SNOWRIDE_CONVERT_REREAD_STORE") || stat(k->input, &st) != 0 ||
+        !same_file(&st, &k->st0))
+        return false;
+    for (size_t i = 0; i < k->run->nchannels; i++)
+        if (w[i] && !k->coded[i])
+            return false;
+    return true;
+}
+
+static sr_status redo_begin(void *user, sr_run *layout, const int64_t *expected, sr_error *err)
+{
+    (void)expected;
+    conv *k = user;
+    bool same = layout->nchannels == k->run->nchannels;
+    for (size_t i = 0; same && i < layout->nchannels; i++)
+        same = !strcmp(layout->channels[i].source, k->run->channels[i].source);
+    return same ? SR_OK
+                : sr_error_set(err, SR_E_IO, k->input, -1, -1,
+                               "the file changed while being converted (its channels differ)");
+}
+
+/* Values of one channel again: calibrated (into the worker's slot for its
+ * channels), to the QA pass as reread_chunk gives them. */
+static sr_status redo_put(void *user, size_t ch, const double *v, size_t n, sr_error *err)
+{
+    conv *k = user;
+    if (!k->want[ch])
+        return SR_OK;
+    k->got[ch] += (int64_t)n;
+    if (k->got[ch] > k->run->channels[ch].n)
+        return sr_error_set(err, SR_E_IO, k->input, -1, -1,
+                            "the file changed while being converted (channel %s)",
+                            k->run->channels[ch].name);
+    for (size_t m; n > 0; v += m, n -= m) {
+        m = n < BUF_SAMPLES ? n : BUF_SAMPLES;
+        if (k->pipe && k->side[ch]) {
+            double *raw, *cal;
+            conv_pipe_slot(k->pipe, &raw, &cal);
+            ingest_calib_apply_to(&k->cal[ch], v, cal, m);
+            conv_pipe_push(k->pipe, ch, m, false);
+        } else {
+            ingest_calib_apply_to(&k->cal[ch], v, k->buf, m);
+            reread_chunk(k, ch, k->buf, m, err);
+        }
+    }
+    return SR_OK;
+}
+
+static sr_status redecode(conv *k, const bool *w, sr_error *err)
+{
+    sr_sie_file *f;
+    sr_status s = ingest_open_sie(k->input, k->o->salvage, &f, err);
+    if (s != SR_OK)
+        return s;
+    k->want = w;
+    k->got = calloc(k->run->nchannels + 1, sizeof *k->got);
+    sr_run *again = NULL;
+    sr_sie_sink sink = {redo_begin, redo_put, k};
+    s = k->got ? sr_sie_file_stream(f, k->test_id, &sink, &again, err)
+               : sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
+    for (size_t i = 0; i < k->run->nchannels && s == SR_OK; i++)
+        if (w[i] && k->got[i] != k->run->channels[i].n)
+            s = sr_error_set(err, SR_E_IO, k->input, -1, -1,
+                             "the file changed while being converted (channel %s)",
+                             k->run->channels[i].name);
+    sr_run_free(again);
+    sr_sie_close(f);
+    free(k->got);
+    k->got = NULL;
+    return s;
+}
+
 /* A pass over the channels of w: one reader of the sample files (each
  * frame read once), the wanted channels dealt alternately to it and to a
  * worker thread (convert_pipe.c; the flag channel to the reader), each
@@ -178,7 +276,9 @@ static sr_status reread_two(conv *k, const bool *w, sr_error *err)
         if (w[i] && (long)i != k->flag)
             k->side[i] = nw++ % 2 == 1;
     k->pipe = nw > 1 ? conv_pipe_start(k->qa) : NULL;
-    sr_status s = sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
+    sr_status s = redecode_ok(k, w)
+                      ? redecode(k, w, err)
+                      : sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
     conv_pipe_stop(k->pipe);
     k->pipe = NULL;
     free(k->side);
@@ -283,11 +383,14 @@ sr_status ingest_convert_stream(const char *input, const char *stage, bool at_ro
                                 sr_ingest_result *res, sr_error *err)
 {
     sr_sie_file *f;
+    struct stat st0;
+    if (stat(input, &st0) != 0)
+        memset(&st0, 0, sizeof st0); /* (never equal to a later stat: the store is read) */
     sr_status s = ingest_open_sie(input, o->salvage, &f, err);
     if (s != SR_OK)
         return s;
     conv k = {.f = f, .input = input, .stage = stage, .at_root = at_root, .multi = multi, .o = o,
-              .test_id = test_id, .m = m, .mrun = mrun, .th = th, .flag = -1};
+              .test_id = test_id, .m = m, .mrun = mrun, .th = th, .flag = -1, .st0 = st0};
     sr_sie_sink sink = {conv_begin, conv_put, &k};
     sr_run *run = NULL;
     s = sr_sie_file_stream(f, test_id, &sink, &run, err);
@@ -312,6 +415,7 @@ sr_status ingest_convert_stream(const char *input, const char *stage, bool at_ro
     free(k.cal);
     free(k.buf);
     free(k.fill);
+    free(k.coded);
     sr_run_free(run);
     return s;
 }
