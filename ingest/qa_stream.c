@@ -593,41 +593,42 @@ static void sat_finite(chan *h, const double *v, size_t n)
             qa_flag_mark(&h->fl[F_SAT], h->pos + (int64_t)k, h->pos + (int64_t)k);
 }
 
-/* (a run that ends matters only at the channel's maximum or minimum: a
- * window without either ends at most the run carried in on a clip) */
+/* The runs of equal values in a finite window: a run that ends matters
+ * only at the channel's maximum or minimum, so only the runs that start on
+ * one are followed (found by qa_first_equal, vectorised), besides the run
+ * carried in and the last one (carried out). The same calls to clip_run_end
+ * as taking every sample in turn, with the same run. */
 static void clip_finite(chan *h, const double *v, size_t n)
 {
-    if (qa_first_equal(v, 0, n, h->hi, h->lo) == n) {
-        size_t k = 0;
-        while (h->cstart >= 0 && k < n && v[k] == h->cv)
+    size_t k = 0;
+    if (n == 0)
+        return;
+    if (h->cstart >= 0) {
+        while (k < n && v[k] == h->cv)
             k++;
         if (k == n)
             return;
-        clip_run_end(h, h->pos + (int64_t)k);
-        size_t last = n - 1;
-        while (last > k && v[last - 1] == v[n - 1])
-            last--;
-        h->cv = v[n - 1];
-        h->cstart = h->pos + (int64_t)last;
-        return;
+        clip_run_end(h, h->pos + (int64_t)k); /* (it checks the value) */
     }
-    double cv = h->cv, hi = h->hi, lo = h->lo;
-    int64_t cstart = h->cstart;
-    for (size_t k = 0; k < n; k++) {
-        double x = v[k];
-        if (cstart >= 0 && x == cv)
-            continue;
-        int64_t j = h->pos + (int64_t)k;
-        if (cstart >= 0 && (cv == hi || cv == lo)) {
-            h->cv = cv;
-            h->cstart = cstart;
-            clip_run_end(h, j);
-        }
-        cv = x;
-        cstart = j;
+    /* v[k] starts a run; so does every first extreme after a non-extreme */
+    for (;;) {
+        size_t e = qa_first_equal(v, k, n, h->hi, h->lo), r = e + 1;
+        if (e == n)
+            break;
+        while (r < n && v[r] == v[e])
+            r++;
+        h->cv = v[e];
+        h->cstart = h->pos + (int64_t)e;
+        if (r == n)
+            return;
+        clip_run_end(h, h->pos + (int64_t)r);
+        k = r;
     }
-    h->cv = cv;
-    h->cstart = cstart;
+    size_t last = n - 1;
+    while (last > k && v[last - 1] == v[n - 1])
+        last--;
+    h->cv = v[n - 1];
+    h->cstart = h->pos + (int64_t)last;
 }
 
 /* flat_step's common case in bulk: while each sample leaves the one-sample
