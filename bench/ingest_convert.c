@@ -6,7 +6,7 @@
  *   A: >= 200 MB, 4 channels at 2 kHz (the file of ingest_throughput.c);
  *   B: a test day, 2 h x 32 channels x 2.5 kHz = 576 M samples (1.15 GB),
  *      skipped with --no-day;
- * it times, page cache warm (the file read once; nothing dropped), three
+ * it times, page cache warm (the file read once; nothing dropped), five
  * rounds of, in this order,
  *   convert : the program, `snowride-ingest convert FILE -o RUNDIR -q`, as
  *             a child; peak memory = the child's getrusage ru_maxrss, CPU time
@@ -19,8 +19,10 @@
  * Neither convert nor dd fsyncs (convert does with SNOWRIDE_FSYNC=1 only):
  * both leave their writes to the page cache. The bound moves with the
  * cache's state (0.27-1.16 s on the reference VM for the 208 MB file), so
- * each round is printed and the ratio is of the medians, beside the ratio
- * of the CPU times. Prints the peak memory against the target 64 MiB +
+ * each round is printed with its own ratio, then the ratio of the medians
+ * (convert's median against the bound's median), beside the ratio of the
+ * CPU times, and how many rounds met 4x on their own and against the
+ * median bound. Prints the peak memory against the target 64 MiB +
  * 1 MiB per channel and the load average. Everything it wrote is deleted.
  * Usage: bench_ingest_convert [MB] [--no-day]
  * [--day-s SECONDS] (the day's length, default 7200 s). */
@@ -41,7 +43,7 @@
 #include "snowride/sie.h"
 #include "snowride/sie_write.h"
 
-#define RUNS 3 /* rounds of convert + I/O bound: medians printed */
+#define RUNS 5 /* rounds of convert + I/O bound: medians printed */
 
 static double now(void)
 {
@@ -269,11 +271,17 @@ static void report(const timing *tm, int nch, long long ns, double tdec)
 {
     double target_mib = 64.0 + nch;
     printf("  run store          : %.1f MB (%lld samples)\n", (double)tm->store / 1e6, ns);
-    for (int r = 0; r < RUNS; r++)
+    double mio = median(tm->io, RUNS);
+    int met_own = 0, met_med = 0;
+    for (int r = 0; r < RUNS; r++) {
+        double own = tm->conv[r] / tm->io[r];
+        met_own += own <= 4;
+        met_med += tm->conv[r] / mio <= 4;
         printf("  round %d            : convert %6.2f s (CPU %5.2f s), I/O bound %5.2f s (CPU %4.2f "
-               "s), file %3.0f %% cached\n",
-               r + 1, tm->conv[r], tm->conv_cpu[r], tm->io[r], tm->io_cpu[r], tm->cached[r]);
-    double mc = median(tm->conv, RUNS), mio = median(tm->io, RUNS);
+               "s), %5.2f x, file %3.0f %% cached\n",
+               r + 1, tm->conv[r], tm->conv_cpu[r], tm->io[r], tm->io_cpu[r], own, tm->cached[r]);
+    }
+    double mc = median(tm->conv, RUNS);
     double mcc = median(tm->conv_cpu, RUNS), mioc = median(tm->io_cpu, RUNS);
     printf("  convert (program)  : %8.2f s   median of %d; peak memory %.1f MiB (target <= %.0f MiB: "
            "%s)\n",
@@ -285,6 +293,8 @@ static void report(const timing *tm, int nch, long long ns, double tdec)
            "%.2f s)\n", mio, mioc);
     printf("  convert / I/O bound: %8.2f x   (target <= 4: %s); CPU %.2f x; convert / decode %.1f x\n",
            mc / mio, mc / mio <= 4 ? "met" : "NOT met", mcc / mioc, mc / tdec);
+    printf("  rounds within 4x   : %d of %d against their own bound, %d of %d against the median "
+           "bound\n", met_own, RUNS, met_med, RUNS);
 }
 
 static int one(const char *what, const char *tmp, const char *prog, int nch, double rate,

@@ -272,12 +272,16 @@ static sr_status reread_two(conv *k, const bool *w, sr_error *err)
     k->side = calloc(nch + 1, sizeof *k->side);
     if (!k->side)
         return sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
+    /* the reader keeps every second channel; one in four when it also
+     * decodes (perf: the decode and calibration of 4 channels weigh about
+     * two channels' checks) */
+    bool dec = redecode_ok(k, w);
+    size_t every = dec ? 4 : 2;
     for (size_t i = 0; i < nch; i++)
         if (w[i] && (long)i != k->flag)
-            k->side[i] = nw++ % 2 == 1;
+            k->side[i] = nw++ % every != 0;
     k->pipe = nw > 1 ? conv_pipe_start(k->qa) : NULL;
-    sr_status s = redecode_ok(k, w)
-                      ? redecode(k, w, err)
+    sr_status s = dec ? redecode(k, w, err)
                       : sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
     conv_pipe_stop(k->pipe);
     k->pipe = NULL;
