@@ -156,6 +156,38 @@ static sr_status queue_take(sr_run_stream *w, queue *q, double *dst, size_t stri
     return SR_OK;
 }
 
+/* The common case of put_frames: every column's nf samples in memory in
+ * one piece (the caller's block or the queue's buffer, nothing spilled),
+ * interleaved frame by frame (the stores in order) and taken from the
+ * queues; false when a column has fewer or some are spilled. */
+static bool interleave_whole(sr_run_stream *w, rate_file *f, size_t nf, size_t dc, const double *dv)
+{
+    enum { MAXC = 64 };
+    const double *src[MAXC];
+    if (f->ncol > MAXC)
+        return false;
+    for (size_t c = 0; c < f->ncol; c++) {
+        queue *q = &w->q[f->cols[c]];
+        if (c == dc && dv)
+            src[c] = dv;
+        else if (q->spill_w == q->spill_r && q->len >= nf)
+            src[c] = q->buf + q->head;
+        else
+            return false;
+    }
+    size_t nc = f->ncol;
+    double *o = w->frame_buf;
+    for (size_t k = 0; k < nf; k++, o += nc)
+        for (size_t c = 0; c < nc; c++)
+            o[c] = src[c][k];
+    for (size_t c = 0; c < nc; c++)
+        if (!(c == dc && dv)) {
+            w->q[f->cols[c]].head += nf;
+            w->q[f->cols[c]].len -= nf;
+        }
+    return true;
+}
+
 /* nf frames of file f to libsndfile: column dc (< ncol) from dv, the caller's
  * block (the next samples of that column, its queue empty), the others from
  * their queues; columns that have run out are padded with NaN, as the
@@ -175,6 +207,8 @@ static sr_status put_frames(sr_run_stream *w, rate_file *f, size_t nf, size_t dc
         q0->head += nf;
         q0->len -= nf;
     }
+    if (out == w->frame_buf && interleave_whole(w, f, nf, dc, dv))
+        out = NULL; /* (done: frame_buf holds the frames) */
     for (size_t c = 0; c < f->ncol && s == SR_OK && out == w->frame_buf; c++) {
         double *dst = w->frame_buf + c;
         if (c == dc && dv) {
@@ -196,6 +230,8 @@ static sr_status put_frames(sr_run_stream *w, rate_file *f, size_t nf, size_t dc
         return sr_error_set(err, SR_E_RANGE, w->target, -1, -1,
                             "%s: more samples than the recording declared, beyond what a plain "
                             "WAV holds (4e9 bytes)", f->name);
+    if (!out)
+        out = w->frame_buf;
     if (sf_writef_double(f->sf, out, (sf_count_t)nf) != (sf_count_t)nf)
         return sr_error_set(err, SR_E_IO, w->target, -1, -1, "%s: write failed: %s", f->name,
                             sf_strerror(f->sf));
