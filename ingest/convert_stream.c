@@ -176,9 +176,12 @@ static sr_status reread_chunk(void *user, size_t ch, const double *v, size_t n, 
  * checks the same doubles in the same order. For int16-coded channels that
  * reads the file (2 bytes a sample) instead of the store (8 bytes a sample
  * through libsndfile): the check pass's input at a quarter of the bytes.
- * Taken when every wanted channel is int16-coded and the input's size,
- * time and inode are those of the first open; else the store. A count that
- * differs from the store's (the file changed meanwhile) is an error. */
+ * (Other channels come back the same way, at about the store's cost.)
+ * Taken when int16-coded channels hold at least half of the wanted samples
+ * and the input's size, time and inode are those of the first open; else
+ * the store (also with SNOWRIDE_CONVERT_REREAD_STORE set: the tests compare
+ * both). A count that differs from the store's (the file changed meanwhile)
+ * is an error. */
 static bool same_file(const struct stat *a, const struct stat *b)
 {
     return a->st_dev == b->st_dev && a->st_ino == b->st_ino && a->st_size == b->st_size &&
@@ -191,10 +194,13 @@ static bool redecode_ok(const conv *k, const bool *w)
     if (getenv("SNOWRIDE_CONVERT_REREAD_STORE") || stat(k->input, &st) != 0 ||
         !same_file(&st, &k->st0))
         return false;
+    int64_t coded = 0, all = 0;
     for (size_t i = 0; i < k->run->nchannels; i++)
-        if (w[i] && !k->coded[i])
-            return false;
-    return true;
+        if (w[i]) {
+            all += k->run->channels[i].n;
+            coded += k->coded[i] ? k->run->channels[i].n : 0;
+        }
+    return coded > 0 && 2 * coded >= all;
 }
 
 static sr_status redo_begin(void *user, sr_run *layout, const int64_t *expected, sr_error *err)

@@ -10,7 +10,10 @@
  * gyro, a spike, a dead (flat, clipped) sensor and a GPS jump, converted as
  * both tests and with --test; every real eDAQ file in ../shared/realdata
  * (skipped with a message when absent); and a real file cut mid-block,
- * with and without --salvage. */
+ * with and without --salvage; the same recording with every 500 Hz channel
+ * int16-coded (the eDAQ's integer channels). All of it twice: the QA's check pass decoding
+ * the SIE file again (int16-coded channels: the default) and reading the
+ * written store back (SNOWRIDE_CONVERT_REREAD_STORE=1, the fallback). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,6 +28,7 @@
 #define SECONDS 400
 
 static char dir[512];
+static bool all_int16; /* every 500 Hz channel int16-coded (eDAQ integer channels) */
 
 static double sample(int c, int i, int test)
 {
@@ -62,8 +66,8 @@ static void make_recording(const char *path)
             s.name = names[k];
             s.units = units[k];
             s.rate = FS;
-            s.type = k == 0 ? SR_SIE_INT16 : SR_SIE_FLOAT32;
-            s.scale = k == 0 ? 5.0 / 32767 : 1.0;
+            s.type = k == 0 || all_int16 ? SR_SIE_INT16 : SR_SIE_FLOAT32;
+            s.scale = k == 0 ? 5.0 / 32767 : !all_int16 ? 1.0 : k == 1 ? 160.0 / 32767 : 6.0 / 32767;
             s.range_min = k == 1 ? -150 : NAN;
             s.range_max = k == 1 ? 150 : NAN;
             sr_sie_writer_add_channel(w, &s, &c[k], &err);
@@ -185,17 +189,33 @@ int main(void)
     char rec[700];
     snprintf(rec, sizeof rec, "%s/day.sie", dir);
     make_recording(rec);
-    sr_ingest_options o = sr_ingest_options_default();
-    both_ways("two tests, no manifest", rec, &o);
-    o.manifest = make_manifest();
-    both_ways("two tests, manifest", rec, &o);
-    o.test_id = 0;
-    both_ways("--test 0, manifest", rec, &o);
-    o.strict = true;
-    both_ways("--test 0 --strict (QA fails)", rec, &o);
-    if (sr_test_shared_dir())
-        realdata(sr_test_shared_dir());
-    else
-        printf("test_convert_stream: ../shared/realdata absent: real files skipped\n");
+    char rec16[700];
+    snprintf(rec16, sizeof rec16, "%s/day16.sie", dir);
+    all_int16 = true; /* (the check pass takes the SIE decoded again on this one) */
+    make_recording(rec16);
+    for (int store = 0; store < 2; store++) {
+        if (store)
+            setenv("SNOWRIDE_CONVERT_REREAD_STORE", "1", 1);
+        printf("test_convert_stream: check pass from %s\n",
+               store ? "the store read back" : "the SIE file decoded again");
+        sr_ingest_options o = sr_ingest_options_default();
+        both_ways("two tests, no manifest", rec, &o);
+        o.manifest = make_manifest();
+        both_ways("two tests, manifest", rec, &o);
+        o.test_id = 0;
+        both_ways("--test 0, manifest", rec, &o);
+        o.strict = true;
+        both_ways("--test 0 --strict (QA fails)", rec, &o);
+        o.strict = false;
+        both_ways("int16 channels, --test 0, manifest", rec16, &o);
+        o.test_id = -1;
+        o.manifest = NULL;
+        both_ways("int16 channels, two tests", rec16, &o);
+        if (sr_test_shared_dir())
+            realdata(sr_test_shared_dir());
+        else
+            printf("test_convert_stream: ../shared/realdata absent: real files skipped\n");
+    }
+    unsetenv("SNOWRIDE_CONVERT_REREAD_STORE");
     return sr_test_end();
 }
