@@ -20,7 +20,7 @@
 typedef struct slot {
     double *raw, *cal;
     size_t ch, n;
-    bool has_raw;
+    int what;                /* CONV_PIPE_CAL / _BOTH / _SAME */
 } slot;
 
 struct conv_pipe {
@@ -44,9 +44,9 @@ static void *pipe_run(void *arg)
             break;
         slot *s = &p->s[p->head];
         pthread_mutex_unlock(&p->mu);
-        if (s->has_raw)
+        if (s->what != CONV_PIPE_CAL)
             qa_stream_feed_raw(p->qa, s->ch, s->raw, s->n);
-        qa_stream_feed(p->qa, s->ch, s->cal, s->n);
+        qa_stream_feed(p->qa, s->ch, s->what == CONV_PIPE_SAME ? s->raw : s->cal, s->n);
         pthread_mutex_lock(&p->mu);
         p->head = (p->head + 1) % PIPE_SLOTS;
         p->count--;
@@ -104,13 +104,13 @@ void conv_pipe_slot(conv_pipe *p, double **raw, double **cal)
     *cal = s->cal;
 }
 
-void conv_pipe_push(conv_pipe *p, size_t ch, size_t n, bool has_raw)
+void conv_pipe_push(conv_pipe *p, size_t ch, size_t n, int what)
 {
     pthread_mutex_lock(&p->mu);
     slot *s = &p->s[(p->head + p->count) % PIPE_SLOTS];
     s->ch = ch;
     s->n = n;
-    s->has_raw = has_raw;
+    s->what = what;
     p->count++;
     pthread_cond_signal(&p->filled);
     pthread_mutex_unlock(&p->mu);

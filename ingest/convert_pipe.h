@@ -15,9 +15,12 @@ conv_pipe *conv_pipe_start(qa_stream *q);
  * the worker when all are queued): the decoded values go to raw, the
  * calibrated to cal. */
 void conv_pipe_slot(conv_pipe *p, double **raw, double **cal);
-/* The slot just filled, n values of channel ch, to the worker (has_raw
- * false: cal only, no qa_stream_feed_raw). */
-void conv_pipe_push(conv_pipe *p, size_t ch, size_t n, bool has_raw);
+/* The slot just filled, n values of channel ch, to the worker: what is
+ * CONV_PIPE_CAL (cal only, no qa_stream_feed_raw), CONV_PIPE_BOTH, or
+ * CONV_PIPE_SAME (raw only, the calibrated values equal to it: no
+ * calibration, so no copy into cal). */
+enum { CONV_PIPE_CAL, CONV_PIPE_BOTH, CONV_PIPE_SAME };
+void conv_pipe_push(conv_pipe *p, size_t ch, size_t n, int what);
 /* Waits until every slot is fed, ends the worker, frees p (NULL: nothing). */
 void conv_pipe_stop(conv_pipe *p);
 

@@ -120,11 +120,19 @@ static sr_status conv_begin(void *user, sr_run *run, const int64_t *expected, sr
     return s;
 }
 
-/* Values of one channel: calibrated, counted, written. */
+/* No calibration step: ingest_calib_apply_to is a copy. */
+static bool identity(const ingest_calib *c)
+{
+    return !(c->raw || c->linear || c->si);
+}
+
+/* Values of one channel: calibrated, counted, written (without a
+ * calibration, the decoded values themselves). */
 static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_error *err)
 {
     conv *k = user;
     sr_status s = SR_OK;
+    bool same = identity(&k->cal[ch]);
     while (n > 0 && s == SR_OK) {
         size_t m = n < BUF_SAMPLES ? n : BUF_SAMPLES;
         double *raw = NULL, *cal = k->buf;
@@ -134,9 +142,12 @@ static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_e
         } else {
             qa_stream_feed_raw(k->qa, ch, v, m);
         }
-        ingest_calib_apply_to(&k->cal[ch], v, cal, m);
+        if (same)
+            cal = (double *)v; /* (only read from here on) */
+        else
+            ingest_calib_apply_to(&k->cal[ch], v, cal, m);
         if (k->pipe)
-            conv_pipe_push(k->pipe, ch, m, true); /* (the worker only reads) */
+            conv_pipe_push(k->pipe, ch, m, same ? CONV_PIPE_SAME : CONV_PIPE_BOTH);
         else
             qa_stream_feed(k->qa, ch, cal, m);
         s = sr_run_stream_append(k->w, ch, cal, m, err);
@@ -159,7 +170,7 @@ static sr_status reread_chunk(void *user, size_t ch, const double *v, size_t n, 
             double *raw, *cal;
             conv_pipe_slot(k->pipe, &raw, &cal);
             memcpy(cal, v, m * sizeof *v);
-            conv_pipe_push(k->pipe, ch, m, false);
+            conv_pipe_push(k->pipe, ch, m, CONV_PIPE_CAL);
         }
         return SR_OK;
     }
@@ -233,7 +244,9 @@ static sr_status redo_put(void *user, size_t ch, const double *v, size_t n, sr_e
             double *raw, *cal;
             conv_pipe_slot(k->pipe, &raw, &cal);
             ingest_calib_apply_to(&k->cal[ch], v, cal, m);
-            conv_pipe_push(k->pipe, ch, m, false);
+            conv_pipe_push(k->pipe, ch, m, CONV_PIPE_CAL);
+        } else if (identity(&k->cal[ch])) {
+            reread_chunk(k, ch, v, m, err);
         } else {
             ingest_calib_apply_to(&k->cal[ch], v, k->buf, m);
             reread_chunk(k, ch, k->buf, m, err);
