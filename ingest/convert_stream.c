@@ -28,6 +28,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -59,6 +60,10 @@ typedef struct conv {
     ingest_switch sw;
     int pass;                 /* re-read passes done */
     int64_t *fill;            /* GPS channels: samples loaded */
+    bool *coded;              /* channel i int16-coded (re-read passes decode the SIE again) */
+    const bool *want;         /* the re-read pass's channels */
+    int64_t *got;             /* re-decode: values of each channel so far */
+    struct stat st0;          /* the input when first opened */
 } conv;
 
 static void calibrate(const void *cal, double *x, size_t n)
@@ -79,6 +84,7 @@ static void code_maps(conv *k, const sr_run *run)
                 !strcmp(ci->name, run->channels[c].source) &&
                 sr_sie_channel_int16(k->f, i, &s, &o, &has)) {
                 qa_stream_code_map(k->qa, c, s, o, has, calibrate, &k->cal[c]);
+                k->coded[c] = true;
                 break;
             }
         }
@@ -91,7 +97,8 @@ static sr_status conv_begin(void *user, sr_run *run, const int64_t *expected, sr
     k->run = run;
     k->cal = calloc(run->nchannels + 1, sizeof *k->cal);
     k->buf = malloc(BUF_SAMPLES * sizeof *k->buf);
-    if (!k->cal || !k->buf)
+    k->coded = calloc(run->nchannels + 1, sizeof *k->coded);
+    if (!k->cal || !k->buf || !k->coded)
         return sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
     sr_status s = ingest_apply_manifest(run, k->m, k->o->manifest, k->cal, err);
     if (s == SR_OK)
@@ -113,11 +120,19 @@ static sr_status conv_begin(void *user, sr_run *run, const int64_t *expected, sr
     return s;
 }
 
-/* Values of one channel: calibrated, counted, written. */
+/* No calibration step: ingest_calib_apply_to is a copy. */
+static bool identity(const ingest_calib *c)
+{
+    return !(c->raw || c->linear || c->si);
+}
+
+/* Values of one channel: calibrated, counted, written (without a
+ * calibration, the decoded values themselves). */
 static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_error *err)
 {
     conv *k = user;
     sr_status s = SR_OK;
+    bool same = identity(&k->cal[ch]);
     while (n > 0 && s == SR_OK) {
         size_t m = n < BUF_SAMPLES ? n : BUF_SAMPLES;
         double *raw = NULL, *cal = k->buf;
@@ -127,9 +142,12 @@ static sr_status conv_put(void *user, size_t ch, const double *v, size_t n, sr_e
         } else {
             qa_stream_feed_raw(k->qa, ch, v, m);
         }
-        ingest_calib_apply_to(&k->cal[ch], v, cal, m);
+        if (same)
+            cal = (double *)v; /* (only read from here on) */
+        else
+            ingest_calib_apply_to(&k->cal[ch], v, cal, m);
         if (k->pipe)
-            conv_pipe_push(k->pipe, ch, m, true); /* (the worker only reads) */
+            conv_pipe_push(k->pipe, ch, m, same ? CONV_PIPE_SAME : CONV_PIPE_BOTH);
         else
             qa_stream_feed(k->qa, ch, cal, m);
         s = sr_run_stream_append(k->w, ch, cal, m, err);
@@ -152,7 +170,7 @@ static sr_status reread_chunk(void *user, size_t ch, const double *v, size_t n, 
             double *raw, *cal;
             conv_pipe_slot(k->pipe, &raw, &cal);
             memcpy(cal, v, m * sizeof *v);
-            conv_pipe_push(k->pipe, ch, m, false);
+            conv_pipe_push(k->pipe, ch, m, CONV_PIPE_CAL);
         }
         return SR_OK;
     }
@@ -160,6 +178,105 @@ static sr_status reread_chunk(void *user, size_t ch, const double *v, size_t n, 
     if (k->pass == 1 && (long)ch == k->flag)
         ingest_switch_feed(&k->sw, v, n);
     return SR_OK;
+}
+
+/* ---- a re-read pass from the SIE file again ----
+ * The store holds, for every channel, ingest_calib_apply_to of the values
+ * the SIE stream gave (conv_put; float64 samples keep every bit), so a
+ * second decode of the unchanged file, calibrated the same way, gives the
+ * checks the same doubles in the same order. For int16-coded channels that
+ * reads the file (2 bytes a sample) instead of the store (8 bytes a sample
+ * through libsndfile): the check pass's input at a quarter of the bytes.
+ * (Other channels come back the same way, at about the store's cost.)
+ * Taken when int16-coded channels hold at least half of the wanted samples
+ * and the input's size, time and inode are those of the first open; else
+ * the store (also with SNOWRIDE_CONVERT_REREAD_STORE set: the tests compare
+ * both). A count that differs from the store's (the file changed meanwhile)
+ * is an error. */
+static bool same_file(const struct stat *a, const struct stat *b)
+{
+    return a->st_dev == b->st_dev && a->st_ino == b->st_ino && a->st_size == b->st_size &&
+           a->st_mtim.tv_sec == b->st_mtim.tv_sec && a->st_mtim.tv_nsec == b->st_mtim.tv_nsec;
+}
+
+static bool redecode_ok(const conv *k, const bool *w)
+{
+    struct stat st;
+    if (getenv("SNOWRIDE_CONVERT_REREAD_STORE") || stat(k->input, &st) != 0 ||
+        !same_file(&st, &k->st0))
+        return false;
+    int64_t coded = 0, all = 0;
+    for (size_t i = 0; i < k->run->nchannels; i++)
+        if (w[i]) {
+            all += k->run->channels[i].n;
+            coded += k->coded[i] ? k->run->channels[i].n : 0;
+        }
+    return coded > 0 && 2 * coded >= all;
+}
+
+static sr_status redo_begin(void *user, sr_run *layout, const int64_t *expected, sr_error *err)
+{
+    (void)expected;
+    conv *k = user;
+    bool same = layout->nchannels == k->run->nchannels;
+    for (size_t i = 0; same && i < layout->nchannels; i++)
+        same = !strcmp(layout->channels[i].source, k->run->channels[i].source);
+    return same ? SR_OK
+                : sr_error_set(err, SR_E_IO, k->input, -1, -1,
+                               "the file changed while being converted (its channels differ)");
+}
+
+/* Values of one channel again: calibrated (into the worker's slot for its
+ * channels), to the QA pass as reread_chunk gives them. */
+static sr_status redo_put(void *user, size_t ch, const double *v, size_t n, sr_error *err)
+{
+    conv *k = user;
+    if (!k->want[ch])
+        return SR_OK;
+    k->got[ch] += (int64_t)n;
+    if (k->got[ch] > k->run->channels[ch].n)
+        return sr_error_set(err, SR_E_IO, k->input, -1, -1,
+                            "the file changed while being converted (channel %s)",
+                            k->run->channels[ch].name);
+    for (size_t m; n > 0; v += m, n -= m) {
+        m = n < BUF_SAMPLES ? n : BUF_SAMPLES;
+        if (k->pipe && k->side[ch]) {
+            double *raw, *cal;
+            conv_pipe_slot(k->pipe, &raw, &cal);
+            ingest_calib_apply_to(&k->cal[ch], v, cal, m);
+            conv_pipe_push(k->pipe, ch, m, CONV_PIPE_CAL);
+        } else if (identity(&k->cal[ch])) {
+            reread_chunk(k, ch, v, m, err);
+        } else {
+            ingest_calib_apply_to(&k->cal[ch], v, k->buf, m);
+            reread_chunk(k, ch, k->buf, m, err);
+        }
+    }
+    return SR_OK;
+}
+
+static sr_status redecode(conv *k, const bool *w, sr_error *err)
+{
+    sr_sie_file *f;
+    sr_status s = ingest_open_sie(k->input, k->o->salvage, &f, err);
+    if (s != SR_OK)
+        return s;
+    k->want = w;
+    k->got = calloc(k->run->nchannels + 1, sizeof *k->got);
+    sr_run *again = NULL;
+    sr_sie_sink sink = {redo_begin, redo_put, k};
+    s = k->got ? sr_sie_file_stream(f, k->test_id, &sink, &again, err)
+               : sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
+    for (size_t i = 0; i < k->run->nchannels && s == SR_OK; i++)
+        if (w[i] && k->got[i] != k->run->channels[i].n)
+            s = sr_error_set(err, SR_E_IO, k->input, -1, -1,
+                             "the file changed while being converted (channel %s)",
+                             k->run->channels[i].name);
+    sr_run_free(again);
+    sr_sie_close(f);
+    free(k->got);
+    k->got = NULL;
+    return s;
 }
 
 /* A pass over the channels of w: one reader of the sample files (each
@@ -174,11 +291,17 @@ static sr_status reread_two(conv *k, const bool *w, sr_error *err)
     k->side = calloc(nch + 1, sizeof *k->side);
     if (!k->side)
         return sr_error_set(err, SR_E_NOMEM, k->input, -1, -1, "out of memory");
+    /* the reader keeps every second channel; one in four when it also
+     * decodes (perf: the decode and calibration of 4 channels weigh about
+     * two channels' checks) */
+    bool dec = redecode_ok(k, w);
+    size_t every = dec ? 4 : 2;
     for (size_t i = 0; i < nch; i++)
         if (w[i] && (long)i != k->flag)
-            k->side[i] = nw++ % 2 == 1;
+            k->side[i] = nw++ % every != 0;
     k->pipe = nw > 1 ? conv_pipe_start(k->qa) : NULL;
-    sr_status s = sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
+    sr_status s = dec ? redecode(k, w, err)
+                      : sr_run_stream_read(sr_run_stream_path(k->w), k->run, w, reread_chunk, k, err);
     conv_pipe_stop(k->pipe);
     k->pipe = NULL;
     free(k->side);
@@ -283,11 +406,14 @@ sr_status ingest_convert_stream(const char *input, const char *stage, bool at_ro
                                 sr_ingest_result *res, sr_error *err)
 {
     sr_sie_file *f;
+    struct stat st0;
+    if (stat(input, &st0) != 0)
+        memset(&st0, 0, sizeof st0); /* (never equal to a later stat: the store is read) */
     sr_status s = ingest_open_sie(input, o->salvage, &f, err);
     if (s != SR_OK)
         return s;
     conv k = {.f = f, .input = input, .stage = stage, .at_root = at_root, .multi = multi, .o = o,
-              .test_id = test_id, .m = m, .mrun = mrun, .th = th, .flag = -1};
+              .test_id = test_id, .m = m, .mrun = mrun, .th = th, .flag = -1, .st0 = st0};
     sr_sie_sink sink = {conv_begin, conv_put, &k};
     sr_run *run = NULL;
     s = sr_sie_file_stream(f, test_id, &sink, &run, err);
@@ -312,6 +438,7 @@ sr_status ingest_convert_stream(const char *input, const char *stage, bool at_ro
     free(k.cal);
     free(k.buf);
     free(k.fill);
+    free(k.coded);
     sr_run_free(run);
     return s;
 }
