@@ -278,6 +278,27 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
     return used ? SR_OK : missing(run, name, g, err);
 }
 
+/* The peers of a relative rms or band level. The frame's channels (Azl,
+ * phi_pc, dDcs/dt) are compared with each other; the seat's Azs with Azl
+ * alone: ln(Azs/Azl)/2, the seat's transmissibility from the frame (the seat
+ * cushion and damper over the driver's mass, §2.5.1), which the seat damper
+ * moves and the rebuilt profile's errors hardly do. Against the mean of all
+ * four, a frame channel the profile gets wrong (phi_pc 3 sigma high on S3's
+ * jump with the truth vehicle) moved Azs's relative level, and the fit made
+ * the seat damper soft to follow it (0.68 for 1; docs/calibrate.md). */
+static unsigned relative_peers(const char *ch, char peer[4][16])
+{
+    static const char *const FRAME[] = {"Azl", "phi_pc", "Dcs'"};
+    if (!strcmp(ch, "Azs")) {
+        snprintf(peer[0], 16, "Azs");
+        snprintf(peer[1], 16, "Azl");
+        return 2;
+    }
+    for (unsigned m = 0; m < 3; m++)
+        snprintf(peer[m], 16, "%s", FRAME[m]);
+    return 3;
+}
+
 static sr_status dynamics(builder *b, size_t k, sr_cal_group g, sr_error *err)
 {
     sr_cal_problem *c = b->c;
@@ -301,14 +322,11 @@ static sr_status dynamics(builder *b, size_t k, sr_cal_group g, sr_error *err)
             r->sigma = g == SR_CAL_G_RMS ? 0.5 / sqrt(RMS_BAND * T)
                                          : 1.0 / sqrt((r->f_hi - r->f_lo) * T);
             if (c->opts.relative_levels) {
-                r->npeer = nch;
-                for (size_t m = 0; m < nch; m++)
-                    snprintf(r->peer[m], sizeof r->peer[m], "%s%s", chans[m],
-                             strcmp(chans[m], "Dcs") ? "" : "'");
+                r->npeer = relative_peers(chans[i], r->peer);
                 r->field = sr_cal_feature(r, run->field);
                 if (!isfinite(r->field))
                     return missing(run, chans[i], g, err);
-                r->sigma *= sqrt(1.0 - 1.0 / nch);
+                r->sigma *= sqrt(1.0 - 1.0 / r->npeer);
             }
             if (g == SR_CAL_G_RMS)
                 snprintf(r->label, sizeof r->label, "%s %s%s rms", run->id, chans[i],

@@ -4,8 +4,9 @@ set(CAL_SH ${CMAKE_CURRENT_SOURCE_DIR}/cli_calibrate.sh)
 foreach(t setup recovery truthset unident badinput)
   snowride_cli_test(calibrate_${t} COMMAND bash ${CAL_SH} ${t} TIMEOUT 300)
 endforeach()
-# slow: the whole default calibration of day A (11 parameters, 4 runs), about 1 min on
-# the loaded 2-core machine (48 s measured at load 3.5)
+# slow: the embedded three-pass day (12 runs) made and rebuilt, then its whole default
+# calibration (11 parameters; about 45 s of CPU) and the ratios: 2-4 min on the loaded
+# 2-core machine
 snowride_cli_test(calibrate_whole COMMAND bash ${CAL_SH} whole TIMEOUT 600)
 set_tests_properties(cli.calibrate_whole PROPERTIES FIXTURES_REQUIRED calibrate_days)
 set_tests_properties(cli.calibrate_setup PROPERTIES FIXTURES_SETUP calibrate_days)
@@ -23,3 +24,7 @@ snowride_cli_test(calibrate_ratios COMMAND $<TARGET_FILE:test_calibrate_ratios>
                   ${CMAKE_BINARY_DIR}/tests/calibrate_work TIMEOUT 300)
 set_tests_properties(cli.calibrate_ratios PROPERTIES FIXTURES_REQUIRED calibrate_days
                      DEPENDS cli.calibrate_recovery)
+# a diagnostic (not a test): the Gauss-Newton step from the truth split by group and run
+add_executable(probe_calibrate probe_calibrate.c)
+target_link_libraries(probe_calibrate PRIVATE snowride-calibrate)
+set_target_properties(probe_calibrate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

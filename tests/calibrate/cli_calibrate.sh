@@ -10,9 +10,9 @@
 #   truthset   day B: the rear spring and the front damper within 10 % (issue 14), the
 #              damper's truth inside its interval, a third (centre spring, truth 1.0) inside its
 #              interval
-#   whole      day A, the whole default set on every run: the issue's recovery targets, the
-#              other parameters inside their intervals, the Table 4.3 ratios (slow: about
-#              1 min on a loaded 2-core machine)
+#   whole      the embedded three-pass day, the whole default set on every run: converged,
+#              the issue's recovery targets, the other parameters inside their intervals, the
+#              Table 4.3 ratios (slow: a few minutes on a loaded 2-core machine)
 #   unident    a damper with residuals that cannot see it (means only) is reported as not
 #              identifiable and left out of the vehicle file
 #   badinput   unknown path, LOW >= HIGH, a run without a needed channel, a pipeline folder
@@ -112,33 +112,41 @@ truthset)
   exit $st
   ;;
 whole)
-  # The WHOLE default set (11 parameters) on every run of day A (the embedded truth, one
-  # pass per segment: 4 runs over 4 segments), as the issue's first "Done when" asks:
+  # The WHOLE default set (11 parameters) on every run of the embedded day (three passes per
+  # segment: 12 runs over 4 segments, the day bench/calibrate_day times), as the issue's first
+  # "Done when" asks. Verified against the truth the generator recorded in the day's manifest:
   # centre spring x2 and front springs x0.75 within 5 %, rail mu 0.06 and traction x0.8
-  # within 15 %, every other parameter's truth (the built-in vehicle's value) inside its
-  # 95 % interval, and the calibrated Table 4.3 rms ratios within +-0.05 of the truth
-  # vehicle's own on every run (test_calibrate_ratios, truth built from the manifest).
-  rm -rf "$W/calW"
-  "$CAL" "$W/outA" -o "$W/calW" -j 2 || fail "calibrate W"
+  # within 15 %, every other parameter's truth (the built-in vehicle's value) inside its 95 %
+  # interval, the Table 4.3 rms ratios within +-0.05 of the truth vehicle's own on every run
+  # (test_calibrate_ratios). The fit must end on its convergence test, not the iteration
+  # limit: on one pass (4 runs) it ended on the limit with the centre spring's interval
+  # +-60 %, so a 5 % assertion there passed or failed by luck of the last step.
+  # Its own day (not the fixture's one-pass days); the pipeline's track simulations only.
+  E="$W/whole"; rm -rf "$E"; mkdir -p "$E"
+  "$BIN/snowride-pipeline" "$E/out" -j 2 --drive track -q > /dev/null 2>&1
+  for r in C1P1 C2P3 C3P2 C4P3; do
+    [ -f "$E/out/runs/$r/run.json" ] || fail "embedded day: no run store $r"
+  done
+  "$CAL" "$E/out" -o "$E/cal" -j 2 -q || fail "calibrate W"
+  python3 - "$E/cal" <<'PY' || fail "the fit did not converge"
+import json, sys
+d = json.load(open(sys.argv[1] + "/calibrate.json"))
+print("stop:", d["stop"], "simulations", d["simulations"], "chi2", d["chi2_start"], "->", d["chi2_end"])
+sys.exit(0 if d["stop"].startswith("converged") else 1)
+PY
   st=0
+  D="$E/out/day"
   for p in centre.spring.scale front.spring.scale; do
-    check "$W/calW" $p "$(truth_of "$W/dayA" $p)" 0.05 || st=1
+    check "$E/cal" $p "$(truth_of "$D" $p)" 0.05 || st=1
   done
   for p in drag.rail.mu traction.scale; do
-    check "$W/calW" $p "$(truth_of "$W/dayA" $p)" 0.15 || st=1
+    check "$E/cal" $p "$(truth_of "$D" $p)" 0.15 || st=1
   done
   for p in front.spring.preload centre.spring.preload rear.spring.scale front.damper.scale \
            centre.damper.scale rear.damper.scale seat.damper.scale; do
-    check "$W/calW" $p "$(truth_of "$W/dayA" $p)" 0 || st=1
+    check "$E/cal" $p "$(truth_of "$D" $p)" 0 || st=1
   done
-  # Issue 14 asks +-0.05 on every run: NOT MET on the seat channel. Measured: Azs 0.068 off
-  # on C1P1 and 0.084 on C3P1 (the jump's 1 s window), every other channel and run within
-  # 0.05 (on the three-pass day of bench/calibrate_day: C3 Azs 0.066-0.071, the rest <= 0.027).
-  # The seat damper comes out soft (0.56-0.69 for 1, its truth inside its interval): the
-  # drive torque the rebuilt profile needs (speed group) pulls it. Asserted: +-0.10, a
-  # loosening, so that a regression of the fit still fails (the built-in vehicle is
-  # 0.06-0.21 off).
-  "$BIN/../tests/test_calibrate_ratios" "$W/dayA" "$W/outA" "$W/calW/vehicle.json" 0.10 || st=1
+  "$BIN/../tests/test_calibrate_ratios" "$D" "$E/out" "$E/cal/vehicle.json" 0.05 || st=1
   exit $st
   ;;
 unident)

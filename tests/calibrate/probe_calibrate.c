@@ -1,0 +1,182 @@
+/* probe_calibrate.c — a diagnostic, not a test: which residual group pulls
+ * which parameter away from the truth. At the truth vehicle (day's manifest,
+ * truth_vehicle.changes on the built-in vehicle) it takes a central-difference
+ * Jacobian J (d r / d x, step 2 % of each value) of the default set's
+ * residuals and the residuals r there, and prints the Gauss-Newton step
+ * delta = -(J^T J)^-1 J^T r split by group (delta_g = -(J^T J)^-1 J_g^T r_g,
+ * the parts sum to the whole step) and by run, and each group's chi^2 at the
+ * truth. A group whose part is large against the parameter's sd is one that
+ * a fit would follow away from the truth.
+ *   probe_calibrate DAY OUT [--no-residuals G,...] [-j N] */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "snowride/calibrate.h"
+#include "snowride/json.h"
+
+static sr_vehicle *truth_vehicle(const char *day)
+{
+    char path[1100];
+    snprintf(path, sizeof path, "%s/manifest.json", day);
+    cJSON *m = NULL;
+    sr_error e;
+    sr_vehicle *v = NULL;
+    if (sr_json_read_file(path, &m, &e) != SR_OK || sr_vehicle_load_default(&v, &e) != SR_OK)
+        return NULL;
+    const cJSON *ch;
+    cJSON_ArrayForEach(ch, sr_json_path(m, "truth_vehicle.changes"))
+        sr_vehicle_set(v, sr_json_string_or(ch, "path", ""), sr_json_number_or(ch, "value", NAN), &e);
+    cJSON_Delete(m);
+    return v;
+}
+
+/* Solve A y = b (np x np, symmetric positive definite) by Cholesky; A kept. */
+static int chol_solve(size_t n, const double *A, const double *b, double *y)
+{
+    double L[SR_CAL_MAX_PARAMS * SR_CAL_MAX_PARAMS] = {0};
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j <= i; j++) {
+            double s = A[i * n + j];
+            for (size_t k = 0; k < j; k++)
+                s -= L[i * n + k] * L[j * n + k];
+            if (i == j) {
+                if (!(s > 0))
+                    return -1;
+                L[i * n + i] = sqrt(s);
+            } else
+                L[i * n + j] = s / L[j * n + j];
+        }
+    double z[SR_CAL_MAX_PARAMS];
+    for (size_t i = 0; i < n; i++) {
+        double s = b[i];
+        for (size_t k = 0; k < i; k++)
+            s -= L[i * n + k] * z[k];
+        z[i] = s / L[i * n + i];
+    }
+    for (size_t i = n; i-- > 0;) {
+        double s = z[i];
+        for (size_t k = i + 1; k < n; k++)
+            s -= L[k * n + i] * y[k];
+        y[i] = s / L[i * n + i];
+    }
+    return 0;
+}
+
+static void print_step(const char *name, size_t np, const double *JtJ, const double *g,
+                       double chi2, size_t nr)
+{
+    double d[SR_CAL_MAX_PARAMS], mg[SR_CAL_MAX_PARAMS];
+    for (size_t i = 0; i < np; i++)
+        mg[i] = -g[i];
+    if (chol_solve(np, JtJ, mg, d) != 0) {
+        printf("%-10s singular\n", name);
+        return;
+    }
+    printf("%-10s chi2 %8.1f n %4zu |", name, chi2, nr);
+    for (size_t i = 0; i < np; i++)
+        printf(" %+9.3g", d[i]);
+    printf("\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 3) {
+        fprintf(stderr, "usage: probe_calibrate DAY OUT [--no-residuals G,...] [-j N]\n");
+        return 2;
+    }
+    sr_cal_opts o;
+    sr_cal_opts_default(&o);
+    for (int a = 3; a + 1 < argc; a += 2) {
+        if (!strcmp(argv[a], "-j"))
+            o.jobs = atoi(argv[a + 1]);
+        else if (!strcmp(argv[a], "--no-residuals"))
+            for (int g = 0; g < SR_CAL_G_COUNT; g++)
+                if (strstr(argv[a + 1], sr_cal_group_name((sr_cal_group)g)))
+                    o.no_groups[g] = true;
+    }
+    sr_error e;
+    sr_vehicle *truth = truth_vehicle(argv[1]), *input = NULL;
+    if (!truth || sr_vehicle_load_default(&input, &e) != SR_OK)
+        return 1;
+    sr_cal_param p[SR_CAL_MAX_PARAMS];
+    size_t np = sr_cal_default_params(input, p, SR_CAL_MAX_PARAMS);
+    sr_cal_problem *c = NULL;
+    if (sr_cal_load(argv[2], input, NULL, p, np, &o, &c, &e) != SR_OK) {
+        fprintf(stderr, "load: %s\n", e.what);
+        return 1;
+    }
+    size_t n = c->nres, K = 1 + 2 * np;
+    double *X = calloc(K * np, sizeof *X), *R = calloc(K * n, sizeof *R);
+    double xt[SR_CAL_MAX_PARAMS], h[SR_CAL_MAX_PARAMS];
+    for (size_t i = 0; i < np; i++) {
+        sr_vehicle_get(truth, p[i].path, &xt[i], &e);
+        h[i] = 0.02 * fabs(xt[i]);
+    }
+    for (size_t k = 0; k < K; k++) {
+        memcpy(X + k * np, xt, np * sizeof *xt);
+        if (k > 0)
+            X[k * np + (k - 1) / 2] += ((k - 1) % 2 ? -1 : 1) * h[(k - 1) / 2];
+    }
+    if (sr_cal_eval(c, K, X, R, &e) != SR_OK) {
+        fprintf(stderr, "eval: %s\n", e.what);
+        return 1;
+    }
+    double *J = calloc(n * np, sizeof *J);
+    for (size_t r = 0; r < n; r++)
+        for (size_t i = 0; i < np; i++)
+            J[r * np + i] = (R[(1 + 2 * i) * n + r] - R[(2 + 2 * i) * n + r]) / (2 * h[i]);
+    double JtJ[SR_CAL_MAX_PARAMS * SR_CAL_MAX_PARAMS] = {0};
+    for (size_t r = 0; r < n; r++)
+        for (size_t i = 0; i < np; i++)
+            for (size_t j = 0; j < np; j++)
+                JtJ[i * np + j] += J[r * np + i] * J[r * np + j];
+    printf("truth   ");
+    printf("%-27s|", "");
+    for (size_t i = 0; i < np; i++)
+        printf(" %9.4g", xt[i]);
+    printf("\nnoise sd%-27s|", "");
+    double inv[SR_CAL_MAX_PARAMS];
+    for (size_t i = 0; i < np; i++) {
+        double ei[SR_CAL_MAX_PARAMS] = {0};
+        ei[i] = 1;
+        chol_solve(np, JtJ, ei, inv);
+        printf(" %9.3g", sqrt(inv[i]));
+    }
+    printf("\nparams: ");
+    for (size_t i = 0; i < np; i++)
+        printf("%zu=%s ", i, p[i].path);
+    printf("\nGauss-Newton step from the truth, by group (x units):\n");
+    /* split by group, by run, and the whole */
+    for (int pass = 0; pass < 2; pass++) {
+        size_t nk = pass == 0 ? SR_CAL_G_COUNT + 1 : c->nruns;
+        for (size_t k = 0; k < nk; k++) {
+            double g[SR_CAL_MAX_PARAMS] = {0}, chi2 = 0;
+            size_t nr = 0;
+            for (size_t r = 0; r < n; r++) {
+                bool in = pass == 0 ? (k == SR_CAL_G_COUNT || c->res[r].group == (sr_cal_group)k)
+                                    : c->res[r].run == k;
+                if (!in)
+                    continue;
+                nr++;
+                chi2 += R[r] * R[r];
+                for (size_t i = 0; i < np; i++)
+                    g[i] += J[r * np + i] * R[r];
+            }
+            if (nr == 0)
+                continue;
+            print_step(pass == 0 ? (k == SR_CAL_G_COUNT ? "ALL" : sr_cal_group_name((sr_cal_group)k))
+                                 : c->runs[k].id,
+                       np, JtJ, g, chi2, nr);
+        }
+        printf("by run:\n");
+    }
+    free(J);
+    free(X);
+    free(R);
+    sr_cal_free(c);
+    sr_vehicle_free(truth);
+    sr_vehicle_free(input);
+    return 0;
+}
