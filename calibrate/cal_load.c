@@ -18,7 +18,7 @@ void sr_cal_opts_default(sr_cal_opts *o)
     memset(o, 0, sizeof *o);
     o->speed_dt = 1.0;
     o->jobs = 2;
-    o->max_iter = 25;
+    o->max_iter = 40; /* the whole default set converges in 25-35 (docs/calibrate.md) */
     o->starts = 1;
     o->fd_step = 0.02;
     o->broyden_max = 8;

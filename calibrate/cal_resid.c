@@ -278,25 +278,27 @@ static sr_status speeds(builder *b, size_t k, sr_cal_group g, sr_error *err)
     return used ? SR_OK : missing(run, name, g, err);
 }
 
-/* The peers of a relative rms or band level. The frame's channels (Azl,
- * phi_pc, dDcs/dt) are compared with each other; the seat's Azs with Azl
- * alone: ln(Azs/Azl)/2, the seat's transmissibility from the frame (the seat
- * cushion and damper over the driver's mass, §2.5.1), which the seat damper
- * moves and the rebuilt profile's errors hardly do. Against the mean of all
- * four, a frame channel the profile gets wrong (phi_pc 3 sigma high on S3's
- * jump with the truth vehicle) moved Azs's relative level, and the fit made
- * the seat damper soft to follow it (0.68 for 1; docs/calibrate.md). */
+/* The peers of a relative rms or band level: the run's four channels, but
+ * for the seat's Azs Azl alone: ln(Azs/Azl)/2, the seat's transmissibility
+ * from the frame (the seat cushion and damper under the driver's mass,
+ * §2.5.1), which the seat damper moves and the rebuilt profile's errors
+ * hardly do. Against the mean of all four, a frame channel the profile gets
+ * wrong (phi_pc 3 sigma high, Azl 2 sigma low on S3's jump with the truth
+ * vehicle) moved Azs's relative level, and the fit made the seat damper
+ * soft to follow it: 0.68 for 1, Azs's Table 4.3 ratio 0.07 off on S3
+ * (a Gauss-Newton step from the truth: seat damper -0.20, of it -0.14 from
+ * the rms group; with this, +0.02; docs/calibrate.md). */
 static unsigned relative_peers(const char *ch, char peer[4][16])
 {
-    static const char *const FRAME[] = {"Azl", "phi_pc", "Dcs'"};
+    static const char *const ALL[] = {"Azl", "phi_pc", "Azs", "Dcs'"};
     if (!strcmp(ch, "Azs")) {
         snprintf(peer[0], 16, "Azs");
         snprintf(peer[1], 16, "Azl");
         return 2;
     }
-    for (unsigned m = 0; m < 3; m++)
-        snprintf(peer[m], 16, "%s", FRAME[m]);
-    return 3;
+    for (unsigned m = 0; m < 4; m++)
+        snprintf(peer[m], 16, "%s", ALL[m]);
+    return 4;
 }
 
 static sr_status dynamics(builder *b, size_t k, sr_cal_group g, sr_error *err)

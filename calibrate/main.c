@@ -51,7 +51,7 @@ static const sr_program PROG = {
     "  --speed-dt S         length of the tau_b (Vxl) and phi_pb window means, s (default 1)\n"
     "  -j N                 simulation threads (default 2)\n"
     "  --starts N           multi-start: N starting points (default 1: the vehicle's values)\n"
-    "  --max-iter N         trust-region iterations per start (default 25)\n"
+    "  --max-iter N         trust-region iterations per start (default 40)\n"
     "  --accel              Levenberg-Marquardt with geodesic acceleration (default: plain\n"
     "                       LM, which converged better on simulated residuals)\n"
     "  --fd-step H          finite-difference step in the transformed variable (0.02)\n"

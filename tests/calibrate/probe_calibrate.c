@@ -7,7 +7,8 @@
  * the parts sum to the whole step) and by run, and each group's chi^2 at the
  * truth. A group whose part is large against the parameter's sd is one that
  * a fit would follow away from the truth.
- *   probe_calibrate DAY OUT [--no-residuals G,...] [-j N] */
+ * With --param K, parameter K's part is also split by run and group.
+ *   probe_calibrate DAY OUT [--no-residuals G,...] [-j N] [--param K] */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -64,6 +65,56 @@ static int chol_solve(size_t n, const double *A, const double *b, double *y)
     return 0;
 }
 
+/* Solve A y = b (n x n, general) by Gaussian elimination with partial pivoting. */
+static int gauss_solve(size_t n, const double *A0, const double *b, double *y)
+{
+    double A[SR_CAL_MAX_PARAMS * SR_CAL_MAX_PARAMS], c[SR_CAL_MAX_PARAMS];
+    memcpy(A, A0, n * n * sizeof *A);
+    memcpy(c, b, n * sizeof *c);
+    for (size_t k = 0; k < n; k++) {
+        size_t piv = k;
+        for (size_t i = k + 1; i < n; i++)
+            if (fabs(A[i * n + k]) > fabs(A[piv * n + k]))
+                piv = i;
+        if (!(fabs(A[piv * n + k]) > 0))
+            return -1;
+        for (size_t j = 0; j < n; j++) {
+            double t = A[k * n + j];
+            A[k * n + j] = A[piv * n + j];
+            A[piv * n + j] = t;
+        }
+        double t = c[k];
+        c[k] = c[piv];
+        c[piv] = t;
+        for (size_t i = k + 1; i < n; i++) {
+            double f = A[i * n + k] / A[k * n + k];
+            for (size_t j = k; j < n; j++)
+                A[i * n + j] -= f * A[k * n + j];
+            c[i] -= f * c[k];
+        }
+    }
+    for (size_t i = n; i-- > 0;) {
+        double t = c[i];
+        for (size_t j = i + 1; j < n; j++)
+            t -= A[i * n + j] * y[j];
+        y[i] = t / A[i * n + i];
+    }
+    return 0;
+}
+
+/* The groups documented to move a parameter of the default set
+ * (docs/calibrate.md's table): springs and preloads the deflection groups,
+ * dampers the rms and band groups, rail friction and traction the speed and
+ * axle groups. */
+static bool moves(const char *path, sr_cal_group g)
+{
+    if (strstr(path, "damper"))
+        return g == SR_CAL_G_RMS || g == SR_CAL_G_BAND;
+    if (strstr(path, "spring"))
+        return g <= SR_CAL_G_SPREAD;
+    return g == SR_CAL_G_SPEED || g == SR_CAL_G_AXLE;
+}
+
 static void print_step(const char *name, size_t np, const double *JtJ, const double *g,
                        double chi2, size_t nr)
 {
@@ -88,8 +139,11 @@ int main(int argc, char **argv)
     }
     sr_cal_opts o;
     sr_cal_opts_default(&o);
+    int pk = -1;
     for (int a = 3; a + 1 < argc; a += 2) {
-        if (!strcmp(argv[a], "-j"))
+        if (!strcmp(argv[a], "--param"))
+            pk = atoi(argv[a + 1]);
+        else if (!strcmp(argv[a], "-j"))
             o.jobs = atoi(argv[a + 1]);
         else if (!strcmp(argv[a], "--no-residuals"))
             for (int g = 0; g < SR_CAL_G_COUNT; g++)
@@ -171,6 +225,46 @@ int main(int argc, char **argv)
                        np, JtJ, g, chi2, nr);
         }
         printf("by run:\n");
+    }
+    if (pk >= 0 && (size_t)pk < np) {
+        /* parameter pk's row of -(J^T J)^-1: its part of the step from each residual */
+        double row[SR_CAL_MAX_PARAMS], e1[SR_CAL_MAX_PARAMS] = {0};
+        e1[pk] = 1;
+        chol_solve(np, JtJ, e1, row);
+        printf("%s by run (rows) and group (columns):\n%-6s", p[pk].path, "");
+        for (int g = 0; g < SR_CAL_G_COUNT; g++)
+            printf(" %8s", sr_cal_group_name((sr_cal_group)g));
+        printf("\n");
+        for (size_t k = 0; k < c->nruns; k++) {
+            double part[SR_CAL_G_COUNT] = {0};
+            for (size_t r = 0; r < n; r++)
+                if (c->res[r].run == k)
+                    for (size_t i = 0; i < np; i++)
+                        part[c->res[r].group] -= row[i] * J[r * np + i] * R[r];
+            printf("%-6s", c->runs[k].id);
+            for (int g = 0; g < SR_CAL_G_COUNT; g++)
+                printf(" %+8.3g", part[g]);
+            printf("\n");
+        }
+    }
+    /* the block estimating equations sum_{i in groups(j)} J_ij r_i = 0: their
+     * linearised step from the truth, -(Jm^T J)^-1 Jm^T r (Jm: J with the
+     * entries of the groups that do not move parameter j zeroed) */
+    double A[SR_CAL_MAX_PARAMS * SR_CAL_MAX_PARAMS] = {0}, gm[SR_CAL_MAX_PARAMS] = {0};
+    for (size_t r = 0; r < n; r++)
+        for (size_t i = 0; i < np; i++) {
+            if (!moves(p[i].path, c->res[r].group))
+                continue;
+            gm[i] -= J[r * np + i] * R[r];
+            for (size_t j = 0; j < np; j++)
+                A[i * np + j] += J[r * np + i] * J[r * np + j];
+        }
+    double dm[SR_CAL_MAX_PARAMS];
+    if (gauss_solve(np, A, gm, dm) == 0) {
+        printf("BLOCK      (each parameter on the groups that move it)  |");
+        for (size_t i = 0; i < np; i++)
+            printf(" %+9.3g", dm[i]);
+        printf("\n");
     }
     free(J);
     free(X);

@@ -73,7 +73,9 @@ int main(int argc, char **argv)
         double rt[SR_CAL_NRATIO], rc[SR_CAL_NRATIO];
         SR_CHECK(sr_cal_ratios(c, k, truth, rt, &e) == SR_OK, "truth ratios %s", c->runs[k].id);
         SR_CHECK(sr_cal_ratios(c, k, cal, rc, &e) == SR_OK, "calibrated ratios %s", c->runs[k].id);
+        double cworst = 0;
         for (size_t i = 0; i < SR_CAL_NRATIO; i++) {
+            cworst = fmax(cworst, fabs(rc[i] - rt[i]));
             char what[96];
             snprintf(what, sizeof what, "%s %s rms ratio, calibrated vs truth", c->runs[k].id,
                      SR_CAL_RATIO_CHANNELS[i]);
@@ -84,8 +86,8 @@ int main(int argc, char **argv)
         if (sr_cal_ratios(c, k, c->base, rd, &e) == SR_OK)
             for (size_t i = 0; i < SR_CAL_NRATIO; i++)
                 worst = fmax(worst, fabs(rd[i] - rt[i]));
-        printf("INFO: %s input (built-in) vehicle: worst |ratio - truth's| %.3f\n", c->runs[k].id,
-               worst);
+        printf("INFO: %s worst |ratio - truth's|: calibrated %.3f, input (built-in) vehicle %.3f\n",
+               c->runs[k].id, cworst, worst);
     }
     sr_cal_free(c);
     sr_vehicle_free(truth);

@@ -161,7 +161,7 @@ typedef struct sr_cal_opts {
     double max_window;         /* s: coasting window cut to at most this (0: whole) */
     double speed_dt;           /* s: length of the tau_b / Vxl / phi_pb means (default 1) */
     int jobs;                  /* threads (default 2) */
-    int max_iter;              /* trust-region iterations per start (default 25) */
+    int max_iter;              /* trust-region iterations per start (default 40) */
     int starts;                /* multi-start: 1 = from the vehicle's values */
     bool accel;                /* geodesic acceleration (lmaccel) instead of plain LM */
     double fd_step;            /* forward-difference step in the transformed variable (0.02) */
