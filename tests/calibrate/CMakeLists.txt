@@ -17,7 +17,7 @@ snowride_unit_test(calibrate_units test_calibrate_units.c LIBS snowride-calibrat
 snowride_fuzz_target(cal_param fuzz_param.c CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/param
                      LIBS snowride-calibrate)
 # Table 4.3 ratios of the calibrated vehicle against the truth's own (after recovery)
-add_executable(test_calibrate_ratios test_calibrate_ratios.c)
+add_executable(test_calibrate_ratios test_calibrate_ratios.c cal_truth.c)
 target_link_libraries(test_calibrate_ratios PRIVATE snowride-testlib snowride-calibrate)
 set_target_properties(test_calibrate_ratios PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 snowride_cli_test(calibrate_ratios COMMAND $<TARGET_FILE:test_calibrate_ratios>
@@ -25,6 +25,6 @@ snowride_cli_test(calibrate_ratios COMMAND $<TARGET_FILE:test_calibrate_ratios>
 set_tests_properties(cli.calibrate_ratios PROPERTIES FIXTURES_REQUIRED calibrate_days
                      DEPENDS cli.calibrate_recovery)
 # a diagnostic (not a test): the Gauss-Newton step from the truth split by group and run
-add_executable(probe_calibrate probe_calibrate.c)
+add_executable(probe_calibrate probe_calibrate.c cal_truth.c)
 target_link_libraries(probe_calibrate PRIVATE snowride-calibrate)
 set_target_properties(probe_calibrate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

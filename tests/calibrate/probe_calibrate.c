@@ -15,55 +15,7 @@
 #include <string.h>
 
 #include "snowride/calibrate.h"
-#include "snowride/json.h"
-
-static sr_vehicle *truth_vehicle(const char *day)
-{
-    char path[1100];
-    snprintf(path, sizeof path, "%s/manifest.json", day);
-    cJSON *m = NULL;
-    sr_error e;
-    sr_vehicle *v = NULL;
-    if (sr_json_read_file(path, &m, &e) != SR_OK || sr_vehicle_load_default(&v, &e) != SR_OK)
-        return NULL;
-    const cJSON *ch;
-    cJSON_ArrayForEach(ch, sr_json_path(m, "truth_vehicle.changes"))
-        sr_vehicle_set(v, sr_json_string_or(ch, "path", ""), sr_json_number_or(ch, "value", NAN), &e);
-    cJSON_Delete(m);
-    return v;
-}
-
-/* Solve A y = b (np x np, symmetric positive definite) by Cholesky; A kept. */
-static int chol_solve(size_t n, const double *A, const double *b, double *y)
-{
-    double L[SR_CAL_MAX_PARAMS * SR_CAL_MAX_PARAMS] = {0};
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = 0; j <= i; j++) {
-            double s = A[i * n + j];
-            for (size_t k = 0; k < j; k++)
-                s -= L[i * n + k] * L[j * n + k];
-            if (i == j) {
-                if (!(s > 0))
-                    return -1;
-                L[i * n + i] = sqrt(s);
-            } else
-                L[i * n + j] = s / L[j * n + j];
-        }
-    double z[SR_CAL_MAX_PARAMS];
-    for (size_t i = 0; i < n; i++) {
-        double s = b[i];
-        for (size_t k = 0; k < i; k++)
-            s -= L[i * n + k] * z[k];
-        z[i] = s / L[i * n + i];
-    }
-    for (size_t i = n; i-- > 0;) {
-        double s = z[i];
-        for (size_t k = i + 1; k < n; k++)
-            s -= L[k * n + i] * y[k];
-        y[i] = s / L[i * n + i];
-    }
-    return 0;
-}
+#include "cal_truth.h"
 
 /* Solve A y = b (n x n, general) by Gaussian elimination with partial pivoting. */
 static int gauss_solve(size_t n, const double *A0, const double *b, double *y)
@@ -121,7 +73,7 @@ static void print_step(const char *name, size_t np, const double *JtJ, const dou
     double d[SR_CAL_MAX_PARAMS], mg[SR_CAL_MAX_PARAMS];
     for (size_t i = 0; i < np; i++)
         mg[i] = -g[i];
-    if (chol_solve(np, JtJ, mg, d) != 0) {
+    if (gauss_solve(np, JtJ, mg, d) != 0) {
         printf("%-10s singular\n", name);
         return;
     }
@@ -151,7 +103,7 @@ int main(int argc, char **argv)
                     o.no_groups[g] = true;
     }
     sr_error e;
-    sr_vehicle *truth = truth_vehicle(argv[1]), *input = NULL;
+    sr_vehicle *truth = cal_truth_vehicle(argv[1]), *input = NULL;
     if (!truth || sr_vehicle_load_default(&input, &e) != SR_OK)
         return 1;
     sr_cal_param p[SR_CAL_MAX_PARAMS];
@@ -195,7 +147,7 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < np; i++) {
         double ei[SR_CAL_MAX_PARAMS] = {0};
         ei[i] = 1;
-        chol_solve(np, JtJ, ei, inv);
+        gauss_solve(np, JtJ, ei, inv);
         printf(" %9.3g", sqrt(inv[i]));
     }
     printf("\nparams: ");
@@ -230,7 +182,7 @@ int main(int argc, char **argv)
         /* parameter pk's row of -(J^T J)^-1: its part of the step from each residual */
         double row[SR_CAL_MAX_PARAMS], e1[SR_CAL_MAX_PARAMS] = {0};
         e1[pk] = 1;
-        chol_solve(np, JtJ, e1, row);
+        gauss_solve(np, JtJ, e1, row);
         printf("%s by run (rows) and group (columns):\n%-6s", p[pk].path, "");
         for (int g = 0; g < SR_CAL_G_COUNT; g++)
             printf(" %8s", sr_cal_group_name((sr_cal_group)g));

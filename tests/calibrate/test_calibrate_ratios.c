@@ -17,24 +17,8 @@
 #include <string.h>
 
 #include "snowride/calibrate.h"
-#include "snowride/json.h"
+#include "cal_truth.h"
 #include "testlib.h"
-
-static sr_vehicle *truth_vehicle(const char *day)
-{
-    char path[1100];
-    snprintf(path, sizeof path, "%s/manifest.json", day);
-    cJSON *m = NULL;
-    sr_error e;
-    sr_vehicle *v = NULL;
-    if (sr_json_read_file(path, &m, &e) != SR_OK || sr_vehicle_load_default(&v, &e) != SR_OK)
-        return NULL;
-    const cJSON *ch;
-    cJSON_ArrayForEach(ch, sr_json_path(m, "truth_vehicle.changes"))
-        sr_vehicle_set(v, sr_json_string_or(ch, "path", ""), sr_json_number_or(ch, "value", NAN), &e);
-    cJSON_Delete(m);
-    return v;
-}
 
 int main(int argc, char **argv)
 {
@@ -50,7 +34,7 @@ int main(int argc, char **argv)
     snprintf(out, sizeof out, whole ? "%s" : "%s/outA", whole ? argv[2] : argv[1]);
     snprintf(veh, sizeof veh, whole ? "%s" : "%s/calA/vehicle.json", whole ? argv[3] : argv[1]);
     sr_error e;
-    sr_vehicle *truth = truth_vehicle(day), *cal = NULL;
+    sr_vehicle *truth = cal_truth_vehicle(day), *cal = NULL;
     SR_CHECK(truth != NULL, "truth vehicle from %s", day);
     SR_CHECK(sr_vehicle_load(veh, &cal, &e) == SR_OK, "calibrated vehicle %s loads", veh);
     if (!truth || !cal)
