@@ -5,7 +5,7 @@ foreach(t setup recovery truthset unident badinput)
   snowride_cli_test(calibrate_${t} COMMAND bash ${CAL_SH} ${t} TIMEOUT 300)
 endforeach()
 # slow: the embedded three-pass day (12 runs) made and rebuilt, then its whole default
-# calibration (11 parameters; about 45 s of CPU) and the ratios: 2-4 min on the loaded
+# calibration (11 parameters; about 85 s of CPU, 1524 simulations) and the ratios: 2-4 min on the loaded
 # 2-core machine
 snowride_cli_test(calibrate_whole COMMAND bash ${CAL_SH} whole TIMEOUT 600)
 set_tests_properties(cli.calibrate_whole PROPERTIES FIXTURES_REQUIRED calibrate_days)
