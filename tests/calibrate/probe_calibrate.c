@@ -83,6 +83,91 @@ static void print_step(const char *name, size_t np, const double *JtJ, const dou
     printf("\n");
 }
 
+/* The step split by group (and the whole), then by run. */
+static void print_splits(const sr_cal_problem *c, const double *J, const double *R,
+                         const double *JtJ)
+{
+    size_t n = c->nres, np = c->np;
+    /* split by group, by run, and the whole */
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1)
+            printf("by run:\n");
+        size_t nk = pass == 0 ? SR_CAL_G_COUNT + 1 : c->nruns;
+        for (size_t k = 0; k < nk; k++) {
+            double g[SR_CAL_MAX_PARAMS] = {0}, chi2 = 0;
+            size_t nr = 0;
+            for (size_t r = 0; r < n; r++) {
+                bool in = pass == 0 ? (k == SR_CAL_G_COUNT || c->res[r].group == (sr_cal_group)k)
+                                    : c->res[r].run == k;
+                if (!in)
+                    continue;
+                nr++;
+                chi2 += R[r] * R[r];
+                for (size_t i = 0; i < np; i++)
+                    g[i] += J[r * np + i] * R[r];
+            }
+            if (nr == 0)
+                continue;
+            print_step(pass == 0 ? (k == SR_CAL_G_COUNT ? "ALL" : sr_cal_group_name((sr_cal_group)k))
+                                 : c->runs[k].id,
+                       np, JtJ, g, chi2, nr);
+        }
+    }
+}
+
+/* Parameter pk's part of the step, by run and group. */
+static void print_param_split(const sr_cal_problem *c, const double *J, const double *R,
+                              const double *JtJ, size_t pk)
+{
+    size_t n = c->nres, np = c->np;
+    {
+        /* parameter pk's row of -(J^T J)^-1: its part of the step from each residual */
+        double row[SR_CAL_MAX_PARAMS], e1[SR_CAL_MAX_PARAMS] = {0};
+        e1[pk] = 1;
+        gauss_solve(np, JtJ, e1, row);
+        printf("%s by run (rows) and group (columns):\n%-6s", c->p[pk].path, "");
+        for (int g = 0; g < SR_CAL_G_COUNT; g++)
+            printf(" %8s", sr_cal_group_name((sr_cal_group)g));
+        printf("\n");
+        for (size_t k = 0; k < c->nruns; k++) {
+            double part[SR_CAL_G_COUNT] = {0};
+            for (size_t r = 0; r < n; r++)
+                if (c->res[r].run == k)
+                    for (size_t i = 0; i < np; i++)
+                        part[c->res[r].group] -= row[i] * J[r * np + i] * R[r];
+            printf("%-6s", c->runs[k].id);
+            for (int g = 0; g < SR_CAL_G_COUNT; g++)
+                printf(" %+8.3g", part[g]);
+            printf("\n");
+        }
+    }
+}
+
+static void print_block(const sr_cal_problem *c, const double *J, const double *R)
+{
+    size_t n = c->nres, np = c->np;
+    const sr_cal_param *p = c->p;
+    /* the block estimating equations sum_{i in groups(j)} J_ij r_i = 0: their
+     * linearised step from the truth, -(Jm^T J)^-1 Jm^T r (Jm: J with the
+     * entries of the groups that do not move parameter j zeroed) */
+    double A[SR_CAL_MAX_PARAMS * SR_CAL_MAX_PARAMS] = {0}, gm[SR_CAL_MAX_PARAMS] = {0};
+    for (size_t r = 0; r < n; r++)
+        for (size_t i = 0; i < np; i++) {
+            if (!moves(p[i].path, c->res[r].group))
+                continue;
+            gm[i] -= J[r * np + i] * R[r];
+            for (size_t j = 0; j < np; j++)
+                A[i * np + j] += J[r * np + i] * J[r * np + j];
+        }
+    double dm[SR_CAL_MAX_PARAMS];
+    if (gauss_solve(np, A, gm, dm) == 0) {
+        printf("BLOCK      (each parameter on the groups that move it)  |");
+        for (size_t i = 0; i < np; i++)
+            printf(" %+9.3g", dm[i]);
+        printf("\n");
+    }
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -154,70 +239,10 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < np; i++)
         printf("%zu=%s ", i, p[i].path);
     printf("\nGauss-Newton step from the truth, by group (x units):\n");
-    /* split by group, by run, and the whole */
-    for (int pass = 0; pass < 2; pass++) {
-        size_t nk = pass == 0 ? SR_CAL_G_COUNT + 1 : c->nruns;
-        for (size_t k = 0; k < nk; k++) {
-            double g[SR_CAL_MAX_PARAMS] = {0}, chi2 = 0;
-            size_t nr = 0;
-            for (size_t r = 0; r < n; r++) {
-                bool in = pass == 0 ? (k == SR_CAL_G_COUNT || c->res[r].group == (sr_cal_group)k)
-                                    : c->res[r].run == k;
-                if (!in)
-                    continue;
-                nr++;
-                chi2 += R[r] * R[r];
-                for (size_t i = 0; i < np; i++)
-                    g[i] += J[r * np + i] * R[r];
-            }
-            if (nr == 0)
-                continue;
-            print_step(pass == 0 ? (k == SR_CAL_G_COUNT ? "ALL" : sr_cal_group_name((sr_cal_group)k))
-                                 : c->runs[k].id,
-                       np, JtJ, g, chi2, nr);
-        }
-        printf("by run:\n");
-    }
-    if (pk >= 0 && (size_t)pk < np) {
-        /* parameter pk's row of -(J^T J)^-1: its part of the step from each residual */
-        double row[SR_CAL_MAX_PARAMS], e1[SR_CAL_MAX_PARAMS] = {0};
-        e1[pk] = 1;
-        gauss_solve(np, JtJ, e1, row);
-        printf("%s by run (rows) and group (columns):\n%-6s", p[pk].path, "");
-        for (int g = 0; g < SR_CAL_G_COUNT; g++)
-            printf(" %8s", sr_cal_group_name((sr_cal_group)g));
-        printf("\n");
-        for (size_t k = 0; k < c->nruns; k++) {
-            double part[SR_CAL_G_COUNT] = {0};
-            for (size_t r = 0; r < n; r++)
-                if (c->res[r].run == k)
-                    for (size_t i = 0; i < np; i++)
-                        part[c->res[r].group] -= row[i] * J[r * np + i] * R[r];
-            printf("%-6s", c->runs[k].id);
-            for (int g = 0; g < SR_CAL_G_COUNT; g++)
-                printf(" %+8.3g", part[g]);
-            printf("\n");
-        }
-    }
-    /* the block estimating equations sum_{i in groups(j)} J_ij r_i = 0: their
-     * linearised step from the truth, -(Jm^T J)^-1 Jm^T r (Jm: J with the
-     * entries of the groups that do not move parameter j zeroed) */
-    double A[SR_CAL_MAX_PARAMS * SR_CAL_MAX_PARAMS] = {0}, gm[SR_CAL_MAX_PARAMS] = {0};
-    for (size_t r = 0; r < n; r++)
-        for (size_t i = 0; i < np; i++) {
-            if (!moves(p[i].path, c->res[r].group))
-                continue;
-            gm[i] -= J[r * np + i] * R[r];
-            for (size_t j = 0; j < np; j++)
-                A[i * np + j] += J[r * np + i] * J[r * np + j];
-        }
-    double dm[SR_CAL_MAX_PARAMS];
-    if (gauss_solve(np, A, gm, dm) == 0) {
-        printf("BLOCK      (each parameter on the groups that move it)  |");
-        for (size_t i = 0; i < np; i++)
-            printf(" %+9.3g", dm[i]);
-        printf("\n");
-    }
+    print_splits(c, J, R, JtJ);
+    if (pk >= 0 && (size_t)pk < np)
+        print_param_split(c, J, R, JtJ, (size_t)pk);
+    print_block(c, J, R);
     free(J);
     free(X);
     free(R);
