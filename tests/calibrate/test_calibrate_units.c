@@ -232,7 +232,8 @@ static void test_cluster(void)
  * written here: a median of a known sequence with spikes; four sines at
  * one frequency, amplitudes a_k, whose relative rms is ln a_k - mean ln a
  * (the filters' gain is common and cancels), and does not change when every
- * channel is scaled alike (a profile roughness factor). */
+ * channel is scaled alike (a profile roughness factor); Azs against Azl
+ * alone is ln(a_Azs/a_Azl)/2. */
 static void test_median_relative(void)
 {
     sr_run *r = sr_run_new("m");
@@ -279,6 +280,13 @@ static void test_median_relative(void)
                 sr_check_close("relative rms, all channels doubled", v, first[k], 1e-12,
                                "the same value");
         }
+        /* the seat's transmissibility (cal_resid.c): Azs against Azl alone,
+         * ln(Azs/Azl)/2 whatever the other channels */
+        sr_cal_resid t = {.kind = SR_CAL_K_RMS, .t_lo = 3, .t_hi = 9, .npeer = 2};
+        snprintf(t.channel, sizeof t.channel, "Azs");
+        snprintf(t.peer[0], sizeof t.peer[0], "Azs");
+        snprintf(t.peer[1], sizeof t.peer[1], "Azl");
+        TEST_ASSERT_NEAR(sr_cal_feature(&t, r), 0.5 * log(a[2] / a[0]), 5e-3);
         sr_run_free(r);
     }
 }
