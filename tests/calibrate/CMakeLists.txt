@@ -4,8 +4,9 @@ set(CAL_SH ${CMAKE_CURRENT_SOURCE_DIR}/cli_calibrate.sh)
 foreach(t setup recovery truthset unident badinput)
   snowride_cli_test(calibrate_${t} COMMAND bash ${CAL_SH} ${t} TIMEOUT 300)
 endforeach()
-# slow: the whole default calibration of day A (11 parameters, 4 runs), about 1 min on
-# the loaded 2-core machine (48 s measured at load 3.5)
+# slow: the embedded three-pass day (12 runs) made and rebuilt, then its whole default
+# calibration (11 parameters; about 85 s of CPU, 1524 simulations) and the ratios: 2-4 min on the loaded
+# 2-core machine
 snowride_cli_test(calibrate_whole COMMAND bash ${CAL_SH} whole TIMEOUT 600)
 set_tests_properties(cli.calibrate_whole PROPERTIES FIXTURES_REQUIRED calibrate_days)
 set_tests_properties(cli.calibrate_setup PROPERTIES FIXTURES_SETUP calibrate_days)
@@ -16,10 +17,14 @@ snowride_unit_test(calibrate_units test_calibrate_units.c LIBS snowride-calibrat
 snowride_fuzz_target(cal_param fuzz_param.c CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/param
                      LIBS snowride-calibrate)
 # Table 4.3 ratios of the calibrated vehicle against the truth's own (after recovery)
-add_executable(test_calibrate_ratios test_calibrate_ratios.c)
+add_executable(test_calibrate_ratios test_calibrate_ratios.c cal_truth.c)
 target_link_libraries(test_calibrate_ratios PRIVATE snowride-testlib snowride-calibrate)
 set_target_properties(test_calibrate_ratios PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 snowride_cli_test(calibrate_ratios COMMAND $<TARGET_FILE:test_calibrate_ratios>
                   ${CMAKE_BINARY_DIR}/tests/calibrate_work TIMEOUT 300)
 set_tests_properties(cli.calibrate_ratios PROPERTIES FIXTURES_REQUIRED calibrate_days
                      DEPENDS cli.calibrate_recovery)
+# a diagnostic (not a test): the Gauss-Newton step from the truth split by group and run
+add_executable(probe_calibrate probe_calibrate.c cal_truth.c)
+target_link_libraries(probe_calibrate PRIVATE snowride-calibrate)
+set_target_properties(probe_calibrate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

@@ -17,24 +17,8 @@
 #include <string.h>
 
 #include "snowride/calibrate.h"
-#include "snowride/json.h"
+#include "cal_truth.h"
 #include "testlib.h"
-
-static sr_vehicle *truth_vehicle(const char *day)
-{
-    char path[1100];
-    snprintf(path, sizeof path, "%s/manifest.json", day);
-    cJSON *m = NULL;
-    sr_error e;
-    sr_vehicle *v = NULL;
-    if (sr_json_read_file(path, &m, &e) != SR_OK || sr_vehicle_load_default(&v, &e) != SR_OK)
-        return NULL;
-    const cJSON *ch;
-    cJSON_ArrayForEach(ch, sr_json_path(m, "truth_vehicle.changes"))
-        sr_vehicle_set(v, sr_json_string_or(ch, "path", ""), sr_json_number_or(ch, "value", NAN), &e);
-    cJSON_Delete(m);
-    return v;
-}
 
 int main(int argc, char **argv)
 {
@@ -50,7 +34,7 @@ int main(int argc, char **argv)
     snprintf(out, sizeof out, whole ? "%s" : "%s/outA", whole ? argv[2] : argv[1]);
     snprintf(veh, sizeof veh, whole ? "%s" : "%s/calA/vehicle.json", whole ? argv[3] : argv[1]);
     sr_error e;
-    sr_vehicle *truth = truth_vehicle(day), *cal = NULL;
+    sr_vehicle *truth = cal_truth_vehicle(day), *cal = NULL;
     SR_CHECK(truth != NULL, "truth vehicle from %s", day);
     SR_CHECK(sr_vehicle_load(veh, &cal, &e) == SR_OK, "calibrated vehicle %s loads", veh);
     if (!truth || !cal)
@@ -73,7 +57,9 @@ int main(int argc, char **argv)
         double rt[SR_CAL_NRATIO], rc[SR_CAL_NRATIO];
         SR_CHECK(sr_cal_ratios(c, k, truth, rt, &e) == SR_OK, "truth ratios %s", c->runs[k].id);
         SR_CHECK(sr_cal_ratios(c, k, cal, rc, &e) == SR_OK, "calibrated ratios %s", c->runs[k].id);
+        double cworst = 0;
         for (size_t i = 0; i < SR_CAL_NRATIO; i++) {
+            cworst = fmax(cworst, fabs(rc[i] - rt[i]));
             char what[96];
             snprintf(what, sizeof what, "%s %s rms ratio, calibrated vs truth", c->runs[k].id,
                      SR_CAL_RATIO_CHANNELS[i]);
@@ -84,8 +70,8 @@ int main(int argc, char **argv)
         if (sr_cal_ratios(c, k, c->base, rd, &e) == SR_OK)
             for (size_t i = 0; i < SR_CAL_NRATIO; i++)
                 worst = fmax(worst, fabs(rd[i] - rt[i]));
-        printf("INFO: %s input (built-in) vehicle: worst |ratio - truth's| %.3f\n", c->runs[k].id,
-               worst);
+        printf("INFO: %s worst |ratio - truth's|: calibrated %.3f, input (built-in) vehicle %.3f\n",
+               c->runs[k].id, cworst, worst);
     }
     sr_cal_free(c);
     sr_vehicle_free(truth);
