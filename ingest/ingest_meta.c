@@ -51,6 +51,26 @@ static bool is_geographic(const char *name)
     return strcasestr(name, "latitude") || strcasestr(name, "longitude");
 }
 
+/* The calibration steps, each as its own loop over a block so that the
+ * compiler vectorises it (the AVX2 clone divides four samples at once):
+ * every sample goes through the same operations in the same order as the
+ * one-sample form (C11 without FP contraction, no FMA in the clones), so
+ * the values are bit for bit those of applying the steps sample by sample. */
+#define CALIB_CLONES __attribute__((target_clones("avx2", "default")))
+
+CALIB_CLONES static void step_raw(const double *restrict in, double *restrict out, size_t n,
+                                  double a_scale, double a_offset, double b_offset, double b_scale)
+{
+    for (size_t i = 0; i < n; i++)
+        out[i] = ((in[i] * a_scale + a_offset) - b_offset) / b_scale;
+}
+
+CALIB_CLONES static void step_affine(double *x, size_t n, double scale, double offset)
+{
+    for (size_t i = 0; i < n; i++)
+        x[i] = scale * x[i] + offset;
+}
+
 void ingest_calib_apply_to(const ingest_calib *k, const double *in, double *out, size_t n)
 {
     if (!k || !(k->raw || k->linear || k->si)) {
@@ -59,16 +79,20 @@ void ingest_calib_apply_to(const ingest_calib *k, const double *in, double *out,
         return;
     }
     /* the steps in their order, each as it was written for whole channels */
-    for (size_t i = 0; i < n; i++) {
-        double v = in[i];
-        if (k->raw)
-            v = ((v * k->a_scale + k->a_offset) - k->b_offset) / k->b_scale;
-        if (k->linear)
-            v = k->slope * v + k->offset;
-        if (k->si)
-            v = v * k->si_scale + k->si_offset;
-        out[i] = v;
+    if (k->raw) {
+        if (out == in) {
+            for (size_t i = 0; i < n; i++) /* in place: no restrict */
+                out[i] = ((out[i] * k->a_scale + k->a_offset) - k->b_offset) / k->b_scale;
+        } else {
+            step_raw(in, out, n, k->a_scale, k->a_offset, k->b_offset, k->b_scale);
+        }
+    } else if (out != in) {
+        memcpy(out, in, n * sizeof *in);
     }
+    if (k->linear)
+        step_affine(out, n, k->slope, k->offset);
+    if (k->si)
+        step_affine(out, n, k->si_scale, k->si_offset); /* v * si_scale + si_offset */
 }
 
 void ingest_calib_apply(const ingest_calib *k, double *x, size_t n)
