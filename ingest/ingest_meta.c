@@ -58,8 +58,8 @@ static bool is_geographic(const char *name)
  * the values are bit for bit those of applying the steps sample by sample. */
 #define CALIB_CLONES __attribute__((target_clones("avx2", "default")))
 
-CALIB_CLONES static void step_raw(const double *restrict in, double *restrict out, size_t n,
-                                  double a_scale, double a_offset, double b_offset, double b_scale)
+CALIB_CLONES static void step_raw(const double *in, double *out, size_t n, double a_scale,
+                                  double a_offset, double b_offset, double b_scale)
 {
     for (size_t i = 0; i < n; i++)
         out[i] = ((in[i] * a_scale + a_offset) - b_offset) / b_scale;
@@ -79,16 +79,10 @@ void ingest_calib_apply_to(const ingest_calib *k, const double *in, double *out,
         return;
     }
     /* the steps in their order, each as it was written for whole channels */
-    if (k->raw) {
-        if (out == in) {
-            for (size_t i = 0; i < n; i++) /* in place: no restrict */
-                out[i] = ((out[i] * k->a_scale + k->a_offset) - k->b_offset) / k->b_scale;
-        } else {
-            step_raw(in, out, n, k->a_scale, k->a_offset, k->b_offset, k->b_scale);
-        }
-    } else if (out != in) {
+    if (k->raw) /* (in place too: each sample is read before it is written) */
+        step_raw(in, out, n, k->a_scale, k->a_offset, k->b_offset, k->b_scale);
+    else if (out != in)
         memcpy(out, in, n * sizeof *in);
-    }
     if (k->linear)
         step_affine(out, n, k->slope, k->offset);
     if (k->si)
